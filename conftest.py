@@ -1,0 +1,135 @@
+"""Suite-wide pytest configuration: which arm to check, hypothesis profiles, arm fixtures.
+
+``pytest`` checks the Epson CX4-A601C by default; ``pytest --mjcf ARM.xml --ee SITE
+[--spec ARM.toml]`` runs the same suite against another arm. ``HYPOTHESIS_PROFILE`` picks
+``dev`` (fast), ``ci`` (the default: derandomised, no deadline) or ``thorough``.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, settings
+
+from kinematics.arm import Arm
+from kinematics.spec import KinematicSpec, load_spec
+
+ROOT = Path(__file__).parent
+CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
+CX4_SPEC = ROOT / "models" / "cx4_a601c.kinematics.toml"
+CX4_EE = "end_effector"
+THIRD_PARTY = ROOT / "tests" / "models" / "third_party"
+
+
+@dataclass(frozen=True)
+class ArmCase:
+    """An MJCF file and the end effector to check on it."""
+
+    mjcf: Path
+    end_effector: str
+
+    @property
+    def id(self) -> str:
+        """Test id: file stem and end effector."""
+        return f"{self.mjcf.stem}:{self.end_effector}"
+
+
+# The Menagerie arms the extractor must handle untouched (their traps: tests/models/...).
+OTHER_ARMS = (
+    ArmCase(THIRD_PARTY / "universal_robots_ur5e" / "ur5e_kinematic.xml", "attachment_site"),
+    ArmCase(THIRD_PARTY / "franka_emika_panda" / "panda_nohand_kinematic.xml", "attachment_site"),
+    ArmCase(THIRD_PARTY / "franka_emika_panda" / "panda_kinematic.xml", "hand"),
+    ArmCase(THIRD_PARTY / "ufactory_lite6" / "lite6_kinematic.xml", "attachment_site"),
+    ArmCase(THIRD_PARTY / "ufactory_lite6" / "lite6_gripper_narrow_kinematic.xml", "end_effector"),
+    ArmCase(THIRD_PARTY / "trossen_vx300s" / "vx300s.xml", "pinch"),
+)
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    group = parser.getgroup("kinematics", "arm under test")
+    group.addoption(
+        "--mjcf",
+        type=Path,
+        default=CX4_MJCF,
+        help="MJCF file of the arm to check (default: the CX4-A601C)",
+    )
+    group.addoption(
+        "--ee", default=None, help=f"end-effector site or body name (default for the CX4: {CX4_EE})"
+    )
+    group.addoption(
+        "--spec",
+        type=Path,
+        default=None,
+        help="reviewed kinematic spec to gate the MJCF against "
+        "(default for the CX4: its committed spec; otherwise the gate is skipped)",
+    )
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    settings.register_profile("dev", max_examples=15, deadline=None)
+    settings.register_profile(
+        "ci", parent=settings.get_profile("ci"), max_examples=100, print_blob=True
+    )
+    settings.register_profile(
+        "thorough",
+        max_examples=2000,
+        deadline=None,
+        print_blob=True,
+        suppress_health_check=[HealthCheck.too_slow],
+    )
+    settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+    if not _is_cx4(config) and config.getoption("--ee") is None:
+        raise pytest.UsageError("--mjcf names another arm: give its end effector with --ee")
+
+
+def _is_cx4(config: pytest.Config) -> bool:
+    return bool(Path(config.getoption("--mjcf")).resolve() == CX4_MJCF.resolve())
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if _is_cx4(config):
+        return
+    skip = pytest.mark.skip(reason="CX4-A601C figures; --mjcf names another arm")
+    for item in items:
+        if "cx4" in item.keywords:
+            item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def arm_case(pytestconfig: pytest.Config) -> ArmCase:
+    """The arm under test, from ``--mjcf`` and ``--ee``."""
+    ee = pytestconfig.getoption("--ee") or CX4_EE
+    return ArmCase(Path(pytestconfig.getoption("--mjcf")), ee)
+
+
+@pytest.fixture(scope="session")
+def arm(arm_case: ArmCase) -> Arm:
+    """The arm under test, loaded once: model, extracted spec and the three FKs."""
+    return Arm.load(arm_case.mjcf, arm_case.end_effector)
+
+
+@pytest.fixture(scope="session")
+def reviewed_spec_path(pytestconfig: pytest.Config) -> Path:
+    """The reviewed spec file the MJCF is gated against (skips when there is none)."""
+    path = pytestconfig.getoption("--spec")
+    if path is None:
+        if not _is_cx4(pytestconfig):
+            pytest.skip("no reviewed spec: pass --spec (make one with `kinematics spec`)")
+        path = CX4_SPEC
+    return Path(path)
+
+
+@pytest.fixture(scope="session")
+def reviewed_spec(reviewed_spec_path: Path) -> KinematicSpec:
+    """The reviewed, committed kinematic spec."""
+    return load_spec(reviewed_spec_path)
+
+
+@pytest.fixture(scope="session", params=OTHER_ARMS, ids=lambda case: case.id)
+def other_arm(request: pytest.FixtureRequest) -> Arm:
+    """Each third-party Menagerie arm, loaded once."""
+    case: ArmCase = request.param
+    return Arm.load(case.mjcf, case.end_effector)

@@ -1,0 +1,1 @@
+"""Kinematics verification for MuJoCo serial arms: spec extraction, three FKs, IK checks."""

@@ -1,0 +1,55 @@
+"""One arm loaded once: its compiled model, spec, and the three forward kinematics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+
+from kinematics.extract import extract_spec, load_model
+from kinematics.fk import HandFK
+from kinematics.ikpy_chain import IkpyArm
+from kinematics.mujoco_arm import MujocoArm
+from kinematics.spec import KinematicSpec
+
+
+@dataclass(frozen=True)
+class Arm:
+    """An MJCF arm with its chain extracted and every FK back end built.
+
+    Attributes:
+        mjcf: the MJCF file.
+        model: MuJoCo's compiled model.
+        spec: the chain from the world to the end effector, extracted from ``model``.
+        hand: hand-written numpy FK of ``spec``.
+        mujoco: MuJoCo FK and Jacobian of ``spec`` on ``model``.
+        ikpy: ikpy chain of ``spec``.
+    """
+
+    mjcf: Path
+    model: mujoco.MjModel
+    spec: KinematicSpec
+    hand: HandFK
+    mujoco: MujocoArm
+    ikpy: IkpyArm
+
+    @classmethod
+    def load(cls, mjcf: str | Path, end_effector: str) -> Arm:
+        """Compile ``mjcf`` and extract the chain to ``end_effector`` (site or body name).
+
+        Raises:
+            KinematicsError: see :func:`~kinematics.extract.load_model` and
+                :func:`~kinematics.extract.extract_spec`.
+        """
+        path = Path(mjcf)
+        model = load_model(path)
+        spec = extract_spec(model, end_effector)
+        return cls(
+            mjcf=path,
+            model=model,
+            spec=spec,
+            hand=HandFK(spec),
+            mujoco=MujocoArm(model, spec),
+            ikpy=IkpyArm(spec),
+        )

@@ -1,0 +1,76 @@
+"""Command line: ``kinematics <command>`` (also ``python -m kinematics``).
+
+Every :class:`~kinematics.errors.KinematicsError` becomes one line on stderr and exit status 2;
+no traceback reaches the user for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from kinematics.errors import KinematicsError
+from kinematics.extract import extract_spec, load_model
+from kinematics.spec import save_spec, spec_to_toml
+
+EXIT_BAD_INPUT = 2
+
+
+def spec_header(mjcf: Path, end_effector: str) -> str:
+    """Comment block written at the top of a generated spec file."""
+    return (
+        f"Kinematic spec of {mjcf.name}, end effector {end_effector!r}.\n"
+        "Generated from the compiled MuJoCo model; units are metres and radians, quaternions\n"
+        "(w, x, y, z), every frame relative to its parent body. Regenerate after an intended\n"
+        f"kinematic change with: kinematics spec <path>/{mjcf.name} --ee {end_effector} "
+        "-o <this file>\n"
+        "and review the diff before committing it."
+    )
+
+
+def _cmd_spec(args: argparse.Namespace) -> int:
+    mjcf = Path(args.mjcf)
+    spec = extract_spec(load_model(mjcf), args.ee)
+    header = spec_header(mjcf, args.ee)
+    if args.output is None:
+        sys.stdout.write(spec_to_toml(spec, header=header))
+    else:
+        save_spec(spec, args.output, header=header)
+        print(
+            f"wrote {args.output}: {spec.n_joints} joints {', '.join(spec.joint_names)} "
+            f"-> {spec.end_effector_kind} {spec.end_effector!r}"
+        )
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``kinematics`` command."""
+    parser = argparse.ArgumentParser(
+        prog="kinematics",
+        description="Kinematics verification for MuJoCo serial arms.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    spec = commands.add_parser(
+        "spec",
+        help="extract the kinematic spec of an MJCF arm (to review and commit)",
+        description="Extract the kinematic spec (frames, joint axes, ranges, tool and TCP) "
+        "from the world to an end effector, as TOML.",
+    )
+    spec.add_argument("mjcf", help="MJCF file of the arm")
+    spec.add_argument("--ee", required=True, help="end-effector site or body name")
+    spec.add_argument("-o", "--output", help="spec file to write (default: standard output)")
+    spec.set_defaults(handler=_cmd_spec)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        status: int = args.handler(args)
+    except KinematicsError as exc:
+        print(f"kinematics: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return status

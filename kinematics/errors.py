@@ -1,0 +1,94 @@
+"""Typed errors: every bad input raises a subclass of :class:`KinematicsError`.
+
+Each subclass builds its own message from structured fields, naming the file, joint, site or
+field at fault and, where there is a finite set of valid choices, listing them (in the spirit
+of mink's ``InvalidFrame``). The CLI prints ``str(error)`` as one line and exits with status 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+
+def _choices(names: Iterable[str]) -> str:
+    listed = sorted(set(names))
+    return ", ".join(repr(n) for n in listed) if listed else "(none)"
+
+
+class KinematicsError(Exception):
+    """Root of every error this package raises on bad input."""
+
+
+class ModelLoadError(KinematicsError):
+    """An MJCF file could not be read or compiled by MuJoCo."""
+
+    def __init__(self, path: str | Path, reason: str) -> None:
+        self.path = Path(path)
+        self.reason = " ".join(reason.split())
+        super().__init__(f"cannot load MJCF {str(self.path)!r}: {self.reason}")
+
+
+class UnknownEndEffectorError(KinematicsError):
+    """The requested end effector is neither a site nor a body of the model."""
+
+    def __init__(self, name: str, sites: Iterable[str], bodies: Iterable[str]) -> None:
+        self.name = name
+        self.sites = sorted(set(sites))
+        self.bodies = sorted(set(bodies))
+        super().__init__(
+            f"unknown end effector {name!r}; sites: {_choices(self.sites)}; "
+            f"bodies: {_choices(self.bodies)}"
+        )
+
+
+class AmbiguousEndEffectorError(KinematicsError):
+    """The end-effector name is both a site and a body; the caller must say which."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        super().__init__(
+            f"end effector {name!r} is both a site and a body; write 'site:{name}' or 'body:{name}'"
+        )
+
+
+class UnsupportedChainError(KinematicsError):
+    """The path from the world to the end effector holds something a serial chain cannot."""
+
+    def __init__(self, what: str, supported: Iterable[str] = ()) -> None:
+        self.what = what
+        supported = list(supported)
+        tail = f"; supported: {', '.join(supported)}" if supported else ""
+        super().__init__(f"cannot build a serial chain: {what}{tail}")
+
+
+class SpecFormatError(KinematicsError):
+    """A kinematic spec file is unreadable, malformed, lacks a field or has a wrong type."""
+
+    def __init__(self, source: str | Path, where: str, problem: str) -> None:
+        self.source = str(source)
+        self.where = where
+        self.problem = problem
+        super().__init__(f"bad kinematic spec {self.source!r} at {where}: {problem}")
+
+
+class JointVectorError(KinematicsError):
+    """A joint vector has the wrong shape, a non-finite entry or an entry outside its range."""
+
+    def __init__(self, problem: str, joint_names: Iterable[str]) -> None:
+        self.problem = problem
+        self.joint_names = list(joint_names)
+        super().__init__(
+            f"bad joint vector: {problem}; the chain's {len(self.joint_names)} joints in order: "
+            f"{', '.join(self.joint_names)}"
+        )
+
+
+class SpecMismatchError(KinematicsError):
+    """A spec does not describe the model it is used with (another arm, or an edited one)."""
+
+    def __init__(self, spec_model: str, model: str, problem: str) -> None:
+        self.problem = problem
+        super().__init__(
+            f"spec of model {spec_model!r} does not fit MuJoCo model {model!r}: {problem}"
+        )

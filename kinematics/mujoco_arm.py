@@ -1,0 +1,132 @@
+"""MuJoCo adapter: end-effector pose and Jacobian of a spec's chain, computed by MuJoCo.
+
+The adapter owns a private ``MjData``, so a caller's simulation state is never touched. Joints
+are found by name and addressed through ``jnt_qposadr`` / ``jnt_dofadr``, so models whose
+``qpos`` also holds gripper fingers or free objects work. Joints off the chain stay at
+``qpos0``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from kinematics.errors import SpecMismatchError
+from kinematics.extract import model_name, resolve_end_effector
+from kinematics.spec import FrameKind, JointType, KinematicSpec
+
+_MJ_TYPES = {
+    JointType.HINGE: mujoco.mjtJoint.mjJNT_HINGE,
+    JointType.SLIDE: mujoco.mjtJoint.mjJNT_SLIDE,
+}
+
+
+class MujocoArm:
+    """MuJoCo forward kinematics and Jacobian at a spec's end effector.
+
+    Args:
+        model: compiled model holding the chain.
+        spec: the chain (joint names and end effector must exist in ``model``).
+
+    Raises:
+        SpecMismatchError: a spec joint is missing from the model or has another type.
+        UnknownEndEffectorError: the spec's end effector is not in the model.
+    """
+
+    def __init__(self, model: mujoco.MjModel, spec: KinematicSpec) -> None:
+        self.model = model
+        self.spec = spec
+        ids, qpos, dofs = [], [], []
+        for joint in spec.joints:
+            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
+            if jid < 0:
+                valid = ", ".join(model.joint(i).name for i in range(model.njnt))
+                raise SpecMismatchError(
+                    spec.model,
+                    model_name(model),
+                    f"joint {joint.name!r} is not in the model (its joints: {valid})",
+                )
+            if model.jnt_type[jid] != _MJ_TYPES[joint.type]:
+                raise SpecMismatchError(
+                    spec.model,
+                    model_name(model),
+                    f"joint {joint.name!r} is a {joint.type.value} in the spec "
+                    "but not in the model",
+                )
+            ids.append(jid)
+            qpos.append(int(model.jnt_qposadr[jid]))
+            dofs.append(int(model.jnt_dofadr[jid]))
+        self._joint_ids = np.array(ids)
+        self._qpos = np.array(qpos)
+        self._dofs = np.array(dofs)
+        kind, self._ee = resolve_end_effector(
+            model, f"{spec.end_effector_kind}:{spec.end_effector}"
+        )
+        self._is_site = kind is FrameKind.SITE
+        self._data = mujoco.MjData(model)
+        self._jacp = np.zeros((3, model.nv))
+        self._jacr = np.zeros((3, model.nv))
+
+    def _kinematics(self, q: np.ndarray) -> None:
+        self._data.qpos[self._qpos] = q
+        mujoco.mj_kinematics(self.model, self._data)
+
+    def _pose(self) -> np.ndarray:
+        d = self._data
+        pos, mat = (d.site_xpos, d.site_xmat) if self._is_site else (d.xpos, d.xmat)
+        pose = np.eye(4)
+        pose[:3, :3] = mat[self._ee].reshape(3, 3)
+        pose[:3, 3] = pos[self._ee]
+        return pose
+
+    def forward(self, q: npt.ArrayLike) -> np.ndarray:
+        """End-effector pose in the world frame.
+
+        Args:
+            q: (n,) or (N, n) joint values [rad or m].
+
+        Returns:
+            (4, 4) or (N, 4, 4) homogeneous transforms [m].
+        """
+        arr = self.spec.check_q(q)
+        batch = np.atleast_2d(arr)
+        poses = np.empty((batch.shape[0], 4, 4))
+        for i, row in enumerate(batch):
+            self._kinematics(row)
+            poses[i] = self._pose()
+        return poses[0] if arr.ndim == 1 else poses
+
+    def position(self, q: npt.ArrayLike) -> np.ndarray:
+        """(3,) end-effector position [m] for one configuration q (n,)."""
+        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        return (self._data.site_xpos if self._is_site else self._data.xpos)[self._ee].copy()
+
+    def jacobian(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Pose and geometric Jacobian at the end effector (``mj_jacSite`` / ``mj_jacBody``).
+
+        Args:
+            q: (n,) joint values [rad or m].
+
+        Returns:
+            The (4, 4) pose and the (6, n) Jacobian: rows 0-2 linear velocity [m/unit],
+            rows 3-5 angular velocity [rad/unit], both in the world frame.
+        """
+        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        mujoco.mj_comPos(self.model, self._data)
+        jac = mujoco.mj_jacSite if self._is_site else mujoco.mj_jacBody
+        jac(self.model, self._data, self._jacp, self._jacr, self._ee)
+        return self._pose(), np.vstack([self._jacp[:, self._dofs], self._jacr[:, self._dofs]])
+
+    def joint_axes(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Joint anchors and axes in the world frame (MuJoCo's ``xanchor`` / ``xaxis``).
+
+        Args:
+            q: (n,) joint values [rad or m].
+
+        Returns:
+            (n, 3) anchor points [m] and (n, 3) unit axes.
+        """
+        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        ids = self._joint_ids
+        return self._data.xanchor[ids].copy(), self._data.xaxis[ids].copy()

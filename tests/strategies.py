@@ -1,0 +1,45 @@
+"""Shared hypothesis strategies: joint configurations inside a chain's joint ranges."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as npst
+
+from kinematics.spec import JointType, KinematicSpec
+
+# Unlimited joints are sampled over two turns (hinges) or +-1 m (slides): every angle is
+# covered and large values exercise argument reduction in sin/cos.
+UNLIMITED_HINGE = 2 * math.pi
+UNLIMITED_SLIDE = 1.0
+
+
+def sampling_bounds(spec: KinematicSpec) -> tuple[np.ndarray, np.ndarray]:
+    """(n,) lower and upper sampling bounds: the joint ranges, finite stand-ins if unlimited."""
+    stand_in = np.array(
+        [UNLIMITED_HINGE if j.type is JointType.HINGE else UNLIMITED_SLIDE for j in spec.joints]
+    )
+    lower = np.where(np.isfinite(spec.lower), spec.lower, -stand_in)
+    upper = np.where(np.isfinite(spec.upper), spec.upper, stand_in)
+    return lower, upper
+
+
+def joint_configs(spec: KinematicSpec) -> st.SearchStrategy[np.ndarray]:
+    """(n,) joint vectors anywhere in the full joint ranges, the limits themselves included."""
+    lower, upper = sampling_bounds(spec)
+    unit = npst.arrays(
+        np.float64,
+        spec.n_joints,
+        elements=st.floats(0.0, 1.0, allow_nan=False, allow_infinity=False),
+    )
+    # An affine map of [0, 1] keeps shrinking meaningful (towards the lower limits) and hits
+    # both limits exactly; the clip removes the last-ulp overshoot of lower + 1 * span.
+    return unit.map(lambda u: np.clip(lower + u * (upper - lower), lower, upper))
+
+
+def uniform_configs(spec: KinematicSpec, rng: np.random.Generator, count: int) -> np.ndarray:
+    """(count, n) joint vectors drawn uniformly inside the sampling bounds."""
+    lower, upper = sampling_bounds(spec)
+    return rng.uniform(lower, upper, size=(count, spec.n_joints))

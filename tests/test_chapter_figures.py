@@ -1,0 +1,98 @@
+"""The CX4-A601C model reproduces the figures of the book chapter (reference digest)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from kinematics.arm import Arm
+from kinematics.ikpy_chain import IkpyArm
+from tests.tolerances import CHORD_M, FK_POSITION_M
+
+pytestmark = pytest.mark.cx4
+
+# The digest's kinematic table: joint -> (body offset from parent [m], axis, range [rad]).
+CHAPTER_TABLE = {
+    "j1": ((0, 0, 0.176), (0, 0, 1), (-3.141593, 3.141593)),
+    "j2": ((-0.06, 0, 0.144), (0, 1, 0), (-2.705260, 1.169371)),
+    "j3": ((0, 0, 0.260), (0, 1, 0), (-1.099557, 3.368485)),
+    "j4": ((-0.28, 0, 0.030), (1, 0, 0), (-4.712389, 4.712389)),
+    "j5": ((0, 0, 0), (0, 1, 0), (-2.356194, 2.356194)),
+    "j6": ((0, 0, 0), (1, 0, 0), (-9.424778, 9.424778)),
+}
+TOOL_MOUNT = (-0.0725, 0, 0.002535)
+TCP_IN_MOUNT = (-0.048, 0, 0)
+ZERO_POSE_TCP = (-0.4605, 0, 0.612535)
+ZERO_POSE_FLANGE = (-0.34, 0, 0.61)
+TCP_RADIUS_ABOUT_J6 = 0.002535
+# First of the chapter's five FK poses: default_rng(42).uniform(-0.5, 0.5, 6), printed rounded.
+FIRST_POSE_DEG = (15.7, -3.5, 20.5, 11.3, -23.3, 27.3)
+FIRST_POSE_TCP = (-0.43979, -0.11550, 0.68010)
+
+
+def test_spec_reproduces_the_chapter_kinematic_table(arm: Arm) -> None:
+    """Joint offsets, axes and ranges, tool mount and TCP are those of the chapter's table."""
+    by_joint = {j.name: (f, j) for f in arm.spec.frames for j in f.joints}
+    assert list(by_joint) == list(CHAPTER_TABLE)
+    for name, (offset, axis, limits) in CHAPTER_TABLE.items():
+        frame, joint = by_joint[name]
+        np.testing.assert_allclose(frame.translation, offset, atol=1e-15, err_msg=name)
+        np.testing.assert_allclose(frame.rotation, (1, 0, 0, 0), atol=1e-15, err_msg=name)
+        np.testing.assert_allclose(joint.axis, axis, atol=1e-15, err_msg=name)
+        np.testing.assert_allclose(joint.range, limits, atol=1e-15, err_msg=name)
+    mount, site = arm.spec.frames[-2:]
+    assert (mount.name, site.name) == ("gripper_mount", "end_effector")
+    np.testing.assert_allclose(mount.translation, TOOL_MOUNT, atol=1e-15)
+    np.testing.assert_allclose(site.translation, TCP_IN_MOUNT, atol=1e-15)
+
+
+def test_zero_pose_puts_the_tcp_at_the_chapter_point(arm: Arm) -> None:
+    """At q = 0 every FK puts the gripper TCP at (-0.4605, 0, 0.612535)."""
+    q = np.zeros(arm.spec.n_joints)
+    for fk in (arm.ikpy.forward, arm.mujoco.forward, arm.hand):
+        np.testing.assert_allclose(fk(q)[:3, 3], ZERO_POSE_TCP, rtol=0, atol=FK_POSITION_M)
+
+
+def test_zero_pose_without_tool_puts_the_flange_at_the_chapter_point(arm: Arm) -> None:
+    """Without the tool link, ikpy's end point at q = 0 is the flange, (-0.34, 0, 0.61)."""
+    flange = IkpyArm(arm.spec, tool_link=False).forward(np.zeros(arm.spec.n_joints))[:3, 3]
+    np.testing.assert_allclose(flange, ZERO_POSE_FLANGE, rtol=0, atol=FK_POSITION_M)
+
+
+def test_first_chapter_fk_row_is_reproduced(arm: Arm) -> None:
+    """The chapter's first random pose (seed 42) lands on its printed TCP in all three FKs."""
+    q = np.random.default_rng(42).uniform(-0.5, 0.5, 6)
+    np.testing.assert_array_equal(np.round(np.degrees(q), 1), FIRST_POSE_DEG)
+    for fk in (arm.ikpy.forward, arm.mujoco.forward, arm.hand):
+        # The chapter prints five decimals: agreement to half a unit of the last one.
+        np.testing.assert_allclose(fk(q)[:3, 3], FIRST_POSE_TCP, rtol=0, atol=5e-6)
+
+
+def test_chapter_five_poses_agree_to_round_off(arm: Arm) -> None:
+    """The chapter's five poses: ikpy, MuJoCo and hand FK agree (it saw 2.52e-16 m)."""
+    q = np.random.default_rng(42).uniform(-0.5, 0.5, (5, 6))
+    mj = arm.mujoco.forward(q)[:, :3, 3]
+    for other in (arm.ikpy.forward(q)[:, :3, 3], arm.hand(q)[:, :3, 3]):
+        assert np.max(np.linalg.norm(other - mj, axis=1)) <= FK_POSITION_M
+
+
+def test_tcp_sits_2_535_mm_off_the_j6_axis(arm: Arm) -> None:
+    """Only the 0.002535 m radial part of the tool offset turns with J6, at any pose."""
+    rng = np.random.default_rng(5)
+    for q in rng.uniform(arm.spec.lower, arm.spec.upper, (20, 6)):
+        anchors, axes = arm.mujoco.joint_axes(q)
+        offset = arm.mujoco.position(q) - anchors[-1]
+        radius = np.linalg.norm(offset - (offset @ axes[-1]) * axes[-1])
+        assert abs(radius - TCP_RADIUS_ABOUT_J6) <= FK_POSITION_M
+
+
+def test_turning_j6_by_one_radian_moves_the_tcp_2_4_mm(arm: Arm) -> None:
+    """J6 from 0 to 1 rad moves the TCP by 2 * 0.002535 * sin(0.5) = 0.0024 m."""
+    q = np.zeros(6)
+    q1 = q.copy()
+    q1[5] = 1.0
+    chord = float(np.linalg.norm(arm.mujoco.position(q1) - arm.mujoco.position(q)))
+    assert round(chord, 4) == 0.0024
+    assert abs(chord - 2 * TCP_RADIUS_ABOUT_J6 * math.sin(0.5)) <= CHORD_M

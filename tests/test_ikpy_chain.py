@@ -1,0 +1,49 @@
+"""The ikpy chain built from a spec, and the helpers that hide ikpy's full-length vectors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kinematics.arm import Arm
+from kinematics.errors import JointVectorError
+
+# Through kinematics.ikpy_chain, so ikpy is imported with its analytics thread disabled.
+from kinematics.ikpy_chain import TOOL_LINK, IkpyArm, OriginLink, URDFLink
+from tests.strategies import uniform_configs
+
+
+def test_chain_is_origin_then_one_link_per_joint_then_the_fixed_tool(arm: Arm) -> None:
+    """OriginLink, one active URDFLink per joint with the joint's bounds, fixed tool last."""
+    links = arm.ikpy.chain.links
+    n = arm.spec.n_joints
+    assert isinstance(links[0], OriginLink)
+    assert [link.name for link in links[1:-1]] == list(arm.spec.joint_names)
+    assert all(isinstance(link, URDFLink) for link in links[1:])
+    for link, lo, hi, joint in zip(
+        links[1:-1], arm.spec.lower, arm.spec.upper, arm.spec.joints, strict=True
+    ):
+        assert link.bounds == (lo - joint.reference, hi - joint.reference)
+    assert (links[-1].name, links[-1].joint_type) == (TOOL_LINK, "fixed")
+    assert list(arm.ikpy.chain.active_links_mask) == [False] + [True] * n + [False]
+
+
+def test_full_length_vector_round_trips(arm: Arm) -> None:
+    """to_full pads to ikpy's one-value-per-link vector; from_full recovers q exactly."""
+    q = uniform_configs(arm.spec, np.random.default_rng(9), 1)[0]
+    full = arm.ikpy.to_full(q)
+    assert full.shape == (len(arm.ikpy.chain.links),)
+    np.testing.assert_array_equal(arm.ikpy.from_full(full), q)
+
+
+def test_passing_ikpy_full_length_vector_is_refused_with_the_reason(arm: Arm) -> None:
+    """The chapter's trap: a full-length vector where n joint values belong is a typed error."""
+    with pytest.raises(JointVectorError, match="not ikpy's full-length vector"):
+        arm.ikpy.forward(np.zeros(len(arm.ikpy.chain.links)))
+
+
+def test_chain_without_tool_ends_at_the_last_joint(arm: Arm) -> None:
+    """Without the tool link the chain has n + 1 links and no fixed link at the end."""
+    bare = IkpyArm(arm.spec, tool_link=False)
+    assert len(bare.chain.links) == arm.spec.n_joints + 1
+    assert bare.chain.links[-1].name == arm.spec.joint_names[-1]

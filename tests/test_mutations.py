@@ -1,0 +1,213 @@
+"""Kinematic edits of the MJCF trip the gate with a message naming them; cosmetic edits do not.
+
+Each case edits a copy of the model through ``mujoco.MjSpec`` (never by rewriting XML text).
+The category checks compile the edited copy in memory and diff it against the committed spec.
+The end-to-end checks write copies to files and run pytest on them as a user would; MuJoCo's
+XML writer keeps only 6 significant digits, so those compare an edited file with an unedited
+file written the same way (and a spec generated from it), never with the original model.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from kinematics.cli import main
+from kinematics.diff import angle_unit_hint, diff_specs, format_diff
+from kinematics.errors import UnknownEndEffectorError
+from kinematics.extract import extract_spec
+from kinematics.spec import KinematicSpec, load_spec
+
+pytestmark = pytest.mark.cx4
+
+Edit = Callable[[mujoco.MjSpec], None]
+
+
+def tilt(angle_deg: float, axis: tuple[float, float, float]) -> np.ndarray:
+    half = math.radians(angle_deg) / 2
+    return np.array([math.cos(half), *(math.sin(half) * np.asarray(axis, float))])
+
+
+def shift_body(name: str, delta: tuple[float, float, float]) -> Edit:
+    def edit(s: mujoco.MjSpec) -> None:
+        s.body(name).pos = s.body(name).pos + np.asarray(delta)
+
+    return edit
+
+
+def set_attr(kind: str, name: str, attr: str, value: object) -> Edit:
+    def edit(s: mujoco.MjSpec) -> None:
+        setattr(getattr(s, kind)(name), attr, value)
+
+    return edit
+
+
+def angles_in_degrees(s: mujoco.MjSpec) -> None:
+    # As if the file lost <compiler angle="radian">: MJCF's default unit is the degree.
+    s.compiler.degree = True
+
+
+def delete_site(s: mujoco.MjSpec) -> None:
+    s.delete(s.site("end_effector"))
+
+
+def add_visual_geom(s: mujoco.MjSpec) -> None:
+    geom = s.body("link3").add_geom()
+    geom.name = "decoration"
+    geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+    geom.size = [0.03, 0, 0]
+    geom.pos = [-0.1, 0, 0.02]
+    geom.contype = 0
+    geom.conaffinity = 0
+    geom.group = 2
+
+
+def edited(edit: Edit | None = None) -> mujoco.MjSpec:
+    spec = mujoco.MjSpec.from_file(str(CX4_MJCF))
+    if edit is not None:
+        edit(spec)
+    return spec
+
+
+def edited_spec(edit: Edit) -> KinematicSpec:
+    return extract_spec(edited(edit).compile(), "end_effector")
+
+
+def write_copy(path: Path, edit: Edit | None = None) -> Path:
+    path.write_text(edited(edit).to_xml(), encoding="utf-8")
+    return path
+
+
+KINEMATIC_EDITS = {
+    "body offset 0.1 mm": (shift_body("link3", (1e-4, 0, 0)), "body 'link3' translation"),
+    "body offset 0.1 mm sideways": (shift_body("link5", (0, 1e-4, 0)), "body 'link5' translation"),
+    "joint axis": (set_attr("joint", "j4", "axis", [0, 0, 1]), "joint 'j4' (body 'link4') axis"),
+    "frame rotation 0.1 deg": (
+        set_attr("body", "link2", "quat", tilt(0.1, (1, 0, 0))),
+        "body 'link2' rotation",
+    ),
+    "joint range": (
+        set_attr("joint", "j2", "range", [-2.70526, 1.17]),
+        "joint 'j2' (body 'link2') range",
+    ),
+    "tool offset": (shift_body("gripper_mount", (0, 0, 1e-4)), "body 'gripper_mount' translation"),
+    "TCP offset": (
+        set_attr("site", "end_effector", "pos", [-0.0481, 0, 0]),
+        "site 'end_effector' translation",
+    ),
+    "angle unit": (angles_in_degrees, "joint 'j1' (body 'link1') range"),
+    "joint type": (
+        set_attr("joint", "j3", "type", mujoco.mjtJoint.mjJNT_SLIDE),
+        "joint 'j3' (body 'link3') type",
+    ),
+    "joint reference": (set_attr("joint", "j6", "ref", 0.5), "joint 'j6' (body 'link6') reference"),
+}
+
+COSMETIC_EDITS = {
+    "geom size": set_attr("geom", "upper_arm", "size", [0.05, 0, 0]),
+    "geom colour": set_attr("geom", "forearm", "rgba", [1, 0, 0, 1]),
+    "extra visual geom": add_visual_geom,
+    "joint damping": set_attr("joint", "j3", "damping", [5.0, 0, 0]),
+    "body mass": set_attr("body", "link2", "mass", 3.5),
+    "body inertia": set_attr("body", "link4", "inertia", [0.002, 0.005, 0.005]),
+    "sub-tolerance offset 1e-10 m": shift_body("link3", (1e-10, 0, 0)),
+}
+
+
+@pytest.mark.parametrize("case", list(KINEMATIC_EDITS))
+def test_kinematic_edit_fails_the_gate_naming_what_changed(case: str) -> None:
+    """A kinematic edit of the MJCF shows in the diff, naming the element and quantity."""
+    edit, expected = KINEMATIC_EDITS[case]
+    message = format_diff(diff_specs(load_spec(CX4_SPEC), edited_spec(edit)))
+    assert expected in message, message
+
+
+def test_removed_end_effector_site_is_named_with_the_valid_choices() -> None:
+    """Deleting the TCP site fails extraction with an error naming it and listing the bodies."""
+    with pytest.raises(UnknownEndEffectorError, match=r"'end_effector'.*bodies: .*'gripper_mount'"):
+        edited_spec(delete_site)
+
+
+@pytest.mark.parametrize("case", list(COSMETIC_EDITS))
+def test_cosmetic_edit_passes_the_gate(case: str) -> None:
+    """Looks, dynamics and round-off-sized edits leave the kinematic spec unchanged."""
+    changes = diff_specs(load_spec(CX4_SPEC), edited_spec(COSMETIC_EDITS[case]))
+    assert not changes, format_diff(changes)
+
+
+@pytest.fixture
+def reviewed_copy(tmp_path: Path) -> Path:
+    """An unedited copy of the model written by MuJoCo, and its spec made by the CLI."""
+    spec = tmp_path / "copy.kinematics.toml"
+    copy = write_copy(tmp_path / "copy.xml")
+    assert main(["spec", str(copy), "--ee", "end_effector", "-o", str(spec)]) == 0
+    return spec
+
+
+def run_suite_gate(mjcf: Path, spec: Path) -> subprocess.CompletedProcess[str]:
+    """Run the suite's gate test on ``mjcf`` as a user would, in a fresh interpreter."""
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pytest",
+            "tests/test_spec_gate.py",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--mjcf",
+            str(mjcf),
+            "--ee",
+            "end_effector",
+            "--spec",
+            str(spec),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+
+
+def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
+    tmp_path: Path, reviewed_copy: Path
+) -> None:
+    """End to end: `pytest --mjcf edited.xml` exits 1 and prints the reviewed and new offsets."""
+    mjcf = write_copy(tmp_path / "edited.xml", shift_body("link3", (1e-4, 0, 0)))
+    result = run_suite_gate(mjcf, reviewed_copy)
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in result.stdout
+
+
+def test_pytest_fails_on_a_model_file_without_its_tcp_site(
+    tmp_path: Path, reviewed_copy: Path
+) -> None:
+    """End to end: removing the end-effector site fails pytest with an error naming it."""
+    result = run_suite_gate(write_copy(tmp_path / "no_site.xml", delete_site), reviewed_copy)
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert "unknown end effector 'end_effector'; sites: (none)" in result.stdout
+
+
+def test_pytest_passes_on_a_cosmetically_edited_model_file(
+    tmp_path: Path, reviewed_copy: Path
+) -> None:
+    """End to end: `pytest --mjcf recoloured.xml` passes the gate."""
+    mjcf = write_copy(tmp_path / "recoloured.xml", COSMETIC_EDITS["geom colour"])
+    result = run_suite_gate(mjcf, reviewed_copy)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_angle_unit_change_is_named_as_such() -> None:
+    """Losing angle="radian" is reported as a unit change, not just as six range edits."""
+    hint = angle_unit_hint(load_spec(CX4_SPEC), edited_spec(angles_in_degrees))
+    assert hint is not None
+    assert "read as degrees" in hint
