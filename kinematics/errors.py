@@ -92,3 +92,30 @@ class SpecMismatchError(KinematicsError):
         super().__init__(
             f"spec of model {spec_model!r} does not fit MuJoCo model {model!r}: {problem}"
         )
+
+
+class TargetError(KinematicsError):
+    """An IK target has the wrong shape, non-finite values or an improper rotation."""
+
+    def __init__(self, problem: str) -> None:
+        self.problem = problem
+        super().__init__(
+            f"bad IK target: {problem}; expected a position (3,) [m], a pose (4, 4) or a "
+            "Target(position, rotation)"
+        )
+
+
+class SolverParameterError(KinematicsError):
+    """A solver parameter is outside its valid range."""
+
+    def __init__(self, solver: str, parameter: str, value: object, requirement: str) -> None:
+        self.parameter = parameter
+        super().__init__(f"solver {solver!r}: {parameter}={value!r} is invalid, {requirement}")
+
+
+class UnknownSolverError(KinematicsError):
+    """No solver has the requested name."""
+
+    def __init__(self, name: str, valid: Iterable[str]) -> None:
+        self.name = name
+        super().__init__(f"unknown solver {name!r}; solvers: {', '.join(valid)}")
