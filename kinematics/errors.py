@@ -110,7 +110,7 @@ class SolverParameterError(KinematicsError):
 
     def __init__(self, solver: str, parameter: str, value: object, requirement: str) -> None:
         self.parameter = parameter
-        super().__init__(f"solver {solver!r}: {parameter}={value!r} is invalid, {requirement}")
+        super().__init__(f"solver {str(solver)!r}: {parameter}={value!r} is invalid, {requirement}")
 
 
 class UnknownSolverError(KinematicsError):

@@ -1,0 +1,97 @@
+"""Inverse kinematics: every solver behind one interface, every result judged by MuJoCo FK.
+
+``make_solver(name, arm, **params).solve(target, seed) -> IKResult``; the names are
+:class:`SolverName`. See :mod:`kinematics.ik.ours` for this project's solver.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from typing import Any
+
+from kinematics.arm import Arm
+from kinematics.errors import SolverParameterError, UnknownSolverError
+from kinematics.ik.base import Solver, SolverName, default_seed
+from kinematics.ik.dls import DLSSolver, JacobianSource
+from kinematics.ik.ikpy_solver import IkpyMode, IkpySolver
+from kinematics.ik.ours import OurSolver
+from kinematics.ik.result import IKResult, evaluate
+from kinematics.ik.target import Target
+
+# ikpy adds its regularisation term to every residual, so any weight biases the solution; 1e-8
+# is the largest power of ten that still meets the suite's 1e-6 m on the chapter's targets
+# (1e-7 gives 1.7e-6 m). The trajectory report measures larger weights too.
+IKPY_REGULARIZATION = 1e-8
+
+__all__ = [
+    "IKPY_REGULARIZATION",
+    "DLSSolver",
+    "IKResult",
+    "IkpyMode",
+    "IkpySolver",
+    "JacobianSource",
+    "OurSolver",
+    "Solver",
+    "SolverName",
+    "Target",
+    "default_seed",
+    "evaluate",
+    "make_solver",
+]
+
+
+def _factories(arm: Arm) -> dict[SolverName, Callable[..., Solver]]:
+    return {
+        SolverName.IKPY: lambda **p: IkpySolver(arm, IkpyMode.POSITION, **p),
+        SolverName.IKPY_POSE: lambda **p: IkpySolver(arm, IkpyMode.POSE, **p),
+        SolverName.IKPY_REGULARIZED: lambda regularization=IKPY_REGULARIZATION, **p: IkpySolver(
+            arm, IkpyMode.POSITION, regularization=regularization, **p
+        ),
+        SolverName.DLS_NUMERIC: lambda **p: DLSSolver(arm, JacobianSource.NUMERIC, **p),
+        SolverName.DLS_MUJOCO: lambda **p: DLSSolver(arm, JacobianSource.MUJOCO, **p),
+        SolverName.OURS: lambda **p: OurSolver(arm, **p),
+    }
+
+
+# Constructor keywords a solver name does not expose (its identity fixes them).
+_FIXED: dict[SolverName, tuple[type, frozenset[str]]] = {
+    SolverName.IKPY: (IkpySolver, frozenset({"regularization"})),
+    SolverName.IKPY_POSE: (IkpySolver, frozenset({"regularization"})),
+    SolverName.IKPY_REGULARIZED: (IkpySolver, frozenset()),
+    SolverName.DLS_NUMERIC: (DLSSolver, frozenset()),
+    SolverName.DLS_MUJOCO: (DLSSolver, frozenset({"difference_step"})),
+    SolverName.OURS: (OurSolver, frozenset()),
+}
+
+
+def solver_parameters(name: SolverName) -> list[str]:
+    """Keyword parameters ``make_solver`` accepts for a solver."""
+    cls, fixed = _FIXED[name]
+    params = inspect.signature(cls).parameters.values()
+    return sorted(p.name for p in params if p.kind is p.KEYWORD_ONLY and p.name not in fixed)
+
+
+def make_solver(name: SolverName | str, arm: Arm, **params: Any) -> Solver:
+    """Build a solver by name.
+
+    Args:
+        name: a :class:`SolverName` value, e.g. ``"ours"`` or ``"ikpy"``.
+        arm: the arm to solve for.
+        **params: solver parameters (tolerance, max_iterations, damping, ...).
+
+    Raises:
+        UnknownSolverError: no such solver (the message lists them).
+        SolverParameterError: an unknown parameter name or an invalid value.
+    """
+    try:
+        key = SolverName(name)
+    except ValueError:
+        raise UnknownSolverError(str(name), [s.value for s in SolverName]) from None
+    valid = solver_parameters(key)
+    for param in params:
+        if param not in valid:
+            raise SolverParameterError(
+                key, param, params[param], f"unknown parameter; valid: {', '.join(valid)}"
+            )
+    return _factories(arm)[key](**params)

@@ -1,0 +1,107 @@
+"""ikpy's IK behind the common interface: position-only, full pose, and regularised.
+
+ikpy returns its answer without saying whether it reached the target (it clamps to the limits
+and stops with centimetres of residual on unreachable targets), so every result is judged
+afterwards by MuJoCo's FK in :func:`~kinematics.ik.result.evaluate`.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from kinematics.arm import Arm
+from kinematics.errors import TargetError
+from kinematics.ik.base import SolverName, checked_seed, require_positive
+from kinematics.ik.result import IKResult, evaluate
+from kinematics.ik.target import Target
+
+
+class IkpyMode(StrEnum):
+    """What ikpy is asked to match."""
+
+    POSITION = "position"
+    POSE = "pose"  # ikpy's orientation_mode="all"
+
+
+class IkpySolver:
+    """``Chain.inverse_kinematics`` from the n joint values of a seed.
+
+    Args:
+        arm: the arm.
+        mode: position only, or position and full orientation.
+        regularization: ikpy's ``regularization_parameter`` (pull toward the seed), or None.
+        tolerance: position tolerance [m] results are judged with.
+        orientation_tolerance: orientation tolerance [rad] for pose targets.
+    """
+
+    def __init__(
+        self,
+        arm: Arm,
+        mode: IkpyMode = IkpyMode.POSITION,
+        *,
+        regularization: float | None = None,
+        tolerance: float = 1e-6,
+        orientation_tolerance: float = 1e-6,
+    ) -> None:
+        self._name = (
+            SolverName.IKPY_POSE
+            if mode is IkpyMode.POSE
+            else SolverName.IKPY
+            if regularization is None
+            else SolverName.IKPY_REGULARIZED
+        )
+        require_positive(
+            self._name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
+        )
+        if regularization is not None:
+            require_positive(self._name, regularization=regularization)
+        self.arm = arm
+        self.mode = IkpyMode(mode)
+        self.regularization = regularization
+        self._tolerance = tolerance
+        self.orientation_tolerance = orientation_tolerance
+
+    @property
+    def name(self) -> SolverName:
+        """The solver's name."""
+        return self._name
+
+    @property
+    def tolerance(self) -> float:
+        """Position tolerance [m] results are judged with."""
+        return self._tolerance
+
+    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
+        """Solve with ikpy; ``iterations`` counts scipy's least-squares iterations."""
+        goal = Target.parse(target)
+        if self.mode is IkpyMode.POSE and goal.rotation is None:
+            raise TargetError(f"solver {self._name!r} needs an orientation: give a (4, 4) pose")
+        start = checked_seed(self.arm.spec, seed)
+        iterations = [0]
+
+        def count(intermediate_result: object) -> None:
+            iterations[0] += 1
+
+        kwargs: dict[str, Any] = {"optimizer_kwargs": {"callback": count}}
+        if self.mode is IkpyMode.POSE:
+            kwargs.update(target_orientation=goal.rotation, orientation_mode="all")
+        if self.regularization is not None:
+            kwargs["regularization_parameter"] = self.regularization
+        full = self.arm.ikpy.chain.inverse_kinematics(
+            target_position=goal.position, initial_position=self.arm.ikpy.to_full(start), **kwargs
+        )
+        # A position-only solver is judged on position even when handed a pose.
+        judged = goal if self.mode is IkpyMode.POSE else Target(goal.position)
+        return evaluate(
+            self.arm,
+            judged,
+            np.asarray(self.arm.ikpy.from_full(full)),
+            solver=self._name,
+            iterations=iterations[0],
+            tolerance=self._tolerance,
+            orientation_tolerance=self.orientation_tolerance,
+        )

@@ -1,0 +1,219 @@
+"""This project's IK solver: accurate, inside the limits, honest, and continuous on paths.
+
+Levenberg-Marquardt on MuJoCo's analytic Jacobian (``mj_jacSite``), for position or full-pose
+targets:
+
+- step ``dq = J^T (J J^T + lam I)^-1 e`` with ``lam`` adapted per iteration (a step that does
+  not reduce the error is rejected and ``lam`` grows tenfold; an accepted one shrinks it), so it
+  behaves like Gauss-Newton near a solution (quadratic convergence to 1e-9 m) and like damped
+  gradient descent near singularities;
+- joint limits by projection with an active set: a joint sitting on a limit whose gradient
+  pushes outward is frozen for that step, so the other joints take over instead of the step
+  being clipped away;
+- bounded random restarts (from an explicit, per-solve seeded generator, so results are
+  reproducible) when an attempt stalls;
+- a continuity mode for trajectories: the seed is the previous waypoint's solution, restarts
+  are off (a restart would be a jump), and the null space of the task is used to pull toward
+  the seed (minimum joint motion) and away from the limits.
+
+Every result is judged by :func:`~kinematics.ik.result.evaluate`, not by the loop's own test.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from kinematics.arm import Arm
+from kinematics.ik.base import SolverName, checked_seed, require_count, require_positive
+from kinematics.ik.result import IKResult, evaluate
+from kinematics.ik.target import Target
+
+# Damping range of the LM step [m^2]: tiny at the bottom so the last steps are Gauss-Newton.
+_LAMBDA_MIN = 1e-12
+_LAMBDA_MAX = 1e2
+# Largest joint step of one iteration [rad or m]: keeps steps near singularities local.
+_MAX_STEP = 0.5
+
+
+class OurSolver:
+    """Levenberg-Marquardt IK with limits, restarts and a null-space continuity mode.
+
+    Args:
+        arm: the arm.
+        tolerance: position tolerance [m] (default 1e-9).
+        orientation_tolerance: orientation tolerance [rad] for pose targets (default 1e-9).
+        max_iterations: iterations per attempt.
+        max_restarts: random restarts after a stalled attempt (ignored in continuity mode).
+        continuity: trajectory mode - no restarts, null-space pull toward the seed.
+        seed_gain: null-space gain toward the seed in continuity mode (0..1 per iteration).
+        limit_gain: null-space gain of the repulsion from joint limits in continuity mode.
+        restart_seed: seed of the generator that draws restart configurations.
+    """
+
+    def __init__(
+        self,
+        arm: Arm,
+        *,
+        tolerance: float = 1e-9,
+        orientation_tolerance: float = 1e-9,
+        max_iterations: int = 100,
+        max_restarts: int = 50,
+        continuity: bool = False,
+        seed_gain: float = 0.5,
+        limit_gain: float = 0.05,
+        restart_seed: int = 0,
+    ) -> None:
+        name = SolverName.OURS
+        require_positive(
+            name,
+            tolerance=tolerance,
+            orientation_tolerance=orientation_tolerance,
+            seed_gain=seed_gain,
+            limit_gain=limit_gain,
+        )
+        require_count(name, 1, max_iterations=max_iterations)
+        require_count(name, 0, max_restarts=max_restarts, restart_seed=restart_seed)
+        self.arm = arm
+        self._tolerance = tolerance
+        self.orientation_tolerance = orientation_tolerance
+        self.max_iterations = max_iterations
+        self.max_restarts = 0 if continuity else max_restarts
+        self.continuity = continuity
+        self.seed_gain = min(seed_gain, 1.0)
+        self.limit_gain = limit_gain
+        self.restart_seed = restart_seed
+        spec = arm.spec
+        self._lower, self._upper = spec.lower, spec.upper
+        # Restart draws: the joint ranges, one turn either way for unlimited hinges.
+        self._draw_lower = np.where(np.isfinite(spec.lower), spec.lower, -np.pi)
+        self._draw_upper = np.where(np.isfinite(spec.upper), spec.upper, np.pi)
+
+    @property
+    def name(self) -> SolverName:
+        """The solver's name."""
+        return SolverName.OURS
+
+    @property
+    def tolerance(self) -> float:
+        """Position tolerance [m]."""
+        return self._tolerance
+
+    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
+        """Solve from the seed; restart from random configurations if that attempt stalls."""
+        goal = Target.parse(target)
+        start = checked_seed(self.arm.spec, seed)
+        rng = np.random.default_rng(self.restart_seed)
+        best_q, best_cost, iterations, restarts = start, np.inf, 0, 0
+        q0 = start
+        while True:
+            q, cost, used, done = self._attempt(goal, q0, anchor=start)
+            iterations += used
+            if cost < best_cost:
+                best_q, best_cost = q, cost
+            if done or restarts >= self.max_restarts:
+                break
+            restarts += 1
+            q0 = rng.uniform(self._draw_lower, self._draw_upper)
+        return evaluate(
+            self.arm,
+            goal,
+            best_q,
+            solver=SolverName.OURS,
+            iterations=iterations,
+            tolerance=self._tolerance,
+            orientation_tolerance=self.orientation_tolerance,
+            restarts=restarts,
+        )
+
+    def _error(self, goal: Target, pose: np.ndarray) -> tuple[np.ndarray, bool]:
+        """Task error (3,) or (6,) [m, rad] in the world frame, and whether it is converged."""
+        dp = goal.position - pose[:3, 3]
+        within = bool(np.linalg.norm(dp) <= self._tolerance)
+        if goal.rotation is None:
+            return dp, within
+        current, wanted, local = np.empty(4), np.empty(4), np.empty(3)
+        mujoco.mju_mat2Quat(current, pose[:3, :3].ravel())
+        mujoco.mju_mat2Quat(wanted, goal.rotation.ravel())
+        mujoco.mju_subQuat(local, wanted, current)
+        dr = pose[:3, :3] @ local
+        return np.concatenate([dp, dr]), within and bool(
+            np.linalg.norm(dr) <= self.orientation_tolerance
+        )
+
+    def _attempt(
+        self, goal: Target, q0: np.ndarray, *, anchor: np.ndarray
+    ) -> tuple[np.ndarray, float, int, bool]:
+        """One LM descent from q0. Returns q, its squared error, iterations, converged."""
+        rows = 3 if goal.rotation is None else 6
+        q = q0.copy()
+        pose, jac = self.arm.mujoco.jacobian(q, validate=False)
+        jac = jac[:rows]
+        error, done = self._error(goal, pose)
+        cost = float(error @ error)
+        lam = 1e-3 * cost + _LAMBDA_MIN
+        for used in range(1, self.max_iterations + 1):
+            if done:
+                return q, cost, used - 1, True
+            dq = self._step(q, jac, error, lam, anchor)
+            candidate = np.clip(q + dq, self._lower, self._upper)
+            pose_c, jac_c = self.arm.mujoco.jacobian(candidate, validate=False)
+            error_c, done_c = self._error(goal, pose_c)
+            cost_c = float(error_c @ error_c)
+            if cost_c < cost or done_c:
+                q, jac, error, cost, done = candidate, jac_c[:rows], error_c, cost_c, done_c
+                lam = max(lam * 0.1, _LAMBDA_MIN)
+            else:
+                lam *= 10.0
+                if lam > _LAMBDA_MAX:
+                    return q, cost, used, False
+        return q, cost, self.max_iterations, done
+
+    def _step(
+        self, q: np.ndarray, jac: np.ndarray, error: np.ndarray, lam: float, anchor: np.ndarray
+    ) -> np.ndarray:
+        """Damped least-squares step with frozen limit joints and (continuity) null-space motion."""
+        at_limit = (q <= self._lower) | (q >= self._upper)
+        if at_limit.any():
+            gradient = jac.T @ error
+            frozen = at_limit & ((q <= self._lower) == (gradient < 0))
+            jac = jac * ~frozen  # a frozen joint's column contributes nothing to the step
+        secondary = None
+        if self.continuity:
+            secondary = self.seed_gain * (anchor - q) + self.limit_gain * self._repulsion(q)
+            if at_limit.any():
+                secondary = secondary * ~frozen
+            error = error - jac @ secondary
+        dq = jac.T @ _solve_spd(jac @ jac.T + lam * np.eye(jac.shape[0]), error)
+        if secondary is not None:
+            # Task step plus the secondary motion projected on the (damped) task null space.
+            dq = dq + secondary
+        norm = np.max(np.abs(dq))
+        return dq * (_MAX_STEP / norm) if norm > _MAX_STEP else dq
+
+    def _repulsion(self, q: np.ndarray) -> np.ndarray:
+        """(n,) push from the joint limits: ``-u^3 / half`` with u = (q - centre) / half-range.
+
+        Flat in the middle of a range and strongest (1 / half-range) at its ends; zero for
+        unlimited joints.
+        """
+        lo, hi = self._lower, self._upper
+        finite = np.isfinite(lo) & np.isfinite(hi)
+        half = np.where(finite, (hi - lo) / 2, 1.0)
+        u = np.where(finite, (q - (lo + hi) / 2) / half, 0.0)
+        return -(u**3) / half
+
+
+def _solve_spd(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve ``matrix x = rhs`` for a small symmetric positive-definite matrix.
+
+    MuJoCo's dense Cholesky (``mju_cholFactor`` / ``mju_cholSolve``) is used rather than
+    ``np.linalg.solve`` because for 3x3 and 6x6 systems numpy's call overhead (~5 us) is most
+    of an IK iteration; the damping keeps the matrix positive definite.
+    """
+    factor = np.array(matrix)
+    mujoco.mju_cholFactor(factor, 0.0)
+    out = np.empty(rhs.shape[0])
+    mujoco.mju_cholSolve(out, factor, np.ascontiguousarray(rhs))
+    return out
