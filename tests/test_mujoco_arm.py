@@ -54,6 +54,10 @@ def test_angular_jacobian_columns_are_the_hinge_axes(arm: Arm) -> None:
 
 def test_spec_of_another_arm_is_refused(arm: Arm, other_arm: Arm) -> None:
     """Pairing a model with another arm's spec fails, naming the missing joint."""
+    model_joints = {arm.model.joint(i).name for i in range(arm.model.njnt)}
+    if set(other_arm.spec.joint_names) <= model_joints:
+        # Under --mjcf of a Menagerie arm: that arm itself, or a sibling file of the same arm.
+        pytest.skip(f"every joint of {other_arm.mjcf.name} is also in the model under test")
     with pytest.raises(SpecMismatchError, match="is not in the model"):
         MujocoArm(arm.model, other_arm.spec)
 
