@@ -119,3 +119,13 @@ class UnknownSolverError(KinematicsError):
     def __init__(self, name: str, valid: Iterable[str]) -> None:
         self.name = name
         super().__init__(f"unknown solver {name!r}; solvers: {', '.join(valid)}")
+
+
+class OutputError(KinematicsError):
+    """A report, plot or spec file cannot be written."""
+
+    def __init__(self, path: str | Path, reason: str) -> None:
+        self.path = Path(path)
+        self.reason = " ".join(reason.split())
+        super().__init__(f"cannot write {str(self.path)!r}: {self.reason}")
+

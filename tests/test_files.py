@@ -1,0 +1,84 @@
+"""Reports, plots and specs are written atomically: the old file or the whole new one."""
+
+from __future__ import annotations
+
+import os
+import stat
+from pathlib import Path
+
+import pytest
+
+from kinematics.errors import OutputError
+from kinematics.files import ensure_dir, write_atomic
+
+
+def test_text_and_bytes_are_written_whole(tmp_path: Path) -> None:
+    """Text lands as UTF-8 and bytes as they are, with no temporary file left beside them."""
+    write_atomic(tmp_path / "a.md", "ünïcode\n")
+    write_atomic(tmp_path / "b.png", b"\x89PNG\r\n")
+    assert (tmp_path / "a.md").read_bytes() == "ünïcode\n".encode()
+    assert (tmp_path / "b.png").read_bytes() == b"\x89PNG\r\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.md", "b.png"]
+
+
+def test_failed_replace_keeps_the_old_file_and_removes_the_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """If the final rename fails, the previous report is untouched and nothing is left over."""
+    target = tmp_path / "report.md"
+    target.write_text("old report\n")
+
+    def refuse(src: str, dst: str) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(os, "replace", refuse)
+    with pytest.raises(OutputError, match=r"report\.md'?: Permission denied"):
+        write_atomic(target, "new report\n")
+    assert target.read_text() == "old report\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
+
+
+def test_interrupted_write_leaves_no_half_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """An interrupt (not an OSError) during the write propagates and leaves the old file."""
+    target = tmp_path / "report.md"
+    target.write_text("old report\n")
+
+    def interrupt(src: str, dst: str) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        write_atomic(target, "new report\n")
+    assert target.read_text() == "old report\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
+
+
+def test_missing_folder_is_an_output_error_naming_the_file(tmp_path: Path) -> None:
+    """Writing into a folder that does not exist raises OutputError with the path."""
+    with pytest.raises(OutputError, match="nope"):
+        write_atomic(tmp_path / "nope" / "report.md", "x")
+
+
+def test_new_files_get_the_umask_mode_and_replaced_files_keep_theirs(tmp_path: Path) -> None:
+    """A new file is 0666 less the umask (not mkstemp's 0600); a replaced file keeps its mode."""
+    umask = os.umask(0o022)
+    try:
+        write_atomic(tmp_path / "new.md", "x")
+        old = tmp_path / "old.md"
+        old.write_text("x")
+        old.chmod(0o640)
+        write_atomic(old, "y")
+    finally:
+        os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "new.md").stat().st_mode) == 0o644
+    assert stat.S_IMODE(old.stat().st_mode) == 0o640
+
+
+def test_output_folder_is_created_and_a_file_in_its_place_is_refused(tmp_path: Path) -> None:
+    """ensure_dir makes missing parents; a regular file where the folder should be is an error."""
+    assert ensure_dir(tmp_path / "a" / "b").is_dir()
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OutputError, match="file"):
+        ensure_dir(tmp_path / "file")
