@@ -10,21 +10,26 @@ from pathlib import Path
 from kinematics.errors import OutputError
 
 
-def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+def write_atomic(path: str | Path, content: str | bytes) -> Path:
+    """Write ``content`` to ``path`` through a temporary file in the same folder and a rename.
 
     ``os.replace`` within one folder is atomic, so an interrupted or failed write leaves the
-    previous file untouched, and the temporary file is removed on any error.
+    previous file untouched, and the temporary file is removed on any error. The folder is
+    created if needed.
 
     Args:
         path: file to create or replace.
-        data: text (written as UTF-8) or bytes.
+        content: text (written as UTF-8) or bytes.
+
+    Returns:
+        The path written.
 
     Raises:
-        OutputError: the folder is missing or not writable, or ``path`` is a directory.
+        OutputError: the folder cannot be created or written, or ``path`` is a directory.
     """
     target = Path(path)
-    payload = data.encode("utf-8") if isinstance(data, str) else data
+    payload = content.encode("utf-8") if isinstance(content, str) else content
+    ensure_dir(target.parent)
     try:
         # A unique temporary name: concurrent writers (xdist workers) never share one.
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
@@ -42,6 +47,7 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
         if isinstance(exc, OSError):
             raise OutputError(target, exc.strerror or str(exc)) from None
         raise
+    return target
 
 
 def _mode_for(target: Path) -> int:

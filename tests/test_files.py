@@ -55,10 +55,22 @@ def test_interrupted_write_leaves_no_half_file(
     assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
 
 
-def test_missing_folder_is_an_output_error_naming_the_file(tmp_path: Path) -> None:
-    """Writing into a folder that does not exist raises OutputError with the path."""
-    with pytest.raises(OutputError, match="nope"):
-        write_atomic(tmp_path / "nope" / "report.md", "x")
+def test_missing_folders_are_created(tmp_path: Path) -> None:
+    """Writing into a folder that does not exist yet creates it, and returns the path."""
+    target = tmp_path / "a" / "b" / "report.md"
+    assert write_atomic(target, "x") == target
+    assert target.read_text() == "x"
+
+
+def test_unwritable_target_is_an_output_error_naming_the_file(tmp_path: Path) -> None:
+    """A file where the folder should be, or a folder where the file should be: OutputError."""
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OutputError, match="file"):
+        write_atomic(tmp_path / "file" / "report.md", "x")
+    (tmp_path / "folder").mkdir()
+    with pytest.raises(OutputError, match="folder"):
+        write_atomic(tmp_path / "folder", "x")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "folder"]
 
 
 def test_new_files_get_the_umask_mode_and_replaced_files_keep_theirs(tmp_path: Path) -> None:
