@@ -3,18 +3,26 @@
 ``pytest`` checks the Epson CX4-A601C by default; ``pytest --mjcf ARM.xml --ee SITE
 [--spec ARM.toml]`` runs the same suite against another arm. ``HYPOTHESIS_PROFILE`` picks
 ``dev`` (fast), ``ci`` (the default: derandomised, no deadline) or ``thorough``.
+
+Every test's JUnit record (``--junitxml``) carries its one-line docstring and, for hypothesis
+tests, the number of examples it ran: ``kinematics verify`` builds its report from them.
 """
 
 from __future__ import annotations
 
+import functools
+import inspect
 import os
+from collections.abc import Generator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, settings
 
 from kinematics.arm import Arm
+from kinematics.junit import DESCRIPTION, EXAMPLES
 from kinematics.spec import KinematicSpec, load_spec
 
 ROOT = Path(__file__).parent
@@ -66,6 +74,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         help="reviewed kinematic spec to gate the MJCF against "
         "(default for the CX4: its committed spec; otherwise the gate is skipped)",
     )
+    parser.addoption(
+        "--slow",
+        action="store_true",
+        help="also run the slow end-to-end sweeps (marker slow): kinematics verify on every "
+        "third-party arm, and -n 2 against one process",
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -90,12 +104,48 @@ def _is_cx4(config: pytest.Config) -> bool:
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        if isinstance(item, pytest.Function):
+            doc = inspect.getdoc(item.function)
+            if doc:
+                item.user_properties.append((DESCRIPTION, doc.splitlines()[0]))
+    if not config.getoption("--slow"):
+        slow = pytest.mark.skip(reason="slow end-to-end sweep: run with --slow")
+        for item in items:
+            if "slow" in item.keywords:
+                item.add_marker(slow)
     if _is_cx4(config):
         return
     skip = pytest.mark.skip(reason="CX4-A601C figures; --mjcf names another arm")
     for item in items:
         if "cx4" in item.keywords:
             item.add_marker(skip)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item: pytest.Item) -> Generator[None, None, None]:
+    """Count the examples a hypothesis test runs, and record the count as a property."""
+    handle = getattr(item.obj, "hypothesis", None) if isinstance(item, pytest.Function) else None
+    if handle is None:
+        yield
+        return
+    inner = handle.inner_test
+    count = 0
+
+    # ``test.hypothesis.inner_test`` is hypothesis's documented hook for wrapping the body
+    # that runs once per example.
+    @functools.wraps(inner)
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        nonlocal count
+        count += 1
+        return inner(*args, **kwargs)
+
+    handle.inner_test = counted
+    try:
+        yield
+    finally:
+        handle.inner_test = inner
+        item.user_properties.append((EXAMPLES, count))
 
 
 @pytest.fixture(scope="session")

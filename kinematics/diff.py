@@ -11,9 +11,11 @@ from __future__ import annotations
 import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from kinematics.errors import SpecMismatchError
 from kinematics.spec import Frame, Joint, JointType, KinematicSpec
 from kinematics.transforms import quat_angle, vector_angle
 
@@ -120,6 +122,26 @@ def diff_specs(
                 )
             )
     return tuple(changes)
+
+
+def check_same_arm(reviewed: KinematicSpec, actual: KinematicSpec, source: str | Path) -> None:
+    """Refuse a reviewed spec that describes another arm than the MJCF, before any diff.
+
+    A diff between two different arms would only list every frame; the user has passed the
+    wrong file. "Another arm" means another MJCF model name, or no joint name in common.
+    Edits of the same arm (even renaming some joints) are left to the diff.
+
+    Raises:
+        SpecMismatchError: naming both models and the spec file.
+    """
+    shared = set(reviewed.joint_names) & set(actual.joint_names)
+    if reviewed.model != actual.model or not shared:
+        raise SpecMismatchError(
+            reviewed.model,
+            actual.model,
+            f"the spec {str(source)!r} is of another arm (its joints: "
+            f"{', '.join(reviewed.joint_names)}; the MJCF's: {', '.join(actual.joint_names)})",
+        )
 
 
 def angle_unit_hint(reviewed: KinematicSpec, actual: KinematicSpec) -> str | None:

@@ -129,3 +129,10 @@ class OutputError(KinematicsError):
         self.reason = " ".join(reason.split())
         super().__init__(f"cannot write {str(self.path)!r}: {self.reason}")
 
+
+class SuiteRunError(KinematicsError):
+    """``kinematics verify`` could not run the test suite or read its results."""
+
+    def __init__(self, problem: str) -> None:
+        self.problem = " ".join(problem.split())
+        super().__init__(f"cannot run the verification suite: {self.problem}")

@@ -225,6 +225,19 @@ def spec_to_toml(spec: KinematicSpec, *, header: str = "") -> str:
     return "\n".join(lines) + "\n"
 
 
+def spec_header(mjcf: str | Path, end_effector: str) -> str:
+    """Comment block written at the top of a generated spec file."""
+    name = Path(mjcf).name
+    return (
+        f"Kinematic spec of {name}, end effector {end_effector!r}.\n"
+        "Generated from the compiled MuJoCo model; units are metres and radians, quaternions\n"
+        "(w, x, y, z), every frame relative to its parent body. Regenerate after an intended\n"
+        f"kinematic change with: kinematics spec <path>/{name} --ee {end_effector} "
+        "-o <this file>\n"
+        "and review the diff before committing it."
+    )
+
+
 def save_spec(spec: KinematicSpec, path: str | Path, *, header: str = "") -> None:
     """Write a spec as TOML (see :func:`spec_to_toml`), replacing the file atomically.
 

@@ -11,6 +11,8 @@ import pytest
 from conftest import CX4_MJCF, CX4_SPEC, ROOT
 from kinematics.cli import main
 
+pytestmark = pytest.mark.selftest
+
 
 @pytest.mark.cx4
 def test_spec_command_regenerates_the_committed_spec_byte_for_byte(tmp_path: Path) -> None:

@@ -7,7 +7,8 @@ import math
 
 import pytest
 
-from kinematics.diff import Tolerances, diff_specs, format_diff
+from kinematics.diff import Tolerances, check_same_arm, diff_specs, format_diff
+from kinematics.errors import SpecMismatchError
 from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec
 
 
@@ -91,3 +92,13 @@ def test_tolerances_must_be_positive() -> None:
     """A zero or negative tolerance is a programming error, refused at construction."""
     with pytest.raises(ValueError, match="translation must be > 0"):
         Tolerances(translation=0.0)
+
+
+def test_spec_of_another_arm_is_refused_before_any_diff() -> None:
+    """Another model name, or no joint name in common, is another arm: a typed error."""
+    two_joints = with_base(joints=(HINGE, dataclasses.replace(HINGE, name="j2")))
+    check_same_arm(SPEC, two_joints, "arm.toml")  # an edit of the same arm: left to the diff
+    with pytest.raises(SpecMismatchError, match="'other' does not fit MuJoCo model 'm': the spec"):
+        check_same_arm(dataclasses.replace(SPEC, model="other"), SPEC, "arm.toml")
+    with pytest.raises(SpecMismatchError, match=r"'arm.toml' is of another arm \(its joints: j1;"):
+        check_same_arm(SPEC, with_joint(name="k1"), "arm.toml")

@@ -178,6 +178,7 @@ def run_suite_gate(mjcf: Path, spec: Path) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.selftest
 def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
     tmp_path: Path, reviewed_copy: Path
 ) -> None:
@@ -188,6 +189,7 @@ def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
     assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in result.stdout
 
 
+@pytest.mark.selftest
 def test_pytest_fails_on_a_model_file_without_its_tcp_site(
     tmp_path: Path, reviewed_copy: Path
 ) -> None:
@@ -197,6 +199,7 @@ def test_pytest_fails_on_a_model_file_without_its_tcp_site(
     assert "unknown end effector 'end_effector'; sites: (none)" in result.stdout
 
 
+@pytest.mark.selftest
 def test_pytest_passes_on_a_cosmetically_edited_model_file(
     tmp_path: Path, reviewed_copy: Path
 ) -> None:

@@ -2,48 +2,19 @@
 
 ikpy 4.x fetches an analytics pixel from a thread it starts on import. Each check runs in a
 fresh interpreter whose socket layer records every ``connect`` / ``getaddrinfo`` before anything
-is imported, then waits for all other threads to finish so a late request would be seen.
+is imported (see tests/network_guard.py); a ``kinematics verify`` run is checked in every
+process it starts, pytest's included.
 """
 
 from __future__ import annotations
 
-import subprocess
-import sys
-import textwrap
+import pytest
 
-from conftest import CX4_MJCF, ROOT
+from conftest import CX4_MJCF
+from tests.conftest import CommandRun
+from tests.network_guard import connection_attempts
 
-RECORDER = """
-import socket, threading
-attempts = []
-def refuse(*args, **kwargs):
-    attempts.append(args[:2])
-    raise OSError("network disabled by test")
-socket.socket.connect = lambda self, *a: refuse(*a)
-socket.socket.connect_ex = lambda self, *a: refuse(*a)
-socket.create_connection = refuse
-socket.getaddrinfo = refuse
-"""
-
-FINISH = """
-for thread in threading.enumerate():
-    if thread is not threading.main_thread():
-        thread.join(timeout=5)
-print("ATTEMPTS", len(attempts))
-"""
-
-
-def connection_attempts(body: str) -> int:
-    script = RECORDER + textwrap.dedent(body) + FINISH
-    result = subprocess.run(
-        [sys.executable, "-c", script],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=True,
-    )
-    return int(result.stdout.split("ATTEMPTS")[-1])
+pytestmark = pytest.mark.selftest
 
 
 def test_importing_and_using_the_package_attempts_no_connection() -> None:
@@ -57,6 +28,16 @@ def test_importing_and_using_the_package_attempts_no_connection() -> None:
         arm.ikpy.chain.inverse_kinematics(target_position=[-0.18, -0.3, 0.02])
     """)
     assert attempts == 0
+
+
+def test_a_verify_run_attempts_no_connection_in_any_of_its_processes(
+    cx4_verify: CommandRun,
+) -> None:
+    """`kinematics verify`, its pytest run and everything they start open zero connections."""
+    assert cx4_verify.status == 0, cx4_verify.stdout + cx4_verify.stderr
+    # The verify command and its pytest child at least: the guard was active in both.
+    assert cx4_verify.processes >= 2
+    assert cx4_verify.attempts == ()
 
 
 def test_plain_ikpy_import_does_attempt_a_connection() -> None:

@@ -1,0 +1,253 @@
+"""The Markdown report of a verification run: verdict, failures, figures, plots, every check.
+
+Everything in it comes from the pytest run (its JUnit XML: outcomes, failure texts, the
+figures tests record with ``record_property``) or from the arm's extracted spec; nothing is
+measured here. When ``benchmark.md`` (written by ``kinematics bench``) sits in the output
+folder, its content is included as a section of its own.
+"""
+
+from __future__ import annotations
+
+import platform
+import shlex
+from collections.abc import Sequence
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from kinematics.junit import Check, Outcome
+from kinematics.plots import JUMP_PATH_PROPERTY
+from kinematics.spec import KinematicSpec
+from kinematics.suite import Profile, SuiteRun
+
+BENCHMARK_FILE = "benchmark.md"
+# Failure texts longer than this are cut in the report (pytest prints them in full).
+MAX_DETAIL_LINES = 60
+EXIT_PASSED = 0
+EXIT_FAILED = 1
+
+_RESULT = {
+    Outcome.PASSED: "pass",
+    Outcome.FAILED: "**FAIL**",
+    Outcome.ERROR: "**ERROR**",
+    Outcome.SKIPPED: "skip",
+}
+
+
+@dataclass(frozen=True)
+class VerifyRun:
+    """What one ``kinematics verify`` run established.
+
+    Attributes:
+        mjcf: the MJCF file checked.
+        spec: the kinematic spec extracted from it.
+        spec_path: the spec file the gate compared it with.
+        spec_extracted: True when no spec was given and ``spec_path`` was extracted by this
+            run (the gate then only confirms the extraction round trip).
+        profile: hypothesis profile of the run.
+        workers: pytest-xdist's ``-n`` value, or None for one process.
+        suite: the pytest run and its checks.
+    """
+
+    mjcf: Path
+    spec: KinematicSpec
+    spec_path: Path
+    spec_extracted: bool
+    profile: Profile
+    workers: str | None
+    suite: SuiteRun
+
+    @property
+    def status(self) -> int:
+        """0 when every check passed (skips allowed), 1 when any failed or pytest said so."""
+        failed = self.suite.status != 0 or bool(self.suite.result.failed)
+        return EXIT_FAILED if failed else EXIT_PASSED
+
+
+@dataclass(frozen=True)
+class Plot:
+    """A PNG written beside the report.
+
+    Attributes:
+        file: file name, relative to the report.
+        caption: what it shows.
+    """
+
+    file: str
+    caption: str
+
+
+def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | None = None) -> str:
+    """The report as Markdown.
+
+    Args:
+        run: the verification run.
+        plots: PNGs written beside the report, in display order.
+        benchmark: content of ``benchmark.md`` to include, or None.
+    """
+    result = run.suite.result
+    verdict = "PASSED" if run.status == EXIT_PASSED else "FAILED"
+    counts = ", ".join(
+        f"{result.count(o)} {word}"
+        for o, word in (
+            (Outcome.PASSED, "passed"),
+            (Outcome.FAILED, "failed"),
+            (Outcome.ERROR, "errors"),
+            (Outcome.SKIPPED, "skipped"),
+        )
+    )
+    lines = [
+        f"# Kinematics verification: `{run.mjcf.name}`",
+        "",
+        f"**{verdict}**: {counts}; exit status {run.status}.",
+        "",
+        *_summary_table(run),
+        "",
+        f"Reproduce: `HYPOTHESIS_PROFILE={run.profile.value} {_reproduce(run.suite.command)}`",
+    ]
+    if run.spec_extracted:
+        lines += ["", _extracted_note(run.spec_path)]
+    if result.failed:
+        lines += ["", "## Failed checks"]
+        for check in result.failed:
+            lines += ["", *_failure(check)]
+    lines += ["", "## Figures", "", *_figures(result.checks, run.profile)]
+    if plots:
+        lines += ["", "## Plots"]
+        for plot in plots:
+            lines += ["", f"![{plot.caption}]({plot.file})", "", f"*{plot.caption}*"]
+    if benchmark is not None:
+        lines += [
+            "",
+            "## Benchmark",
+            "",
+            f"From `{BENCHMARK_FILE}` in this folder (written by `kinematics bench`, not by this "
+            "run):",
+            "",
+            *_demote_headings(benchmark),
+        ]
+    lines += ["", "## All checks"]
+    for file in dict.fromkeys(c.file for c in result.checks):
+        lines += ["", *_check_table(file, [c for c in result.checks if c.file == file])]
+    return "\n".join(lines) + "\n"
+
+
+def read_benchmark(folder: Path) -> str | None:
+    """The benchmark report in ``folder``, or None when there is none."""
+    path = folder / BENCHMARK_FILE
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def _extracted_note(spec_path: Path) -> str:
+    return (
+        f"No reviewed spec was given: the spec was extracted from this MJCF to `{spec_path}` and "
+        "the gate ran against it, so the gate only confirms the extraction round trip. Review "
+        "that file, commit it beside the MJCF and pass it with `--spec` to gate later edits."
+    )
+
+
+def _summary_table(run: VerifyRun) -> list[str]:
+    spec = run.spec
+    reviewed = "extracted by this run" if run.spec_extracted else "reviewed spec"
+    workers = "one process" if run.workers is None else f"pytest-xdist `-n {run.workers}`"
+    versions = ", ".join(f"{name} {_version(name)}" for name in ("mujoco", "ikpy", "numpy"))
+    when = datetime.now(UTC).isoformat(timespec="seconds")
+    rows = {
+        "MJCF": f"`{run.mjcf}`, model `{spec.model}`",
+        "end effector": f"{spec.end_effector_kind} `{spec.end_effector}`",
+        "chain": f"{spec.n_joints} joints: {', '.join(f'`{n}`' for n in spec.joint_names)}",
+        "gated against": f"`{run.spec_path}` ({reviewed})",
+        "hypothesis profile": f"`{run.profile.value}`",
+        "workers": workers,
+        "pytest": f"{run.suite.summary} (exit status {run.suite.status})",
+        "run": f"{when}, Python {platform.python_version()}, {versions}",
+    }
+    return ["| | |", "|---|---|", *(f"| {k} | {_cell(v)} |" for k, v in rows.items())]
+
+
+def _failure(check: Check) -> list[str]:
+    details = (check.details or check.message).rstrip().splitlines()
+    cut = len(details) - MAX_DETAIL_LINES
+    if cut > 0:
+        details = [*details[:MAX_DETAIL_LINES], f"... {cut} more lines: run pytest for all"]
+    head = [f"### `{check.nodeid}` ({check.outcome.value})"]
+    if check.description:
+        head += ["", check.description]
+    return [*head, "", "```text", *details, "```"]
+
+
+def _figures(checks: Sequence[Check], profile: Profile) -> list[str]:
+    rows = [
+        f"| `{name}` | {_value(value)} | `{check.name}` |"
+        for check in checks
+        for name, value in check.figures
+        if name != JUMP_PATH_PROPERTY
+    ]
+    property_tests = [c for c in checks if c.examples is not None]
+    examples = sum(c.examples or 0 for c in property_tests)
+    tally = (
+        f"Hypothesis ran {examples} examples in {len(property_tests)} property-based checks "
+        f"(profile `{profile.value}`)."
+    )
+    if not rows:
+        return ["No check recorded a figure.", "", tally]
+    return ["| figure | value | check |", "|---|---|---|", *rows, "", tally]
+
+
+def _check_table(file: str, checks: Sequence[Check]) -> list[str]:
+    tally = ", ".join(
+        f"{n} {o.value}" for o in Outcome if (n := sum(c.outcome is o for c in checks))
+    )
+    rows = []
+    for c in checks:
+        text = f"`{c.name}`" + (f": {c.description}" if c.description else "")
+        if c.outcome is not Outcome.PASSED and c.message:
+            text += f"<br>{c.message.splitlines()[0]}"
+        figures = [f"{c.examples} examples"] if c.examples is not None else []
+        figures += [f"{k} = {_value(v)}" for k, v in c.figures if k != JUMP_PATH_PROPERTY]
+        rows.append(
+            f"| {_RESULT[c.outcome]} | {_cell(text)} | {_cell('; '.join(figures))} "
+            f"| {c.duration_s:.2f} |"
+        )
+    return [
+        f"### `{file}`: {tally}",
+        "",
+        "| result | check | figures | time [s] |",
+        "|---|---|---|---|",
+        *rows,
+    ]
+
+
+def _value(text: str) -> str:
+    """A property value for display: numbers to 4 significant digits, other text as is."""
+    try:
+        number = float(text)
+    except ValueError:
+        return _cell(text)
+    return text if text.lstrip("-").isdigit() else f"{number:.4g}"
+
+
+def _cell(text: str) -> str:
+    # One table row per check: no line breaks or column separators inside a cell.
+    return " ".join(text.split()).replace("|", "\\|")
+
+
+def _demote_headings(markdown: str) -> list[str]:
+    # The benchmark file's own "# ..." headings nest below this report's "## Benchmark".
+    return [f"##{line}" if line.startswith("#") else line for line in markdown.splitlines()]
+
+
+def _reproduce(command: Sequence[str]) -> str:
+    # The JUnit file was a temporary of the run; the rest is the command as it ran.
+    return shlex.join(arg for arg in command if not arg.startswith("--junitxml="))
+
+
+def _version(package: str) -> str:
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return "(not installed)"

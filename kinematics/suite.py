@@ -1,0 +1,154 @@
+"""Run this project's pytest suite against one arm in a fresh interpreter and read its results.
+
+``kinematics verify`` is a front end to the very suite ``pytest`` runs, never a second copy of
+its checks: the suite is started as ``python -m pytest tests --mjcf ... --ee ... --spec ...``
+from the checkout that holds this package, with the hypothesis profile in
+``HYPOTHESIS_PROFILE`` and, on request, pytest-xdist's ``-n``. Tests marked ``selftest``
+(checks of this program itself, which do not depend on ``--mjcf``) are left out: among them
+are the tests that run ``kinematics verify``, which would otherwise recurse.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from enum import StrEnum
+from pathlib import Path
+
+from kinematics.errors import SuiteRunError
+from kinematics.junit import SuiteResult, parse_junit
+
+SELFTEST_MARKER = "selftest"
+# pytest's exit statuses: 0 all passed, 1 some test failed; anything else means no verdict.
+PYTEST_PASSED = 0
+PYTEST_FAILED = 1
+
+
+class Profile(StrEnum):
+    """Hypothesis profiles of the suite (registered in its conftest)."""
+
+    DEV = "dev"
+    CI = "ci"
+    THOROUGH = "thorough"
+
+
+@dataclass(frozen=True)
+class SuiteRun:
+    """A finished pytest run.
+
+    Attributes:
+        command: the command line that ran the suite.
+        status: pytest's exit status (0 or 1).
+        summary: pytest's closing line, e.g. ``120 passed, 4 skipped in 9.1s``.
+        result: the checks read from its JUnit XML.
+    """
+
+    command: tuple[str, ...]
+    status: int
+    summary: str
+    result: SuiteResult
+
+
+def find_suite() -> Path:
+    """The checkout holding this package and its test suite (``conftest.py``, ``tests/``).
+
+    Raises:
+        SuiteRunError: the package is installed without its source tree.
+    """
+    root = Path(__file__).resolve().parent.parent
+    if not ((root / "conftest.py").is_file() and (root / "tests").is_dir()):
+        raise SuiteRunError(
+            f"no test suite beside the kinematics package in {str(root)!r}; "
+            "verify needs a source checkout installed with pip install -e '.[test]'"
+        )
+    return root
+
+
+def pytest_command(
+    suite: Path,
+    *,
+    mjcf: Path,
+    end_effector: str,
+    spec: Path,
+    junit: Path,
+    workers: str | None = None,
+) -> tuple[str, ...]:
+    """The command line that runs the suite on one arm.
+
+    Args:
+        suite: the checkout (see :func:`find_suite`).
+        mjcf: MJCF file of the arm.
+        end_effector: end-effector site or body name.
+        spec: reviewed spec to gate the MJCF against.
+        junit: where pytest writes its JUnit XML.
+        workers: pytest-xdist's ``-n`` value, or None to run in this process.
+    """
+    command = [
+        sys.executable,
+        "-m",
+        "pytest",
+        str(suite / "tests"),
+        "-q",
+        # The cache only serves --lf/--ff; without it a run writes nothing into the checkout.
+        "-p",
+        "no:cacheprovider",
+        "-m",
+        f"not {SELFTEST_MARKER}",
+        "--mjcf",
+        str(mjcf.resolve()),
+        "--ee",
+        end_effector,
+        "--spec",
+        str(spec.resolve()),
+        f"--junitxml={junit}",
+    ]
+    if workers is not None:
+        command += ["-n", workers]
+    return tuple(command)
+
+
+def run_suite(
+    *,
+    mjcf: Path,
+    end_effector: str,
+    spec: Path,
+    profile: Profile = Profile.CI,
+    workers: str | None = None,
+) -> SuiteRun:
+    """Run the suite on one arm and read its results.
+
+    Args:
+        mjcf: MJCF file of the arm.
+        end_effector: end-effector site or body name.
+        spec: reviewed spec to gate the MJCF against.
+        profile: hypothesis profile.
+        workers: pytest-xdist's ``-n`` value (``auto``, ``logical`` or a count), or None.
+
+    Raises:
+        SuiteRunError: no suite, pytest-xdist missing for ``workers``, or pytest ended without
+            a verdict (usage error, internal error, interrupted, no tests).
+    """
+    suite = find_suite()
+    if workers is not None and importlib.util.find_spec("xdist") is None:
+        raise SuiteRunError(f"-n {workers} needs pytest-xdist: pip install -e '.[test]'")
+    env = {**os.environ, "HYPOTHESIS_PROFILE": profile.value}
+    with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
+        junit = Path(tmp) / "junit.xml"
+        command = pytest_command(
+            suite, mjcf=mjcf, end_effector=end_effector, spec=spec, junit=junit, workers=workers
+        )
+        proc = subprocess.run(
+            command, cwd=suite, env=env, capture_output=True, text=True, check=False
+        )
+        lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.strip()]
+        if proc.returncode not in (PYTEST_PASSED, PYTEST_FAILED) or not junit.is_file():
+            tail = " | ".join(lines[-3:]) or "no output"
+            raise SuiteRunError(f"pytest exited with status {proc.returncode}: {tail}")
+        result = parse_junit(junit)
+    # With -q pytest's last line is its tally, e.g. "120 passed, 4 skipped in 9.12s".
+    summary = next((line.strip("= ") for line in reversed(proc.stdout.splitlines()) if line), "")
+    return SuiteRun(command=command, status=proc.returncode, summary=summary, result=result)

@@ -1,0 +1,90 @@
+"""The report's figures draw what they claim, as PNGs, without touching pyplot's global state."""
+
+from __future__ import annotations
+
+import json
+import struct
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from kinematics.arm import Arm
+from kinematics.junit import Check, Outcome
+from kinematics.plots import (
+    DPI,
+    JUMP_PATH_PROPERTY,
+    chain_figure,
+    joint_path_figure,
+    png_bytes,
+    recorded_path,
+    sample_pose,
+)
+from kinematics.spec import JointType
+from tests.tolerances import FK_POSITION_M
+
+pytestmark = pytest.mark.selftest
+
+
+def test_sample_pose_is_the_middle_of_every_range(arm: Arm) -> None:
+    """The chain is drawn at the centre of each joint range (0 where a joint is unlimited)."""
+    q = sample_pose(arm.spec)
+    for value, joint in zip(q, arm.spec.joints, strict=True):
+        expected = 0.0 if joint.range is None else (joint.range[0] + joint.range[1]) / 2
+        assert value == expected
+
+
+def test_chain_plot_ends_on_mujocos_end_effector(arm: Arm) -> None:
+    """The ikpy chain drawn at the sample pose ends where MuJoCo puts the end effector."""
+    q = sample_pose(arm.spec)
+    fig = chain_figure(arm, q)
+    (ax,) = fig.axes
+    (chain,) = [line for line in ax.get_lines() if line.get_label() == arm.spec.model]
+    xs, ys, zs = chain.get_data_3d()
+    tip = np.array([xs[-1], ys[-1], zs[-1]])
+    assert np.linalg.norm(tip - arm.mujoco.position(q)) <= FK_POSITION_M
+    # Equal scale on the three axes, so the drawing shows true lengths and angles.
+    limits = (ax.get_xlim(), ax.get_ylim(), ax.get_zlim())
+    spans = [high - low for low, high in limits]
+    np.testing.assert_allclose(spans, spans[0], rtol=1e-12)
+
+
+def test_joint_path_plot_draws_each_joint_in_degrees(arm: Arm) -> None:
+    """One line per joint over the waypoints: hinges in degrees, slides in millimetres."""
+    path = np.random.default_rng(8).uniform(-1.0, 1.0, (7, arm.spec.n_joints))
+    (ax,) = joint_path_figure(path, arm.spec).axes
+    lines = ax.get_lines()
+    assert [line.get_label().split(" ")[0] for line in lines] == list(arm.spec.joint_names)
+    for column, (line, joint) in enumerate(zip(lines, arm.spec.joints, strict=True)):
+        scale = np.degrees(1.0) if joint.type is JointType.HINGE else 1000.0
+        np.testing.assert_array_equal(line.get_xdata(), np.arange(7))
+        np.testing.assert_allclose(line.get_ydata(), scale * path[:, column], rtol=1e-15)
+
+
+def test_figures_render_as_png_of_their_size_and_leave_pyplot_alone(arm: Arm) -> None:
+    """The bytes are a PNG of figsize x dpi pixels; no figure is registered with pyplot."""
+    before = plt.get_fignums()
+    fig = chain_figure(arm, sample_pose(arm.spec))
+    data = png_bytes(fig)
+    assert data.startswith(b"\x89PNG\r\n\x1a\n")
+    width, height = struct.unpack(">II", data[16:24])
+    assert (width, height) == tuple(round(DPI * v) for v in fig.get_size_inches())
+    assert plt.get_fignums() == before
+
+
+def test_recorded_path_is_the_first_well_formed_one() -> None:
+    """Malformed or wrong-width path properties are skipped (a plot is not a check)."""
+    good = [[0.0, 0.1], [0.2, 0.3]]
+
+    def check(value: str) -> Check:
+        return Check("tests.t", "test_path", Outcome.PASSED, 0.0, ((JUMP_PATH_PROPERTY, value),))
+
+    checks = [
+        Check("tests.t", "test_other", Outcome.PASSED, 0.0),
+        check("not json"),
+        check(json.dumps([[0.0, 0.1, 0.2]])),
+        check(json.dumps([])),
+        check(json.dumps(good)),
+    ]
+    np.testing.assert_array_equal(recorded_path(checks, 2), good)
+    assert recorded_path(checks[:4], 2) is None

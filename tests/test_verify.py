@@ -1,0 +1,318 @@
+"""`kinematics verify`: the suite's own run on an arm, read back into a report people can read.
+
+The unit checks feed the reader and the report hand-written JUnit records; the end-to-end
+checks run the real suite on the CX4 (passes), on a kinematically altered copy (fails, with
+the diff in the report) and, with ``--slow``, on every third-party arm.
+"""
+
+from __future__ import annotations
+
+import itertools
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import settings
+
+import kinematics.suite
+import kinematics.verify
+from conftest import CX4_MJCF, CX4_SPEC, OTHER_ARMS, ArmCase
+from kinematics.arm import Arm
+from kinematics.cli import main
+from kinematics.errors import SuiteRunError
+from kinematics.junit import Check, Outcome, SuiteResult, parse_junit
+from kinematics.report import VerifyRun, render_report
+from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec, load_spec
+from kinematics.suite import SELFTEST_MARKER, Profile, SuiteRun, pytest_command, run_suite
+from kinematics.verify import VerifyRequest, report_stem, verify
+from tests.conftest import E2E_PROFILE, CommandRun
+from tests.test_mutations import shift_body, write_copy
+
+pytestmark = pytest.mark.selftest
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+JUNIT = """<?xml version="1.0" encoding="utf-8"?>
+<testsuites><testsuite name="pytest" errors="1" failures="1" skipped="1" tests="4" time="2.5">
+<testcase classname="tests.test_fk" name="test_agree[ur5e]" time="0.25">
+  <properties>
+    <property name="description" value="The FKs agree."/>
+    <property name="hypothesis_examples" value="111"/>
+    <property name="fk_worst_position_m" value="3.6e-15"/>
+  </properties>
+</testcase>
+<testcase classname="tests.test_spec_gate" name="test_gate" time="0.5">
+  <failure message="Failed: m.xml no longer matches">m.xml no longer matches (1 change(s)):
+- body 'link3' translation: [0, 0, 0.26] -&gt; [0.0001, 0, 0.26]</failure>
+</testcase>
+<testcase classname="tests.test_cx4" name="test_table" time="0.0">
+  <skipped type="pytest.skip" message="CX4-A601C figures">tests/test_cx4.py:3: skip</skipped>
+</testcase>
+<testcase classname="tests.test_ik" name="test_pick" time="0.1">
+  <error message="failed on setup with &quot;RuntimeError: boom&quot;">traceback</error>
+</testcase>
+</testsuite></testsuites>
+"""
+
+
+def junit_result(tmp_path: Path) -> SuiteResult:
+    path = tmp_path / "junit.xml"
+    path.write_text(JUNIT, encoding="utf-8")
+    return parse_junit(path)
+
+
+def test_junit_outcomes_messages_and_properties_are_read(tmp_path: Path) -> None:
+    """Each test case becomes a Check with its outcome, message, failure text and properties."""
+    result = junit_result(tmp_path)
+    agree, gate, table, pick = result.checks
+    assert [c.outcome for c in result.checks] == [
+        Outcome.PASSED,
+        Outcome.FAILED,
+        Outcome.SKIPPED,
+        Outcome.ERROR,
+    ]
+    assert agree.nodeid == "tests/test_fk.py::test_agree[ur5e]"
+    assert (agree.description, agree.examples, agree.duration_s) == ("The FKs agree.", 111, 0.25)
+    assert agree.figures == (("fk_worst_position_m", "3.6e-15"),)
+    assert gate.message == "Failed: m.xml no longer matches"
+    assert "[0, 0, 0.26] -> [0.0001, 0, 0.26]" in gate.details
+    assert (table.message, table.examples, table.description) == ("CX4-A601C figures", None, "")
+    assert pick.message == 'failed on setup with "RuntimeError: boom"'
+    assert result.failed == (gate, pick)
+    assert (result.count(Outcome.PASSED), result.time_s) == (1, 2.5)
+
+
+@pytest.mark.parametrize("text", ["<html><body/></html>", "not xml at all", ""])
+def test_a_file_that_is_not_pytest_junit_is_a_suite_run_error(tmp_path: Path, text: str) -> None:
+    """A missing, empty or foreign report cannot be taken for a verdict."""
+    path = tmp_path / "junit.xml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(SuiteRunError, match="JUnit"):
+        parse_junit(path)
+    with pytest.raises(SuiteRunError, match="cannot read"):
+        parse_junit(tmp_path / "missing.xml")
+
+
+def test_the_suite_command_runs_the_tests_on_the_arm_without_the_selftests(
+    tmp_path: Path,
+) -> None:
+    """The command is this suite's pytest with absolute --mjcf/--spec, JUnit out, selftests off."""
+    suite = kinematics.suite.find_suite()
+    command = pytest_command(
+        suite,
+        mjcf=Path("models/arm.xml"),
+        end_effector="tcp",
+        spec=Path("arm.toml"),
+        junit=tmp_path / "j.xml",
+        workers="auto",
+    )
+    assert command[:4] == (sys.executable, "-m", "pytest", str(suite / "tests"))
+    pairs = dict(itertools.pairwise(command))
+    assert pairs["--mjcf"] == str(Path("models/arm.xml").resolve())
+    assert pairs["--spec"] == str(Path("arm.toml").resolve())
+    assert (pairs["--ee"], pairs["-m"], pairs["-n"]) == ("tcp", f"not {SELFTEST_MARKER}", "auto")
+    assert f"--junitxml={tmp_path / 'j.xml'}" in command
+
+
+def test_every_verify_profile_is_a_registered_hypothesis_profile() -> None:
+    """--profile offers exactly the profiles the suite's conftest registers."""
+    examples = {p: settings.get_profile(p.value).max_examples for p in Profile}
+    assert examples[Profile.DEV] < examples[Profile.CI] < examples[Profile.THOROUGH]
+
+
+def test_report_names_are_unique_per_mjcf_file() -> None:
+    """Reports are named by MJCF file: the two Lite 6 files share a model name, not a stem."""
+    stems = {report_stem(case.mjcf) for case in OTHER_ARMS}
+    assert len(stems) == len(OTHER_ARMS)
+    assert report_stem(Path("a b/panda nohand.xml")) == "verify-panda_nohand"
+
+
+TINY = KinematicSpec(
+    model="tiny",
+    end_effector="tip",
+    frames=(
+        Frame(
+            "a", FrameKind.BODY, (0.0, 0.0, 0.1), joints=(Joint("j|1", JointType.HINGE, (0, 0, 1)),)
+        ),
+        Frame("tip", FrameKind.SITE, (0.2, 0.0, 0.0)),
+    ),
+)
+
+
+def tiny_run(result: SuiteResult, *, extracted: bool = False, status: int = 1) -> VerifyRun:
+    suite = SuiteRun(("python", "-m", "pytest", "--junitxml=/tmp/x.xml"), status, "tally", result)
+    return VerifyRun(Path("tiny.xml"), TINY, Path("tiny.toml"), extracted, Profile.CI, "2", suite)
+
+
+def test_report_shows_the_verdict_every_check_its_figures_and_the_failure_text(
+    tmp_path: Path,
+) -> None:
+    """Failed checks come first with their full text; every check has one row with its figures."""
+    run = tiny_run(junit_result(tmp_path))
+    text = render_report(run)
+    assert run.status == 1
+    assert text.startswith(
+        "# Kinematics verification: `tiny.xml`\n\n**FAILED**: 1 passed, 1 failed"
+    )
+    failures = text[text.index("## Failed checks") : text.index("## Figures")]
+    assert "### `tests/test_spec_gate.py::test_gate` (failed)" in failures
+    assert "- body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]\n```" in failures
+    assert "### `tests/test_ik.py::test_pick` (error)" in failures
+    assert "| `fk_worst_position_m` | 3.6e-15 | `test_agree[ur5e]` |" in text
+    assert "Hypothesis ran 111 examples in 1 property-based checks (profile `ci`)." in text
+    rows = text[text.index("## All checks") :].splitlines()
+    assert len([r for r in rows if r.startswith(("| pass", "| **FAIL", "| skip", "| **ERR"))]) == 4
+    assert "| pass | `test_agree[ur5e]`: The FKs agree. | 111 examples; fk_worst" in text
+    assert "| skip | `test_table`<br>CX4-A601C figures |" in text
+    # A pipe in a joint name cannot break the table it stands in.
+    assert "`j|1`" not in text
+    assert "`j\\|1`" in text.split("## Figures")[0]
+    assert "--junitxml" not in text
+
+
+def test_report_includes_the_benchmark_and_the_extraction_note() -> None:
+    """benchmark.md nests under its own heading; an extracted spec is said to prove little."""
+    result = SuiteResult((Check("tests.test_fk", "test_agree", Outcome.PASSED, 0.1),), 0.1)
+    text = render_report(
+        tiny_run(result, extracted=True, status=0), benchmark="# Timing\n\n## PICK\n| a |"
+    )
+    assert "**PASSED**: 1 passed, 0 failed, 0 errors, 0 skipped; exit status 0." in text
+    assert (
+        "No reviewed spec was given: the spec was extracted from this MJCF to `tiny.toml`" in text
+    )
+    bench = text[text.index("## Benchmark") : text.index("## All checks")]
+    assert "### Timing\n\n#### PICK\n| a |" in bench
+
+
+def fake_suite(calls: list[dict[str, Any]], status: int = 0) -> Any:
+    def run(**kwargs: Any) -> SuiteRun:
+        calls.append(kwargs)
+        check = Check("tests.test_spec_gate", "test_gate", Outcome.PASSED, 0.1)
+        return SuiteRun(("pytest",), status, "1 passed in 0.1s", SuiteResult((check,), 0.1))
+
+    return run
+
+
+def test_without_a_spec_one_is_extracted_beside_the_report_and_gated_against(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """No --spec: the extracted spec is written to the output folder and passed to the suite."""
+    calls: list[dict[str, Any]] = []
+    monkeypatch.setattr(kinematics.verify, "run_suite", fake_suite(calls))
+    case: ArmCase = OTHER_ARMS[0]
+    status = main(
+        ["verify", str(case.mjcf), "--ee", case.end_effector, "--output-dir", str(tmp_path)]
+    )
+    out = capsys.readouterr().out
+    spec_path = tmp_path / "ur5e_kinematic.kinematics.toml"
+    assert status == 0
+    assert [c["spec"] for c in calls] == [spec_path]
+    assert load_spec(spec_path) == Arm.load(case.mjcf, case.end_effector).spec
+    assert out.startswith(f"no --spec given: extracted the spec to {spec_path} and gated")
+    report = (tmp_path / "verify-ur5e_kinematic.md").read_text()
+    assert f"extracted from this MJCF to `{spec_path}`" in report
+    assert (tmp_path / "verify-ur5e_kinematic-chain.png").read_bytes().startswith(PNG_SIGNATURE)
+
+
+def test_a_run_that_cannot_finish_leaves_the_previous_report_whole(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A suite that ends without a verdict is exit 2 and the old report stays as it was."""
+    report = tmp_path / "verify-cx4_a601c_simulation.md"
+    report.write_text("previous report\n")
+
+    def broken(**kwargs: Any) -> SuiteRun:
+        raise SuiteRunError("pytest exited with status 3: INTERNALERROR")
+
+    monkeypatch.setattr(kinematics.verify, "run_suite", broken)
+    argv = ["verify", str(CX4_MJCF), "--ee", "end_effector", "--spec", str(CX4_SPEC)]
+    assert main([*argv, "--output-dir", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.startswith(
+        "kinematics: error: cannot run the verification suite"
+    )
+    assert report.read_text() == "previous report\n"
+    assert [p.name for p in tmp_path.iterdir()] == [report.name]
+
+
+def test_pytest_without_a_verdict_is_a_suite_run_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A pytest exit status other than 0 or 1 (4: usage error) is an error, never a verdict."""
+    usage_error = "print('ERROR: unrecognized arguments: --x'); raise SystemExit(4)"
+    monkeypatch.setattr(
+        kinematics.suite, "pytest_command", lambda *a, **k: (sys.executable, "-c", usage_error)
+    )
+    with pytest.raises(SuiteRunError, match=r"status 4: ERROR: unrecognized arguments: --x"):
+        run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC)
+
+
+def test_verify_passes_on_the_cx4_with_its_reviewed_spec(cx4_verify: CommandRun) -> None:
+    """The CX4 and its committed spec: exit 0, a PASSED report with the FK figures and a plot."""
+    assert cx4_verify.status == 0, cx4_verify.stdout + cx4_verify.stderr
+    report = (cx4_verify.output_dir / "verify-cx4_a601c_simulation.md").read_text()
+    assert report.startswith("# Kinematics verification: `cx4_a601c_simulation.xml`\n\n**PASSED**")
+    assert "| pass | `test_mjcf_kinematics_match_the_reviewed_spec`: Every frame" in report
+    assert "| **FAIL" not in report
+    assert "Failed checks" not in report
+    figures = dict(
+        (line.split("|")[1].strip(" `"), float(line.split("|")[2]))
+        for line in report.splitlines()
+        if line.startswith("| `fk_worst") or line.startswith("| `ikpy_worst")
+    )
+    assert set(figures) == {
+        "fk_worst_position_m",
+        "fk_worst_rotation_rad",
+        "ikpy_worst_position_m",
+        "ikpy_worst_rotation_rad",
+    }
+    assert max(figures.values()) <= 1e-12
+    chain = cx4_verify.output_dir / "verify-cx4_a601c_simulation-chain.png"
+    assert chain.read_bytes().startswith(PNG_SIGNATURE)
+    assert sorted(p.name for p in cx4_verify.output_dir.iterdir()) == sorted(
+        [chain.name, "verify-cx4_a601c_simulation.md"]
+    )
+    assert cx4_verify.stdout.splitlines()[-2].startswith("PASSED cx4_a601c_simulation.xml")
+
+
+def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """link3 moved by 0.1 mm: exit 1, and the report shows the reviewed and new offsets."""
+    monkeypatch.setenv("HYPOTHESIS_STORAGE_DIRECTORY", str(tmp_path / "hypothesis"))
+    # MuJoCo's writer keeps 6 digits: the reviewed spec comes from an unedited copy it wrote.
+    copy = write_copy(tmp_path / "copy.xml")
+    assert main(["spec", str(copy), "--ee", "end_effector", "-o", str(tmp_path / "copy.toml")]) == 0
+    altered = write_copy(tmp_path / "altered.xml", shift_body("link3", (1e-4, 0, 0)))
+    argv = ["verify", str(altered), "--ee", "end_effector", "--spec", str(tmp_path / "copy.toml")]
+    argv += ["--profile", E2E_PROFILE, "--output-dir", str(tmp_path / "out")]
+    capsys.readouterr()
+    status = main(argv)
+    out = capsys.readouterr().out
+    report = (tmp_path / "out" / "verify-altered.md").read_text()
+    assert status == 1, out
+    assert "FAILED tests/test_spec_gate.py::test_mjcf_kinematics_match_the_reviewed_spec" in out
+    assert report.count("| **FAIL** |") == 1
+    failures = report[report.index("## Failed checks") : report.index("## Figures")]
+    assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in failures
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", OTHER_ARMS, ids=lambda case: case.id)
+def test_verify_passes_on_every_third_party_arm(
+    case: ArmCase, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Each Menagerie arm, with a spec extracted on the fly, passes the whole suite (ci profile)."""
+    monkeypatch.setenv("HYPOTHESIS_STORAGE_DIRECTORY", str(tmp_path / "hypothesis"))
+    outcome = verify(VerifyRequest(case.mjcf, case.end_effector, output_dir=tmp_path))
+    assert outcome.run.status == 0, [c.nodeid for c in outcome.run.suite.result.failed]
+    assert outcome.run.suite.result.count(Outcome.PASSED) > 50
+
+
+@pytest.mark.slow
+def test_parallel_run_gives_the_same_results_as_one_process() -> None:
+    """`-n 2` runs the same checks with the same outcomes as one process (ci: derandomised)."""
+    runs = [
+        run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC, workers=workers)
+        for workers in (None, "2")
+    ]
+    serial, parallel = ({c.nodeid: c.outcome for c in run.result.checks} for run in runs)
+    assert serial == parallel
