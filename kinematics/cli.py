@@ -1,27 +1,37 @@
 """Command line: ``kinematics <command>`` (also ``python -m kinematics``).
 
 Commands: ``spec`` (extract the reviewed spec), ``verify`` (run the suite on an arm and write
-its report).
+its report), ``fk`` (end-effector pose of a joint vector), ``ik`` (joint vector for a position).
 
 Every :class:`~kinematics.errors.KinematicsError` becomes one line on stderr and exit status 2;
-no traceback reaches the user for bad input. ``verify`` exits 1 when a check failed.
+no traceback reaches the user for bad input. ``verify`` exits 1 when a check failed, ``ik``
+exits 3 when the solver did not converge.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
+import numpy as np
+
+from kinematics.arm import Arm
 from kinematics.errors import KinematicsError
 from kinematics.extract import extract_spec, load_model
+from kinematics.ik import SolverName, Target, make_solver
+from kinematics.output import ik_fields, ik_text, pose_fields, pose_text
 from kinematics.spec import save_spec, spec_header, spec_to_toml
 from kinematics.suite import Profile
 from kinematics.verify import VerifyRequest, verify
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
+EXIT_NOT_CONVERGED = 3
+NEGATIVE_NUMBERS = "Write values like -1e-3 after a lone -- (argparse would read them as options)."
 
 
 def _workers(text: str) -> str:
@@ -68,6 +78,31 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     print(f"{verdict} {request.mjcf.name} --ee {request.end_effector}: {run.suite.summary}")
     print(f"report: {outcome.report} (plots: {', '.join(p.name for p in outcome.plots)})")
     return run.status
+
+
+def _cmd_fk(args: argparse.Namespace) -> int:
+    arm = Arm.load(args.mjcf, args.ee)
+    q = arm.spec.check_q(args.q, within_limits=not args.allow_out_of_range)
+    fields = pose_fields(arm.spec, q, arm.mujoco.forward(q))
+    sys.stdout.write(json.dumps(fields) + "\n" if args.json else pose_text(fields))
+    return EXIT_OK
+
+
+def _cmd_ik(args: argparse.Namespace) -> int:
+    arm = Arm.load(args.mjcf, args.ee)
+    params: dict[str, Any] = {
+        name: value
+        for name in ("tolerance", "max_iterations", "damping")
+        if (value := getattr(args, name)) is not None
+    }
+    solver = make_solver(args.solver, arm, **params)
+    target = Target(np.array([args.x, args.y, args.z]))
+    result = solver.solve(target, args.seed)
+    if args.json:
+        print(json.dumps(ik_fields(result, target.position)))
+    else:
+        sys.stdout.write(ik_text(result, arm.spec))
+    return EXIT_OK if result.converged else EXIT_NOT_CONVERGED
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -122,6 +157,45 @@ def build_parser() -> argparse.ArgumentParser:
     )
     check.set_defaults(handler=_cmd_verify)
 
+    fk = commands.add_parser(
+        "fk",
+        help="end-effector pose of a joint vector (MuJoCo FK)",
+        description="Print the end-effector pose for joint values Q (one per chain joint, "
+        "base to tip, radians or metres).",
+        epilog=NEGATIVE_NUMBERS,
+    )
+    _arm_arguments(fk)
+    fk.add_argument("q", nargs="+", type=float, metavar="Q", help="joint values [rad or m]")
+    fk.add_argument("--json", action="store_true", help="print JSON instead of text")
+    fk.add_argument(
+        "--allow-out-of-range",
+        action="store_true",
+        help="accept joint values outside the joint limits",
+    )
+    fk.set_defaults(handler=_cmd_fk)
+
+    ik = commands.add_parser(
+        "ik",
+        help="joint vector that puts the end effector at a position",
+        description="Solve inverse kinematics for an end-effector position; the result is "
+        "judged by MuJoCo FK. Exit status 3 when the solver did not converge.",
+        epilog=f"Give X Y Z before --seed, which takes every number after it. {NEGATIVE_NUMBERS}",
+    )
+    _arm_arguments(ik)
+    # Three positionals, not nargs=3 with a tuple metavar, which Python 3.11's --help rejects.
+    for axis in "xyz":
+        ik.add_argument(axis, type=float, metavar=axis.upper(), help=f"target {axis} [m]")
+    ik.add_argument(
+        "--solver",
+        default=SolverName.OURS.value,
+        help=f"one of {', '.join(s.value for s in SolverName)} (default: ours)",
+    )
+    ik.add_argument("--seed", nargs="+", type=float, metavar="Q", help="starting joint values")
+    ik.add_argument("--tolerance", type=float, help="position tolerance [m] (solver default)")
+    ik.add_argument("--max-iterations", type=int, help="iteration limit (solver default)")
+    ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
+    ik.add_argument("--json", action="store_true", help="print JSON instead of text")
+    ik.set_defaults(handler=_cmd_ik)
     return parser
 
 

@@ -1,15 +1,23 @@
-"""The command line: `kinematics spec` regenerates the reviewed spec; bad input exits 2."""
+"""The command line: `spec` regenerates the reviewed spec, `fk` and `ik` answer, `--help` works.
+
+Bad input of every command is covered by tests/test_bad_input.py.
+"""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from kinematics.arm import Arm
 from kinematics.cli import main
+from tests.test_chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
+from tests.tolerances import FK_POSITION_M
 
 pytestmark = pytest.mark.selftest
 
@@ -54,3 +62,101 @@ def test_bad_input_is_one_line_on_stderr_and_exit_2(args: list[str], message: st
     assert result.stdout == ""
     (line,) = result.stderr.splitlines()
     assert line.startswith(f"kinematics: error: {message}")
+
+
+def run_cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
+    """Exit status and standard output of ``kinematics ARGS``, with stderr required empty."""
+    status = main(list(args))
+    out, err = capsys.readouterr()
+    assert err == ""
+    return status, out
+
+
+CX4 = (str(CX4_MJCF), "--ee", "end_effector")
+PICK = (-0.18, -0.30, 0.02)  # the chapter's pick target [m]
+
+
+def test_fk_prints_the_chapter_zero_pose(capsys: pytest.CaptureFixture[str]) -> None:
+    """`kinematics fk` at q = 0 prints the chapter's TCP (-0.4605, 0, 0.612535) and no rotation."""
+    status, out = run_cli(capsys, "fk", *CX4, *["0"] * 6, "--json")
+    fields = json.loads(out)
+    assert status == 0
+    np.testing.assert_allclose(fields["position_m"], ZERO_POSE_TCP, rtol=0, atol=FK_POSITION_M)
+    np.testing.assert_allclose(fields["rotation"], np.eye(3), rtol=0, atol=FK_POSITION_M)
+    np.testing.assert_allclose(fields["quaternion_wxyz"], (1, 0, 0, 0), rtol=0, atol=1e-15)
+    assert fields["joint_names"] == ["j1", "j2", "j3", "j4", "j5", "j6"]
+
+
+def test_fk_reproduces_the_chapter_first_pose(capsys: pytest.CaptureFixture[str]) -> None:
+    """The chapter's first random pose (seed 42) prints its TCP to the chapter's 5 decimals."""
+    q = np.random.default_rng(42).uniform(-0.5, 0.5, 6)
+    status, out = run_cli(capsys, "fk", *CX4, *(repr(float(v)) for v in q))
+    position = next(line for line in out.splitlines() if line.startswith("position [m]:"))
+    assert status == 0
+    printed = [float(v) for v in position.split(":")[1].split()]
+    np.testing.assert_allclose(printed, FIRST_POSE_TCP, rtol=0, atol=5e-6)
+
+
+def test_fk_accepts_values_outside_the_limits_only_when_allowed(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """j5 = 3 rad is past its 2.356 rad limit: exit 2 by default, a pose with the flag."""
+    q = ("0", "0", "0", "0", "3", "0")
+    assert main(["fk", *CX4, *q]) == 2
+    assert "j5 not in [-2.35619, 2.35619]" in capsys.readouterr().err
+    status, out = run_cli(capsys, "fk", *CX4, *q, "--allow-out-of-range")
+    assert status == 0
+    assert out.startswith("cx4_a601c: end effector 'end_effector'")
+
+
+def test_ik_default_solver_reaches_pick_to_1e_9_m(
+    capsys: pytest.CaptureFixture[str], arm: Arm
+) -> None:
+    """`kinematics ik` uses our solver at 1e-9 m; its q puts the hand FK on PICK to 1e-9 m."""
+    if arm.mjcf.resolve() != CX4_MJCF.resolve():
+        pytest.skip("PICK is a CX4-A601C target")
+    status, out = run_cli(capsys, "ik", *CX4, *(str(v) for v in PICK), "--json")
+    fields = json.loads(out)
+    assert status == 0
+    assert (fields["solver"], fields["converged"], fields["within_bounds"]) == ("ours", True, True)
+    assert fields["tolerance_m"] == 1e-9
+    reached = arm.hand(fields["q"])[:3, 3]
+    # The solver's 1e-9 m, judged by MuJoCo, plus the FK agreement round-off.
+    assert np.linalg.norm(reached - PICK) <= 1e-9 + FK_POSITION_M
+    assert {"q", "converged", "error_m", "iterations", "solver", "within_bounds"} <= set(fields)
+
+
+def test_ik_exits_3_when_the_target_is_out_of_reach(capsys: pytest.CaptureFixture[str]) -> None:
+    """A target 3 m away is never reached: exit status 3 and a NOT converged verdict."""
+    status, out = run_cli(capsys, "ik", *CX4, "3", "0", "0", "--max-iterations", "5")
+    assert status == 3
+    assert out.startswith("ours: NOT converged")
+
+
+def test_ik_other_solvers_by_name_with_a_seed(capsys: pytest.CaptureFixture[str]) -> None:
+    """--solver picks the solver, --seed its start; the JSON names the solver used."""
+    status, out = run_cli(
+        capsys,
+        "ik",
+        *CX4,
+        *(str(v) for v in PICK),
+        "--solver",
+        "dls-mujoco",
+        "--seed",
+        *["0.1"] * 6,
+        "--json",
+    )
+    fields = json.loads(out)
+    assert (status, fields["solver"], fields["converged"]) == (0, "dls-mujoco", True)
+    assert fields["error_m"] <= fields["tolerance_m"] == 1e-4
+
+
+@pytest.mark.parametrize("command", [[], ["spec"], ["verify"], ["fk"], ["ik"]])
+def test_help_is_available_for_every_command(
+    command: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--help` prints the usage of the command and exits 0."""
+    with pytest.raises(SystemExit) as exit_info:
+        main([*command, "--help"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.startswith(f"usage: {' '.join(['kinematics', *command])}")

@@ -18,14 +18,22 @@ pytestmark = pytest.mark.selftest
 
 
 def test_importing_and_using_the_package_attempts_no_connection() -> None:
-    """Import, arm loading, ikpy/MuJoCo/hand FK and ikpy IK open zero connections."""
+    """Import, arm loading, the three FKs, every IK solver and the fk/ik commands: no connection."""
     attempts = connection_attempts(f"""
         import numpy as np
         from kinematics.arm import Arm
+        from kinematics.cli import main
+        from kinematics.ik import SolverName, make_solver
         arm = Arm.load({str(CX4_MJCF)!r}, "end_effector")
         q = np.zeros(arm.spec.n_joints)
         arm.ikpy.forward(q), arm.mujoco.forward(q), arm.hand(q)
         arm.ikpy.chain.inverse_kinematics(target_position=[-0.18, -0.3, 0.02])
+        pose = arm.mujoco.forward(np.full(arm.spec.n_joints, 0.3))
+        for name in SolverName:
+            make_solver(name, arm).solve(pose if name is SolverName.IKPY_POSE else pose[:3, 3])
+        cx4 = [{str(CX4_MJCF)!r}, "--ee", "end_effector"]
+        assert main(["fk", *cx4, "0", "0", "0", "0", "0", "0"]) == 0
+        assert main(["ik", *cx4, "-0.18", "-0.3", "0.02", "--json"]) == 0
     """)
     assert attempts == 0
 
