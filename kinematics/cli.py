@@ -3,9 +3,10 @@
 Commands: ``spec`` (extract the reviewed spec), ``verify`` (run the suite on an arm and write
 its report), ``fk`` (end-effector pose of a joint vector), ``ik`` (joint vector for a position).
 
-Every :class:`~kinematics.errors.KinematicsError` becomes one line on stderr and exit status 2;
-no traceback reaches the user for bad input. ``verify`` exits 1 when a check failed, ``ik``
-exits 3 when the solver did not converge.
+Every :class:`~kinematics.errors.KinematicsError` becomes one line on stderr and exit status 2,
+and so does every argument error (argparse's usage block is replaced by one line naming
+``--help``); no traceback reaches the user for bad input. ``verify`` exits 1 when a check
+failed, ``ik`` exits 3 when the solver did not converge.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -32,6 +33,24 @@ EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
 NEGATIVE_NUMBERS = "Write values like -1e-3 after a lone -- (argparse would read them as options)."
+
+
+def one_line(text: str) -> str:
+    """``text`` with line breaks and other control characters escaped as Python writes them.
+
+    Error messages quote the user's input; a carriage return in an argument must not split
+    the one error line in two.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line, like every other error of the command."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with status 2."""
+        line = one_line(f"{self.prog}: error: {message} (see {self.prog} --help)")
+        self.exit(EXIT_BAD_INPUT, line + "\n")
 
 
 def _workers(text: str) -> str:
@@ -107,7 +126,7 @@ def _cmd_ik(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kinematics`` command."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="kinematics",
         description="Kinematics verification for MuJoCo serial arms.",
     )
@@ -214,6 +233,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         status: int = args.handler(args)
     except KinematicsError as exc:
-        print(f"kinematics: error: {exc}", file=sys.stderr)
+        print(one_line(f"kinematics: error: {exc}"), file=sys.stderr)
         return EXIT_BAD_INPUT
     return status

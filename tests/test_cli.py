@@ -6,14 +6,12 @@ Bad input of every command is covered by tests/test_bad_input.py.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from conftest import CX4_MJCF, CX4_SPEC
 from kinematics.arm import Arm
 from kinematics.cli import main
 from tests.test_chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
@@ -36,32 +34,6 @@ def test_spec_command_prints_to_stdout_without_output_file(
     """Without -o the spec goes to standard output."""
     assert main(["spec", str(CX4_MJCF), "--ee", "end_effector"]) == 0
     assert 'end_effector = "end_effector"' in capsys.readouterr().out
-
-
-@pytest.mark.parametrize(
-    ("args", "message"),
-    [
-        (["spec", "missing.xml", "--ee", "x"], "cannot load MJCF 'missing.xml': no such file"),
-        (
-            ["spec", str(CX4_MJCF), "--ee", "nope"],
-            "unknown end effector 'nope'; sites: 'end_effector'",
-        ),
-    ],
-)
-def test_bad_input_is_one_line_on_stderr_and_exit_2(args: list[str], message: str) -> None:
-    """The installed command prints one error line, no traceback, and exits with status 2."""
-    result = subprocess.run(
-        [sys.executable, "-m", "kinematics", *args],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-    assert result.returncode == 2
-    assert result.stdout == ""
-    (line,) = result.stderr.splitlines()
-    assert line.startswith(f"kinematics: error: {message}")
 
 
 def run_cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
