@@ -7,7 +7,6 @@
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +15,7 @@ from hypothesis import HealthCheck, settings
 
 from kinematics.arm import Arm
 from kinematics.spec import KinematicSpec, load_spec
+from tests.strategies import active_profile
 
 ROOT = Path(__file__).parent
 CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
@@ -80,7 +80,7 @@ def pytest_configure(config: pytest.Config) -> None:
         print_blob=True,
         suppress_health_check=[HealthCheck.too_slow],
     )
-    settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+    settings.load_profile(active_profile())
     if not _is_cx4(config) and config.getoption("--ee") is None:
         raise pytest.UsageError("--mjcf names another arm: give its end effector with --ee")
 

@@ -11,8 +11,13 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
+from kinematics import chapter, trajectory_report
+from kinematics.arm import Arm
 from kinematics.errors import KinematicsError
 from kinematics.extract import extract_spec, load_model
+from kinematics.files import write_atomic
 from kinematics.spec import save_spec, spec_to_toml
 
 EXIT_BAD_INPUT = 2
@@ -45,6 +50,33 @@ def _cmd_spec(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_trajectories(args: argparse.Namespace) -> int:
+    arm = Arm.load(args.mjcf, args.ee)
+    sets = trajectory_report.path_sets(
+        args.path[:3],
+        args.path[3:],
+        chapter.JUMP_PATH_POINTS,
+        (args.box[:3], args.box[3:]),
+        args.segments,
+        np.random.default_rng(args.rng_seed),
+    )
+    rows = [
+        trajectory_report.measure(arm, method, paths)
+        for paths in sets
+        for method in trajectory_report.methods()
+    ]
+    write_atomic(args.output, trajectory_report.render(arm, rows))
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _count(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kinematics`` command."""
     parser = argparse.ArgumentParser(
@@ -62,6 +94,41 @@ def build_parser() -> argparse.ArgumentParser:
     spec.add_argument("--ee", required=True, help="end-effector site or body name")
     spec.add_argument("-o", "--output", help="spec file to write (default: standard output)")
     spec.set_defaults(handler=_cmd_spec)
+
+    traj = commands.add_parser(
+        "trajectories",
+        help="measure the wrist-jump cures side by side (Markdown report)",
+        description="Solve straight paths with each cure for position-only IK jumps (ikpy "
+        "position/pose/regularised, seeded DLS, our continuity mode) and tabulate joint jumps, "
+        "TCP errors and success. Defaults are the CX4-A601C chapter path and box.",
+    )
+    traj.add_argument("mjcf", help="MJCF file of the arm")
+    traj.add_argument("--ee", required=True, help="end-effector site or body name")
+    traj.add_argument("-o", "--output", default="reports/trajectories.md", help="report file")
+    traj.add_argument(
+        "--path",
+        type=float,
+        nargs=6,
+        metavar="XYZ",
+        default=[*chapter.JUMP_PATH_START, *chapter.JUMP_PATH_END],
+        help="start and end of the reference path [m] (default: the chapter's)",
+    )
+    traj.add_argument(
+        "--box",
+        type=float,
+        nargs=6,
+        metavar="XYZ",
+        default=[*chapter.WELL_CONDITIONED_LOWER, *chapter.WELL_CONDITIONED_UPPER],
+        help="lower and upper corners of the random-segment box [m]",
+    )
+    traj.add_argument(
+        "--segments",
+        type=_count,
+        default=20,
+        help="random segments in the box (default 20; 0 for none)",
+    )
+    traj.add_argument("--rng-seed", type=int, default=0, help="seed of the segment generator")
+    traj.set_defaults(handler=_cmd_trajectories)
     return parser
 
 

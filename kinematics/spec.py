@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from kinematics.errors import JointVectorError, SpecFormatError
+from kinematics.files import write_atomic
 
 FORMAT_VERSION = 1
 
@@ -226,10 +227,7 @@ def spec_to_toml(spec: KinematicSpec, *, header: str = "") -> str:
 
 def save_spec(spec: KinematicSpec, path: str | Path, *, header: str = "") -> None:
     """Write a spec as TOML (see :func:`spec_to_toml`), replacing the file atomically."""
-    target = Path(path)
-    tmp = target.with_name(f".{target.name}.tmp")
-    tmp.write_text(spec_to_toml(spec, header=header), encoding="utf-8")
-    tmp.replace(target)
+    write_atomic(path, spec_to_toml(spec, header=header))
 
 
 def load_spec(path: str | Path) -> KinematicSpec:

@@ -3,12 +3,28 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as npst
 
 from kinematics.spec import JointType, KinematicSpec
+from kinematics.transforms import axis_angle_matrix
+
+PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
+DEFAULT_PROFILE = "ci"
+
+
+def active_profile() -> str:
+    """Name of the hypothesis profile this run uses (``dev``, ``ci`` or ``thorough``)."""
+    return os.environ.get(PROFILE_VARIABLE, DEFAULT_PROFILE)
+
+
+def budget(*, dev: int, ci: int, thorough: int) -> int:
+    """A sample count for the active profile, for sweeps that are not hypothesis properties."""
+    return {"dev": dev, "ci": ci, "thorough": thorough}[active_profile()]
+
 
 # Unlimited joints are sampled over two turns (hinges) or +-1 m (slides): every angle is
 # covered and large values exercise argument reduction in sin/cos.
@@ -43,3 +59,28 @@ def uniform_configs(spec: KinematicSpec, rng: np.random.Generator, count: int) -
     """(count, n) joint vectors drawn uniformly inside the sampling bounds."""
     lower, upper = sampling_bounds(spec)
     return rng.uniform(lower, upper, size=(count, spec.n_joints))
+
+
+def unit_vectors() -> st.SearchStrategy[np.ndarray]:
+    """(3,) unit vectors in every direction (z and azimuth: no rejected draws)."""
+    return st.builds(
+        lambda z, phi: np.array(
+            [math.sqrt(1 - z * z) * math.cos(phi), math.sqrt(1 - z * z) * math.sin(phi), z]
+        ),
+        st.floats(-1.0, 1.0),
+        st.floats(0.0, 2 * math.pi),
+    )
+
+
+def rotations() -> st.SearchStrategy[np.ndarray]:
+    """(3, 3) rotation matrices: any axis, any angle in [0, pi]."""
+    return st.builds(axis_angle_matrix, unit_vectors(), st.floats(0.0, math.pi))
+
+
+def positions_beyond(
+    centre: np.ndarray, radius: float, gap: tuple[float, float]
+) -> st.SearchStrategy[np.ndarray]:
+    """(3,) points at a distance radius + g from centre, g in gap [m] (negative: inside)."""
+    return st.builds(
+        lambda u, g: centre + (radius + g) * u, unit_vectors(), st.floats(gap[0], gap[1])
+    )

@@ -92,6 +92,9 @@ def make_solver(name: SolverName | str, arm: Arm, **params: Any) -> Solver:
     for param in params:
         if param not in valid:
             raise SolverParameterError(
-                key, param, params[param], f"unknown parameter; valid: {', '.join(valid)}"
+                key,
+                param,
+                params[param],
+                f"it is not a parameter of this solver (valid: {', '.join(valid)})",
             )
     return _factories(arm)[key](**params)

@@ -29,10 +29,20 @@ from kinematics.arm import Arm
 from kinematics.ik.base import SolverName, checked_seed, require_count, require_positive
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target
+from kinematics.transforms import rotation_angle
+from kinematics.workspace import outer_sphere
 
 # Damping range of the LM step [m^2]: tiny at the bottom so the last steps are Gauss-Newton.
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e2
+# An attempt has stalled when its accepted steps cut the squared error by less than 0.1 %
+# over this many steps (a local minimum with residual, or a limit it cannot leave).
+_STALL_WINDOW = 10
+_STALL_GAIN = 1e-3
+# Restart candidates drawn per restart, and the length that weighs 1 rad of orientation error
+# against position error when scoring them [m/rad].
+_RESTART_BATCH = 64
+_RESTART_METRE_PER_RAD = 0.1
 # Largest joint step of one iteration [rad or m]: keeps steps near singularities local.
 _MAX_STEP = 0.5
 
@@ -86,6 +96,7 @@ class OurSolver:
         self.restart_seed = restart_seed
         spec = arm.spec
         self._lower, self._upper = spec.lower, spec.upper
+        self._centre, self._radius = outer_sphere(spec)
         # Restart draws: the joint ranges, one turn either way for unlimited hinges.
         self._draw_lower = np.where(np.isfinite(spec.lower), spec.lower, -np.pi)
         self._draw_upper = np.where(np.isfinite(spec.upper), spec.upper, np.pi)
@@ -105,6 +116,8 @@ class OurSolver:
         goal = Target.parse(target)
         start = checked_seed(self.arm.spec, seed)
         rng = np.random.default_rng(self.restart_seed)
+        # Beyond the workspace's outer sphere no configuration can do better: do not restart.
+        restart_limit = self.max_restarts if self._may_reach(goal) else 0
         best_q, best_cost, iterations, restarts = start, np.inf, 0, 0
         q0 = start
         while True:
@@ -112,10 +125,10 @@ class OurSolver:
             iterations += used
             if cost < best_cost:
                 best_q, best_cost = q, cost
-            if done or restarts >= self.max_restarts:
+            if done or restarts >= restart_limit:
                 break
             restarts += 1
-            q0 = rng.uniform(self._draw_lower, self._draw_upper)
+            q0 = self._restart_point(goal, rng)
         return evaluate(
             self.arm,
             goal,
@@ -126,6 +139,25 @@ class OurSolver:
             orientation_tolerance=self.orientation_tolerance,
             restarts=restarts,
         )
+
+    def _restart_point(self, goal: Target, rng: np.random.Generator) -> np.ndarray:
+        """The best of a batch of uniform draws inside the limits, scored by task error.
+
+        Scoring a batch with the vectorised hand FK costs about as much as two LM iterations
+        and starts the next attempt near the target instead of anywhere in joint space.
+        """
+        candidates = rng.uniform(
+            self._draw_lower, self._draw_upper, size=(_RESTART_BATCH, self._draw_lower.shape[0])
+        )
+        poses = self.arm.hand(candidates)
+        score = np.linalg.norm(poses[:, :3, 3] - goal.position, axis=1)
+        if goal.rotation is not None:
+            score = score + _RESTART_METRE_PER_RAD * rotation_angle(poses[:, :3, :3], goal.rotation)
+        return candidates[int(np.argmin(score))]
+
+    def _may_reach(self, goal: Target) -> bool:
+        distance = float(np.linalg.norm(goal.position - self._centre))
+        return distance <= self._radius + self._tolerance
 
     def _error(self, goal: Target, pose: np.ndarray) -> tuple[np.ndarray, bool]:
         """Task error (3,) or (6,) [m, rad] in the world frame, and whether it is converged."""
@@ -153,10 +185,17 @@ class OurSolver:
         error, done = self._error(goal, pose)
         cost = float(error @ error)
         lam = 1e-3 * cost + _LAMBDA_MIN
+        secondary = self.continuity
+        history = [cost]
         for used in range(1, self.max_iterations + 1):
             if done:
                 return q, cost, used - 1, True
-            dq = self._step(q, jac, error, lam, anchor)
+            if (
+                len(history) > _STALL_WINDOW
+                and cost > (1 - _STALL_GAIN) * history[-_STALL_WINDOW - 1]
+            ):
+                return q, cost, used - 1, False
+            dq = self._step(q, jac, error, lam, anchor if secondary else None)
             candidate = np.clip(q + dq, self._lower, self._upper)
             pose_c, jac_c = self.arm.mujoco.jacobian(candidate, validate=False)
             error_c, done_c = self._error(goal, pose_c)
@@ -164,6 +203,12 @@ class OurSolver:
             if cost_c < cost or done_c:
                 q, jac, error, cost, done = candidate, jac_c[:rows], error_c, cost_c, done_c
                 lam = max(lam * 0.1, _LAMBDA_MIN)
+                secondary = self.continuity
+                history.append(cost)
+            elif secondary:
+                # The null-space motion is not damped with the task step; near convergence its
+                # second-order effect exceeds the remaining error, so retry without it first.
+                secondary = False
             else:
                 lam *= 10.0
                 if lam > _LAMBDA_MAX:
@@ -171,16 +216,25 @@ class OurSolver:
         return q, cost, self.max_iterations, done
 
     def _step(
-        self, q: np.ndarray, jac: np.ndarray, error: np.ndarray, lam: float, anchor: np.ndarray
+        self,
+        q: np.ndarray,
+        jac: np.ndarray,
+        error: np.ndarray,
+        lam: float,
+        anchor: np.ndarray | None,
     ) -> np.ndarray:
-        """Damped least-squares step with frozen limit joints and (continuity) null-space motion."""
+        """Damped least-squares step with frozen limit joints.
+
+        With an ``anchor`` (continuity mode) the step also moves in the task's null space,
+        toward the anchor and away from the joint limits.
+        """
         at_limit = (q <= self._lower) | (q >= self._upper)
         if at_limit.any():
             gradient = jac.T @ error
             frozen = at_limit & ((q <= self._lower) == (gradient < 0))
             jac = jac * ~frozen  # a frozen joint's column contributes nothing to the step
         secondary = None
-        if self.continuity:
+        if anchor is not None:
             secondary = self.seed_gain * (anchor - q) + self.limit_gain * self._repulsion(q)
             if at_limit.any():
                 secondary = secondary * ~frozen

@@ -1,0 +1,205 @@
+"""The chapter's cures for wrist jumps, measured side by side on the same paths.
+
+Methods: position-only ikpy, ikpy full pose (orientation held at the first waypoint's),
+ikpy regularisation at several weights, the chapter's DLS seeded waypoint to waypoint, and our
+solver's continuity mode. Paths: the chapter's 5-point path, the same path every 5 mm, and
+random 5-30 cm segments in a well-conditioned box. Each path is solved from the default seed,
+each waypoint seeded with the previous solution; every waypoint is judged by MuJoCo's FK.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from kinematics.arm import Arm
+from kinematics.ik import IKPY_REGULARIZATION, IKResult, SolverName, Target, make_solver
+from kinematics.trajectory import joint_jumps, solve_path, straight_line
+
+SPACING = 0.005
+SUCCESS_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class Method:
+    """One way of solving a path.
+
+    Attributes:
+        label: row label in the report.
+        solve: ``(arm, waypoints (m, 3)) -> results``.
+    """
+
+    label: str
+    solve: Callable[[Arm, np.ndarray], tuple[IKResult, ...]]
+
+
+@dataclass(frozen=True)
+class PathSet:
+    """Paths measured together as one column group.
+
+    Attributes:
+        label: column group label.
+        paths: each path's (m, 3) waypoints [m].
+    """
+
+    label: str
+    paths: tuple[np.ndarray, ...]
+
+
+@dataclass(frozen=True)
+class Row:
+    """Jump and accuracy figures of one method on one set of paths (worst over the set).
+
+    Attributes:
+        method: method label.
+        paths: path-set label.
+        max_joint_deg: largest single-joint change of any step [deg].
+        max_norm_deg: largest step norm [deg].
+        mean_norm_deg: mean step norm over all steps [deg].
+        worst_error_m: largest TCP error at any waypoint [m] (MuJoCo FK).
+        success: fraction of waypoints within 1e-6 m, inside the limits.
+    """
+
+    method: str
+    paths: str
+    max_joint_deg: float
+    max_norm_deg: float
+    mean_norm_deg: float
+    worst_error_m: float
+    success: float
+
+
+def _seeded(
+    name: SolverName, **params: float | bool
+) -> Callable[[Arm, np.ndarray], tuple[IKResult, ...]]:
+    def solve(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, ...]:
+        return solve_path(make_solver(name, arm, **params), waypoints)
+
+    return solve
+
+
+def _ikpy_holding_orientation(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, ...]:
+    # The orientation constraint cure: solve the first point by position, then hold the
+    # orientation it ended with along the whole path.
+    first = make_solver(SolverName.IKPY, arm).solve(waypoints[0])
+    held = arm.mujoco.forward(first.q)[:3, :3]
+    rest = [Target(p, held) for p in waypoints[1:]]
+    return (first, *solve_path(make_solver(SolverName.IKPY_POSE, arm), rest, first.q))
+
+
+def methods() -> tuple[Method, ...]:
+    """The cures compared, in report order."""
+    regularized = [
+        Method(
+            f"ikpy regularised ({weight:g})",
+            _seeded(SolverName.IKPY_REGULARIZED, regularization=weight),
+        )
+        for weight in (IKPY_REGULARIZATION, 1e-4, 1e-3, 1e-2)
+    ]
+    return (
+        Method("ikpy position-only", _seeded(SolverName.IKPY)),
+        Method("ikpy full pose (orientation held)", _ikpy_holding_orientation),
+        *regularized,
+        Method(
+            "DLS mj_jacSite, seeded (tol 1e-6)",
+            _seeded(SolverName.DLS_MUJOCO, tolerance=SUCCESS_TOLERANCE),
+        ),
+        Method("ours, default mode, seeded", _seeded(SolverName.OURS)),
+        Method("ours, continuity mode", _seeded(SolverName.OURS, continuity=True)),
+    )
+
+
+def path_sets(
+    start: npt.ArrayLike,
+    end: npt.ArrayLike,
+    points: int,
+    box: tuple[npt.ArrayLike, npt.ArrayLike],
+    segments: int,
+    rng: np.random.Generator,
+) -> tuple[PathSet, ...]:
+    """The chapter path as it sampled it, the same path every 5 mm, and random segments.
+
+    Args:
+        start: (3,) first point of the chapter path [m].
+        end: (3,) last point of the chapter path [m].
+        points: number of points the chapter sampled it with.
+        box: (3,) lower and upper corners of the box random segments stay in [m].
+        segments: number of random 5-30 cm segments.
+        rng: generator for the random segments.
+    """
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    lower, upper = (np.asarray(c, float) for c in box)
+    coarse = a + np.linspace(0.0, 1.0, points)[:, None] * (b - a)
+    randoms: list[np.ndarray] = []
+    while len(randoms) < segments:
+        p = rng.uniform(lower, upper)
+        d = rng.normal(size=3)
+        q = p + rng.uniform(0.05, 0.30) * d / np.linalg.norm(d)
+        if np.all(q >= lower) and np.all(q <= upper):
+            randoms.append(straight_line(p, q, SPACING))
+    sets = [
+        PathSet(f"chapter path, {points} points", (coarse,)),
+        PathSet("chapter path, every 5 mm", (straight_line(a, b, SPACING),)),
+    ]
+    if randoms:
+        sets.append(PathSet(f"{segments} random segments, every 5 mm", tuple(randoms)))
+    return tuple(sets)
+
+
+def measure(arm: Arm, method: Method, paths: PathSet) -> Row:
+    """Solve every path of a set with a method and summarise the worst figures."""
+    joint: list[float] = []
+    norms: list[float] = []
+    errors: list[float] = []
+    ok: list[bool] = []
+    for waypoints in paths.paths:
+        results = method.solve(arm, waypoints)
+        jumps = joint_jumps(arm.spec, [r.q for r in results])
+        joint.append(jumps.max_joint_deg)
+        norms.extend(jumps.norm_deg)
+        for result, point in zip(results, waypoints, strict=True):
+            error = float(np.linalg.norm(arm.mujoco.position(result.q) - point))
+            errors.append(error)
+            ok.append(error <= SUCCESS_TOLERANCE and result.within_bounds)
+    return Row(
+        method=method.label,
+        paths=paths.label,
+        max_joint_deg=max(joint),
+        max_norm_deg=float(np.max(norms)),
+        mean_norm_deg=float(np.mean(norms)),
+        worst_error_m=max(errors),
+        success=float(np.mean(ok)),
+    )
+
+
+def render(arm: Arm, rows: Sequence[Row]) -> str:
+    """The rows as a Markdown report."""
+    lines = [
+        f"# Wrist-jump cures on {arm.spec.model} ({arm.mjcf.name}, end effector "
+        f"{arm.spec.end_effector!r})",
+        "",
+        "Each path is solved from the default seed, every waypoint seeded with the previous "
+        "solution. A step's jump is its largest single-joint change (and, as the chapter "
+        "measures it, the norm of the change). Errors are MuJoCo FK distances to the waypoint; "
+        f"success = waypoints within {SUCCESS_TOLERANCE:g} m and inside the joint limits. "
+        "Generated by `kinematics trajectories`.",
+    ]
+    for label in dict.fromkeys(r.paths for r in rows):
+        lines += [
+            "",
+            f"## {label}",
+            "",
+            "| method | max joint step [deg] | max step norm [deg] | mean step norm [deg] "
+            "| worst TCP error [m] | success |",
+            "|---|---:|---:|---:|---:|---:|",
+        ]
+        lines += [
+            f"| {r.method} | {r.max_joint_deg:.2f} | {r.max_norm_deg:.2f} | "
+            f"{r.mean_norm_deg:.2f} | {r.worst_error_m:.1e} | {100 * r.success:.0f} % |"
+            for r in rows
+            if r.paths == label
+        ]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,46 @@
+"""Shared IK test setup: solvers configured as the suite judges them, and matching targets."""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from kinematics.arm import Arm
+from kinematics.ik import Solver, SolverName, Target, make_solver
+
+POSE_SOLVERS = frozenset({SolverName.IKPY_POSE})
+# Solvers at 2-25 ms a solve (ikpy, and DLS differencing the Python hand FK): properties run
+# them on fewer examples than the sub-millisecond MuJoCo-Jacobian solvers.
+SLOW_SOLVERS = (
+    SolverName.IKPY,
+    SolverName.IKPY_POSE,
+    SolverName.IKPY_REGULARIZED,
+    SolverName.DLS_NUMERIC,
+)
+FAST_SOLVERS = tuple(n for n in SolverName if n not in SLOW_SOLVERS)
+
+# The suite asks 1e-6 m of every solver and 1e-9 m of ours.
+SUITE_TOLERANCE = 1e-6
+OURS_TOLERANCE = 1e-9
+
+
+def suite_solver(arm: Arm, name: SolverName) -> Solver:
+    """A solver configured as the suite judges it.
+
+    The chapter's DLS stops at its own 1e-4 m tolerance, so it runs at the suite's 1e-6 m
+    instead; every other solver keeps its defaults.
+    """
+    if name in (SolverName.DLS_NUMERIC, SolverName.DLS_MUJOCO):
+        return make_solver(name, arm, tolerance=SUITE_TOLERANCE)
+    return make_solver(name, arm)
+
+
+def required_tolerance(name: SolverName) -> float:
+    """Position accuracy [m] the suite requires of a solver."""
+    return OURS_TOLERANCE if name is SolverName.OURS else SUITE_TOLERANCE
+
+
+def target_for(name: SolverName, position: npt.ArrayLike, rotation: npt.ArrayLike) -> Target:
+    """The target a solver is given: pose solvers get the orientation too."""
+    p = np.asarray(position, float)
+    return Target(p, np.asarray(rotation, float)) if name in POSE_SOLVERS else Target(p)

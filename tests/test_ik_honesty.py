@@ -1,0 +1,64 @@
+"""Solvers are honest: unreachable targets are never reported reached, errors are true ones."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from kinematics.arm import Arm
+from kinematics.ik import SolverName, Target
+from kinematics.transforms import rotation_angle
+from kinematics.workspace import outer_sphere
+from tests.ik_cases import FAST_SOLVERS, POSE_SOLVERS, SLOW_SOLVERS, suite_solver
+from tests.strategies import budget, joint_configs, positions_beyond, rotations
+
+# The reported errors are recomputed here with the hand FK: MuJoCo and it agree to 1e-12.
+AGREEMENT = 1e-12
+
+
+def check_unreachable(arm: Arm, name: SolverName, data: st.DataObject) -> None:
+    centre, radius = outer_sphere(arm.spec)
+    position = data.draw(positions_beyond(centre, radius, (1e-3, 2.0)), label="position")
+    rotation = data.draw(rotations(), label="rotation") if name in POSE_SOLVERS else None
+    result = suite_solver(arm, name).solve(Target(position, rotation))
+    gap = float(np.linalg.norm(position - centre)) - radius
+    assert not result.converged
+    assert result.position_error >= gap - AGREEMENT
+    reached = arm.hand(result.q)
+    assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - position)) <= AGREEMENT
+
+
+@pytest.mark.parametrize("name", FAST_SOLVERS)
+@given(data=st.data())
+def test_unreachable_targets_are_never_reported_reached(
+    arm: Arm, name: SolverName, data: st.DataObject
+) -> None:
+    """Beyond the workspace sphere: not converged, error >= distance to the sphere, and true."""
+    check_unreachable(arm, name, data)
+
+
+@pytest.mark.parametrize("name", SLOW_SOLVERS)
+@settings(max_examples=budget(dev=5, ci=10, thorough=200))
+@given(data=st.data())
+def test_slow_solvers_never_report_an_unreachable_target_reached(
+    arm: Arm, name: SolverName, data: st.DataObject
+) -> None:
+    """ikpy clamps silently; judged by MuJoCo, its results are still never called converged."""
+    check_unreachable(arm, name, data)
+
+
+@given(data=st.data())
+def test_reported_errors_are_the_true_fk_errors(arm: Arm, data: st.DataObject) -> None:
+    """Ours' position and orientation errors equal an independent hand-FK measurement."""
+    q = data.draw(joint_configs(arm.spec), label="q")
+    pose = arm.hand(q)
+    pose[:3, 3] += data.draw(st.floats(-0.05, 0.05), label="offset")  # maybe off the workspace
+    result = suite_solver(arm, SolverName.OURS).solve(pose)
+    reached = arm.hand(result.q)
+    assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - pose[:3, 3])) <= AGREEMENT
+    assert result.orientation_error is not None
+    assert (
+        abs(result.orientation_error - rotation_angle(reached[:3, :3], pose[:3, :3])) <= AGREEMENT
+    )
