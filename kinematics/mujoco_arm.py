@@ -75,7 +75,8 @@ class MujocoArm:
     def _pose(self) -> np.ndarray:
         d = self._data
         pos, mat = (d.site_xpos, d.site_xmat) if self._is_site else (d.xpos, d.xmat)
-        pose = np.eye(4)
+        pose = np.zeros((4, 4))
+        pose[3, 3] = 1.0
         pose[:3, :3] = mat[self._ee].reshape(3, 3)
         pose[:3, 3] = pos[self._ee]
         return pose

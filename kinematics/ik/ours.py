@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from kinematics.arm import Arm
+from kinematics.errors import SolverParameterError
 from kinematics.ik.base import SolverName, checked_seed, require_count, require_positive
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target
@@ -83,6 +84,8 @@ class OurSolver:
             seed_gain=seed_gain,
             limit_gain=limit_gain,
         )
+        if seed_gain > 1:
+            raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1 (a fraction)")
         require_count(name, 1, max_iterations=max_iterations)
         require_count(name, 0, max_restarts=max_restarts, restart_seed=restart_seed)
         self.arm = arm
@@ -91,7 +94,7 @@ class OurSolver:
         self.max_iterations = max_iterations
         self.max_restarts = 0 if continuity else max_restarts
         self.continuity = continuity
-        self.seed_gain = min(seed_gain, 1.0)
+        self.seed_gain = seed_gain
         self.limit_gain = limit_gain
         self.restart_seed = restart_seed
         spec = arm.spec
@@ -229,17 +232,21 @@ class OurSolver:
         toward the anchor and away from the joint limits.
         """
         at_limit = (q <= self._lower) | (q >= self._upper)
+        free = np.ones(q.shape, dtype=bool)
         if at_limit.any():
             gradient = jac.T @ error
-            frozen = at_limit & ((q <= self._lower) == (gradient < 0))
-            jac = jac * ~frozen  # a frozen joint's column contributes nothing to the step
+            # Frozen: on the lower limit with the step pointing down, or on the upper pointing up.
+            free = ~(at_limit & ((q <= self._lower) == (gradient < 0)))
+            jac = jac * free  # a frozen joint's column contributes nothing to the step
         secondary = None
         if anchor is not None:
-            secondary = self.seed_gain * (anchor - q) + self.limit_gain * self._repulsion(q)
-            if at_limit.any():
-                secondary = secondary * ~frozen
+            secondary = (
+                self.seed_gain * (anchor - q) + self.limit_gain * self._repulsion(q)
+            ) * free
             error = error - jac @ secondary
-        dq = jac.T @ _solve_spd(jac @ jac.T + lam * np.eye(jac.shape[0]), error)
+        damped = jac @ jac.T
+        damped.flat[:: damped.shape[0] + 1] += lam  # + lam I, without building I each step
+        dq = jac.T @ _solve_spd(damped, error)
         if secondary is not None:
             # Task step plus the secondary motion projected on the (damped) task null space.
             dq = dq + secondary
@@ -260,14 +267,14 @@ class OurSolver:
 
 
 def _solve_spd(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Solve ``matrix x = rhs`` for a small symmetric positive-definite matrix.
+    """Solve ``matrix x = rhs`` for a small symmetric positive-definite matrix, in place.
 
     MuJoCo's dense Cholesky (``mju_cholFactor`` / ``mju_cholSolve``) is used rather than
     ``np.linalg.solve`` because for 3x3 and 6x6 systems numpy's call overhead (~5 us) is most
-    of an IK iteration; the damping keeps the matrix positive definite.
+    of an IK iteration; the damping keeps the matrix positive definite. ``matrix`` (a fresh
+    C-contiguous float array) is overwritten with its factor.
     """
-    factor = np.array(matrix)
-    mujoco.mju_cholFactor(factor, 0.0)
+    mujoco.mju_cholFactor(matrix, 0.0)
     out = np.empty(rhs.shape[0])
-    mujoco.mju_cholSolve(out, factor, np.ascontiguousarray(rhs))
+    mujoco.mju_cholSolve(out, matrix, np.ascontiguousarray(rhs))
     return out
