@@ -26,17 +26,15 @@ class SolverName(StrEnum):
 
 
 class Solver(Protocol):
-    """An IK solver: ``solve(target, seed) -> IKResult``."""
+    """An IK solver: ``solve(target, seed) -> IKResult``.
 
-    @property
-    def name(self) -> SolverName:
-        """The solver's name."""
-        ...
+    Attributes:
+        name: the solver's name.
+        tolerance: position tolerance [m] its results are judged with.
+    """
 
-    @property
-    def tolerance(self) -> float:
-        """Position tolerance [m] its results are judged with."""
-        ...
+    name: SolverName
+    tolerance: float
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve for a target.

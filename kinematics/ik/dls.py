@@ -51,35 +51,25 @@ class DLSSolver:
         difference_step: float = 1e-6,
     ) -> None:
         self.jacobian = JacobianSource(jacobian)
-        self._name = (
+        self.name = (
             SolverName.DLS_NUMERIC
             if self.jacobian is JacobianSource.NUMERIC
             else SolverName.DLS_MUJOCO
         )
         require_positive(
-            self._name,
+            self.name,
             tolerance=tolerance,
             damping=damping,
             step=step,
             difference_step=difference_step,
         )
-        require_count(self._name, 1, max_iterations=max_iterations)
+        require_count(self.name, 1, max_iterations=max_iterations)
         self.arm = arm
-        self._tolerance = tolerance
+        self.tolerance = tolerance
         self.damping = damping
         self.step = step
         self.max_iterations = max_iterations
         self.difference_step = difference_step
-
-    @property
-    def name(self) -> SolverName:
-        """The solver's name."""
-        return self._name
-
-    @property
-    def tolerance(self) -> float:
-        """Position tolerance [m]."""
-        return self._tolerance
 
     def _position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.jacobian is JacobianSource.MUJOCO:
@@ -94,7 +84,7 @@ class DLSSolver:
         """Iterate DLS from the seed (default: zero, clipped into the limits)."""
         goal = Target.parse(target)
         if goal.rotation is not None:
-            raise TargetError(f"solver {self._name!r} solves position targets only")
+            raise TargetError(f"solver {self.name!r} solves position targets only")
         spec = self.arm.spec
         q = checked_seed(spec, seed)
         eye = np.eye(3) * self.damping**2
@@ -102,7 +92,7 @@ class DLSSolver:
         while iterations < self.max_iterations:
             position, jac = self._position_and_jacobian(q)
             error = goal.position - position
-            if np.linalg.norm(error) < self._tolerance:
+            if np.linalg.norm(error) < self.tolerance:
                 break
             dq = jac.T @ np.linalg.solve(jac @ jac.T + eye, error)
             q = np.clip(q + self.step * dq, spec.lower, spec.upper)
@@ -111,8 +101,8 @@ class DLSSolver:
             self.arm,
             goal,
             q,
-            solver=self._name,
+            solver=self.name,
             iterations=iterations,
-            tolerance=self._tolerance,
-            orientation_tolerance=self._tolerance,
+            tolerance=self.tolerance,
+            orientation_tolerance=self.tolerance,
         )

@@ -47,7 +47,7 @@ class IkpySolver:
         tolerance: float = 1e-6,
         orientation_tolerance: float = 1e-6,
     ) -> None:
-        self._name = (
+        self.name = (
             SolverName.IKPY_POSE
             if mode is IkpyMode.POSE
             else SolverName.IKPY
@@ -55,31 +55,21 @@ class IkpySolver:
             else SolverName.IKPY_REGULARIZED
         )
         require_positive(
-            self._name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
+            self.name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
         )
         if regularization is not None:
-            require_positive(self._name, regularization=regularization)
+            require_positive(self.name, regularization=regularization)
         self.arm = arm
         self.mode = IkpyMode(mode)
         self.regularization = regularization
-        self._tolerance = tolerance
+        self.tolerance = tolerance
         self.orientation_tolerance = orientation_tolerance
-
-    @property
-    def name(self) -> SolverName:
-        """The solver's name."""
-        return self._name
-
-    @property
-    def tolerance(self) -> float:
-        """Position tolerance [m] results are judged with."""
-        return self._tolerance
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve with ikpy; ``iterations`` counts scipy's least-squares iterations."""
         goal = Target.parse(target)
         if self.mode is IkpyMode.POSE and goal.rotation is None:
-            raise TargetError(f"solver {self._name!r} needs an orientation: give a (4, 4) pose")
+            raise TargetError(f"solver {self.name!r} needs an orientation: give a (4, 4) pose")
         start = checked_seed(self.arm.spec, seed)
         iterations = [0]
 
@@ -100,8 +90,8 @@ class IkpySolver:
             self.arm,
             judged,
             np.asarray(self.arm.ikpy.from_full(full)),
-            solver=self._name,
+            solver=self.name,
             iterations=iterations[0],
-            tolerance=self._tolerance,
+            tolerance=self.tolerance,
             orientation_tolerance=self.orientation_tolerance,
         )

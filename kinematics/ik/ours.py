@@ -88,8 +88,9 @@ class OurSolver:
             raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1 (a fraction)")
         require_count(name, 1, max_iterations=max_iterations)
         require_count(name, 0, max_restarts=max_restarts, restart_seed=restart_seed)
+        self.name = name
         self.arm = arm
-        self._tolerance = tolerance
+        self.tolerance = tolerance
         self.orientation_tolerance = orientation_tolerance
         self.max_iterations = max_iterations
         self.max_restarts = 0 if continuity else max_restarts
@@ -103,16 +104,6 @@ class OurSolver:
         # Restart draws: the joint ranges, one turn either way for unlimited hinges.
         self._draw_lower = np.where(np.isfinite(spec.lower), spec.lower, -np.pi)
         self._draw_upper = np.where(np.isfinite(spec.upper), spec.upper, np.pi)
-
-    @property
-    def name(self) -> SolverName:
-        """The solver's name."""
-        return SolverName.OURS
-
-    @property
-    def tolerance(self) -> float:
-        """Position tolerance [m]."""
-        return self._tolerance
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve from the seed; restart from random configurations if that attempt stalls."""
@@ -136,9 +127,9 @@ class OurSolver:
             self.arm,
             goal,
             best_q,
-            solver=SolverName.OURS,
+            solver=self.name,
             iterations=iterations,
-            tolerance=self._tolerance,
+            tolerance=self.tolerance,
             orientation_tolerance=self.orientation_tolerance,
             restarts=restarts,
         )
@@ -160,12 +151,12 @@ class OurSolver:
 
     def _may_reach(self, goal: Target) -> bool:
         distance = float(np.linalg.norm(goal.position - self._centre))
-        return distance <= self._radius + self._tolerance
+        return distance <= self._radius + self.tolerance
 
     def _error(self, goal: Target, pose: np.ndarray) -> tuple[np.ndarray, bool]:
         """Task error (3,) or (6,) [m, rad] in the world frame, and whether it is converged."""
         dp = goal.position - pose[:3, 3]
-        within = bool(np.linalg.norm(dp) <= self._tolerance)
+        within = bool(np.linalg.norm(dp) <= self.tolerance)
         if goal.rotation is None:
             return dp, within
         current, wanted, local = np.empty(4), np.empty(4), np.empty(3)
