@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import functools
 import inspect
-import os
 from collections.abc import Generator
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +23,7 @@ from hypothesis import HealthCheck, settings
 from kinematics.arm import Arm
 from kinematics.junit import DESCRIPTION, EXAMPLES
 from kinematics.spec import KinematicSpec, load_spec
+from tests.strategies import active_profile
 
 ROOT = Path(__file__).parent
 CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
@@ -94,7 +94,7 @@ def pytest_configure(config: pytest.Config) -> None:
         print_blob=True,
         suppress_health_check=[HealthCheck.too_slow],
     )
-    settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+    settings.load_profile(active_profile())
     if not _is_cx4(config) and config.getoption("--ee") is None:
         raise pytest.UsageError("--mjcf names another arm: give its end effector with --ee")
 

@@ -1,7 +1,8 @@
 """Command line: ``kinematics <command>`` (also ``python -m kinematics``).
 
 Commands: ``spec`` (extract the reviewed spec), ``verify`` (run the suite on an arm and write
-its report), ``fk`` (end-effector pose of a joint vector), ``ik`` (joint vector for a position).
+its report), ``fk`` (end-effector pose of a joint vector), ``ik`` (joint vector for a position),
+``trajectories`` (the wrist-jump cures side by side).
 
 Every :class:`~kinematics.errors.KinematicsError` becomes one line on stderr and exit status 2,
 and so does every argument error (argparse's usage block is replaced by one line naming
@@ -20,9 +21,11 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from kinematics import chapter, trajectory_report
 from kinematics.arm import Arm
 from kinematics.errors import KinematicsError
 from kinematics.extract import extract_spec, load_model
+from kinematics.files import write_atomic
 from kinematics.ik import SolverName, Target, make_solver
 from kinematics.output import ik_fields, ik_text, pose_fields, pose_text
 from kinematics.spec import save_spec, spec_header, spec_to_toml
@@ -124,6 +127,33 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     return EXIT_OK if result.converged else EXIT_NOT_CONVERGED
 
 
+def _cmd_trajectories(args: argparse.Namespace) -> int:
+    arm = Arm.load(args.mjcf, args.ee)
+    sets = trajectory_report.path_sets(
+        args.path[:3],
+        args.path[3:],
+        chapter.JUMP_PATH_POINTS,
+        (args.box[:3], args.box[3:]),
+        args.segments,
+        np.random.default_rng(args.rng_seed),
+    )
+    rows = [
+        trajectory_report.measure(arm, method, paths)
+        for paths in sets
+        for method in trajectory_report.methods()
+    ]
+    write_atomic(args.output, trajectory_report.render(arm, rows))
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def _count(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kinematics`` command."""
     parser = _Parser(
@@ -215,6 +245,40 @@ def build_parser() -> argparse.ArgumentParser:
     ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
     ik.add_argument("--json", action="store_true", help="print JSON instead of text")
     ik.set_defaults(handler=_cmd_ik)
+
+    traj = commands.add_parser(
+        "trajectories",
+        help="measure the wrist-jump cures side by side (Markdown report)",
+        description="Solve straight paths with each cure for position-only IK jumps (ikpy "
+        "position/pose/regularised, seeded DLS, our continuity mode) and tabulate joint jumps, "
+        "TCP errors and success. Defaults are the CX4-A601C chapter path and box.",
+    )
+    _arm_arguments(traj)
+    traj.add_argument("-o", "--output", default="reports/trajectories.md", help="report file")
+    traj.add_argument(
+        "--path",
+        type=float,
+        nargs=6,
+        metavar="XYZ",
+        default=[*chapter.JUMP_PATH_START, *chapter.JUMP_PATH_END],
+        help="start and end of the reference path [m] (default: the chapter's)",
+    )
+    traj.add_argument(
+        "--box",
+        type=float,
+        nargs=6,
+        metavar="XYZ",
+        default=[*chapter.WELL_CONDITIONED_LOWER, *chapter.WELL_CONDITIONED_UPPER],
+        help="lower and upper corners of the random-segment box [m]",
+    )
+    traj.add_argument(
+        "--segments",
+        type=_count,
+        default=20,
+        help="random segments in the box (default 20; 0 for none)",
+    )
+    traj.add_argument("--rng-seed", type=int, default=0, help="seed of the segment generator")
+    traj.set_defaults(handler=_cmd_trajectories)
     return parser
 
 

@@ -180,7 +180,7 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     ),
     "parameter the solver does not have": (
         lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--damping", "0.1"],
-        "solver 'ours': damping=0.1 is invalid, unknown parameter; valid: ",
+        "solver 'ours': damping=0.1 is invalid, it is not a parameter of this solver (valid: ",
     ),
     "unknown solver": (
         lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--solver", "newton"],
