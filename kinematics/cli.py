@@ -29,7 +29,7 @@ from kinematics.files import write_atomic
 from kinematics.ik import SolverName, Target, make_solver
 from kinematics.output import ik_fields, ik_text, pose_fields, pose_text
 from kinematics.spec import save_spec, spec_header, spec_to_toml
-from kinematics.suite import Profile
+from kinematics.suite import Profile, SuiteOptions
 from kinematics.verify import VerifyRequest, verify
 
 EXIT_OK = 0
@@ -83,8 +83,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         mjcf=Path(args.mjcf),
         end_effector=args.ee,
         spec=None if args.spec is None else Path(args.spec),
-        profile=Profile(args.profile),
-        workers=args.workers,
+        options=SuiteOptions(Profile(args.profile), args.workers, args.select),
         output_dir=Path(args.output_dir),
     )
     outcome = verify(request)
@@ -198,6 +197,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=_workers,
         metavar="N",
         help="run the suite in N pytest-xdist workers (auto: one per core)",
+    )
+    check.add_argument(
+        "-k",
+        dest="select",
+        metavar="EXPR",
+        help="run only the checks matching this pytest -k expression (the report says so)",
     )
     check.add_argument(
         "--output-dir",

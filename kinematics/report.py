@@ -19,7 +19,7 @@ from pathlib import Path
 from kinematics.junit import Check, Outcome
 from kinematics.plots import JUMP_PATH_PROPERTY
 from kinematics.spec import KinematicSpec
-from kinematics.suite import Profile, SuiteRun
+from kinematics.suite import Profile, SuiteOptions, SuiteRun
 
 BENCHMARK_FILE = "benchmark.md"
 # Failure texts longer than this are cut in the report (pytest prints them in full).
@@ -45,8 +45,7 @@ class VerifyRun:
         spec_path: the spec file the gate compared it with.
         spec_extracted: True when no spec was given and ``spec_path`` was extracted by this
             run (the gate then only confirms the extraction round trip).
-        profile: hypothesis profile of the run.
-        workers: pytest-xdist's ``-n`` value, or None for one process.
+        options: hypothesis profile, workers and selection of the run.
         suite: the pytest run and its checks.
     """
 
@@ -54,8 +53,7 @@ class VerifyRun:
     spec: KinematicSpec
     spec_path: Path
     spec_extracted: bool
-    profile: Profile
-    workers: str | None
+    options: SuiteOptions
     suite: SuiteRun
 
     @property
@@ -104,7 +102,8 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
         "",
         *_summary_table(run),
         "",
-        f"Reproduce: `HYPOTHESIS_PROFILE={run.profile.value} {_reproduce(run.suite.command)}`",
+        f"Reproduce: `HYPOTHESIS_PROFILE={run.options.profile.value} "
+        f"{_reproduce(run.suite.command)}`",
     ]
     if run.spec_extracted:
         lines += ["", _extracted_note(run.spec_path)]
@@ -112,7 +111,7 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
         lines += ["", "## Failed checks"]
         for check in result.failed:
             lines += ["", *_failure(check)]
-    lines += ["", "## Figures", "", *_figures(result.checks, run.profile)]
+    lines += ["", "## Figures", "", *_figures(result.checks, run.options.profile)]
     if plots:
         lines += ["", "## Plots"]
         for plot in plots:
@@ -153,7 +152,13 @@ def _extracted_note(spec_path: Path) -> str:
 def _summary_table(run: VerifyRun) -> list[str]:
     spec = run.spec
     reviewed = "extracted by this run" if run.spec_extracted else "reviewed spec"
-    workers = "one process" if run.workers is None else f"pytest-xdist `-n {run.workers}`"
+    options = run.options
+    workers = "one process" if options.workers is None else f"pytest-xdist `-n {options.workers}`"
+    selection = (
+        "the whole suite"
+        if options.select is None
+        else f"only the checks matching `-k {options.select}`, not the whole suite"
+    )
     versions = ", ".join(f"{name} {_version(name)}" for name in ("mujoco", "ikpy", "numpy"))
     when = datetime.now(UTC).isoformat(timespec="seconds")
     rows = {
@@ -161,7 +166,8 @@ def _summary_table(run: VerifyRun) -> list[str]:
         "end effector": f"{spec.end_effector_kind} `{spec.end_effector}`",
         "chain": f"{spec.n_joints} joints: {', '.join(f'`{n}`' for n in spec.joint_names)}",
         "gated against": f"`{run.spec_path}` ({reviewed})",
-        "hypothesis profile": f"`{run.profile.value}`",
+        "checks": selection,
+        "hypothesis profile": f"`{options.profile.value}`",
         "workers": workers,
         "pytest": f"{run.suite.summary} (exit status {run.suite.status})",
         "run": f"{when}, Python {platform.python_version()}, {versions}",

@@ -37,6 +37,22 @@ class Profile(StrEnum):
 
 
 @dataclass(frozen=True)
+class SuiteOptions:
+    """How to run the suite.
+
+    Attributes:
+        profile: hypothesis profile.
+        workers: pytest-xdist's ``-n`` value (``auto``, ``logical`` or a count), or None to
+            run in one process.
+        select: a pytest ``-k`` expression to run only the matching checks, or None for all.
+    """
+
+    profile: Profile = Profile.CI
+    workers: str | None = None
+    select: str | None = None
+
+
+@dataclass(frozen=True)
 class SuiteRun:
     """A finished pytest run.
 
@@ -75,7 +91,7 @@ def pytest_command(
     end_effector: str,
     spec: Path,
     junit: Path,
-    workers: str | None = None,
+    options: SuiteOptions,
 ) -> tuple[str, ...]:
     """The command line that runs the suite on one arm.
 
@@ -85,7 +101,7 @@ def pytest_command(
         end_effector: end-effector site or body name.
         spec: reviewed spec to gate the MJCF against.
         junit: where pytest writes its JUnit XML.
-        workers: pytest-xdist's ``-n`` value, or None to run in this process.
+        options: workers and selection (the profile goes in the environment).
     """
     command = [
         sys.executable,
@@ -106,8 +122,10 @@ def pytest_command(
         str(spec.resolve()),
         f"--junitxml={junit}",
     ]
-    if workers is not None:
-        command += ["-n", workers]
+    if options.workers is not None:
+        command += ["-n", options.workers]
+    if options.select is not None:
+        command += ["-k", options.select]
     return tuple(command)
 
 
@@ -116,8 +134,7 @@ def run_suite(
     mjcf: Path,
     end_effector: str,
     spec: Path,
-    profile: Profile = Profile.CI,
-    workers: str | None = None,
+    options: SuiteOptions,
 ) -> SuiteRun:
     """Run the suite on one arm and read its results.
 
@@ -125,21 +142,20 @@ def run_suite(
         mjcf: MJCF file of the arm.
         end_effector: end-effector site or body name.
         spec: reviewed spec to gate the MJCF against.
-        profile: hypothesis profile.
-        workers: pytest-xdist's ``-n`` value (``auto``, ``logical`` or a count), or None.
+        options: profile, workers, selection.
 
     Raises:
-        SuiteRunError: no suite, pytest-xdist missing for ``workers``, or pytest ended without
-            a verdict (usage error, internal error, interrupted, no tests).
+        SuiteRunError: no suite, pytest-xdist missing for ``-n``, or pytest ended without a
+            verdict (usage error, internal error, interrupted, no test selected).
     """
     suite = find_suite()
-    if workers is not None and importlib.util.find_spec("xdist") is None:
-        raise SuiteRunError(f"-n {workers} needs pytest-xdist: pip install -e '.[test]'")
-    env = {**os.environ, "HYPOTHESIS_PROFILE": profile.value}
+    if options.workers is not None and importlib.util.find_spec("xdist") is None:
+        raise SuiteRunError(f"-n {options.workers} needs pytest-xdist: pip install -e '.[test]'")
+    env = {**os.environ, "HYPOTHESIS_PROFILE": options.profile.value}
     with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
         junit = Path(tmp) / "junit.xml"
         command = pytest_command(
-            suite, mjcf=mjcf, end_effector=end_effector, spec=spec, junit=junit, workers=workers
+            suite, mjcf=mjcf, end_effector=end_effector, spec=spec, junit=junit, options=options
         )
         proc = subprocess.run(
             command, cwd=suite, env=env, capture_output=True, text=True, check=False

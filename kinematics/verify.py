@@ -9,7 +9,7 @@ previous report whole.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from kinematics.arm import Arm
@@ -24,7 +24,7 @@ from kinematics.plots import (
 )
 from kinematics.report import Plot, VerifyRun, read_benchmark, render_report
 from kinematics.spec import load_spec, save_spec, spec_header
-from kinematics.suite import Profile, run_suite
+from kinematics.suite import SuiteOptions, run_suite
 
 
 @dataclass(frozen=True)
@@ -35,16 +35,14 @@ class VerifyRequest:
         mjcf: MJCF file of the arm.
         end_effector: end-effector site or body name (``site:``/``body:`` prefix allowed).
         spec: reviewed spec to gate against, or None to extract one into ``output_dir``.
-        profile: hypothesis profile.
-        workers: pytest-xdist's ``-n`` value, or None for one process.
+        options: hypothesis profile, pytest-xdist workers, ``-k`` selection.
         output_dir: folder of the report, its plots and an extracted spec.
     """
 
     mjcf: Path
     end_effector: str
     spec: Path | None = None
-    profile: Profile = Profile.CI
-    workers: str | None = None
+    options: SuiteOptions = field(default_factory=SuiteOptions)
     output_dir: Path = Path("reports")
 
 
@@ -92,16 +90,14 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
         mjcf=request.mjcf,
         end_effector=request.end_effector,
         spec=spec_path,
-        profile=request.profile,
-        workers=request.workers,
+        options=request.options,
     )
     run = VerifyRun(
         mjcf=request.mjcf,
         spec=arm.spec,
         spec_path=spec_path,
         spec_extracted=request.spec is None,
-        profile=request.profile,
-        workers=request.workers,
+        options=request.options,
         suite=suite,
     )
     plots = [

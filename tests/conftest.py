@@ -12,9 +12,12 @@ import pytest
 from conftest import CX4_MJCF, CX4_SPEC, ROOT
 from tests.network_guard import guarded_env, guarded_processes
 
-# Profile of the end-to-end verify runs of the default suite: they check the command's
-# mechanics; the suite's own checks run at full strength in this very pytest session.
-E2E_PROFILE = "dev"
+# The end-to-end verify runs of the default suite check the command's mechanics, so they run
+# a part of the suite in the dev profile: the gate, checks that record figures, property
+# tests (example counts) and CX4-only checks (skipped on other files). The suite's checks
+# themselves run at full strength in this very session; `pytest --slow` runs verify on the
+# whole suite for every arm. Each full run costs 12-35 s here, over the 60 s budget.
+E2E_ARGS = ("--profile", "dev", "-k", "gate or batch or chapter")
 
 
 @dataclass(frozen=True)
@@ -49,7 +52,7 @@ def cx4_verify(tmp_path_factory: pytest.TempPathFactory) -> CommandRun:
     env = guarded_env(guard)
     env["HYPOTHESIS_STORAGE_DIRECTORY"] = str(tmp_path_factory.mktemp("hypothesis"))
     command = [sys.executable, "-m", "kinematics", "verify", str(CX4_MJCF), "--ee", "end_effector"]
-    command += ["--spec", str(CX4_SPEC), "--profile", E2E_PROFILE, "--output-dir", str(out)]
+    command += ["--spec", str(CX4_SPEC), *E2E_ARGS, "--output-dir", str(out)]
     result = subprocess.run(
         command,
         cwd=ROOT,

@@ -2,7 +2,8 @@
 
 The unit checks feed the reader and the report hand-written JUnit records; the end-to-end
 checks run the real suite on the CX4 (passes), on a kinematically altered copy (fails, with
-the diff in the report) and, with ``--slow``, on every third-party arm.
+the diff in the report), on a part of the suite for time; ``--slow`` runs the whole suite
+through verify on every arm.
 """
 
 from __future__ import annotations
@@ -24,9 +25,16 @@ from kinematics.errors import SuiteRunError
 from kinematics.junit import Check, Outcome, SuiteResult, parse_junit
 from kinematics.report import VerifyRun, render_report
 from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec, load_spec
-from kinematics.suite import SELFTEST_MARKER, Profile, SuiteRun, pytest_command, run_suite
+from kinematics.suite import (
+    SELFTEST_MARKER,
+    Profile,
+    SuiteOptions,
+    SuiteRun,
+    pytest_command,
+    run_suite,
+)
 from kinematics.verify import VerifyRequest, report_stem, verify
-from tests.conftest import E2E_PROFILE, CommandRun
+from tests.conftest import E2E_ARGS, CommandRun
 from tests.test_mutations import shift_body, write_copy
 
 pytestmark = pytest.mark.selftest
@@ -105,13 +113,14 @@ def test_the_suite_command_runs_the_tests_on_the_arm_without_the_selftests(
         end_effector="tcp",
         spec=Path("arm.toml"),
         junit=tmp_path / "j.xml",
-        workers="auto",
+        options=SuiteOptions(Profile.THOROUGH, workers="auto", select="gate or fk"),
     )
     assert command[:4] == (sys.executable, "-m", "pytest", str(suite / "tests"))
     pairs = dict(itertools.pairwise(command))
     assert pairs["--mjcf"] == str(Path("models/arm.xml").resolve())
     assert pairs["--spec"] == str(Path("arm.toml").resolve())
     assert (pairs["--ee"], pairs["-m"], pairs["-n"]) == ("tcp", f"not {SELFTEST_MARKER}", "auto")
+    assert pairs["-k"] == "gate or fk"
     assert f"--junitxml={tmp_path / 'j.xml'}" in command
 
 
@@ -142,7 +151,8 @@ TINY = KinematicSpec(
 
 def tiny_run(result: SuiteResult, *, extracted: bool = False, status: int = 1) -> VerifyRun:
     suite = SuiteRun(("python", "-m", "pytest", "--junitxml=/tmp/x.xml"), status, "tally", result)
-    return VerifyRun(Path("tiny.xml"), TINY, Path("tiny.toml"), extracted, Profile.CI, "2", suite)
+    options = SuiteOptions(Profile.CI, workers="2", select="gate")
+    return VerifyRun(Path("tiny.xml"), TINY, Path("tiny.toml"), extracted, options, suite)
 
 
 def test_report_shows_the_verdict_every_check_its_figures_and_the_failure_text(
@@ -242,7 +252,7 @@ def test_pytest_without_a_verdict_is_a_suite_run_error(monkeypatch: pytest.Monke
         kinematics.suite, "pytest_command", lambda *a, **k: (sys.executable, "-c", usage_error)
     )
     with pytest.raises(SuiteRunError, match=r"status 4: ERROR: unrecognized arguments: --x"):
-        run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC)
+        run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC, options=SuiteOptions())
 
 
 def test_verify_passes_on_the_cx4_with_its_reviewed_spec(cx4_verify: CommandRun) -> None:
@@ -251,6 +261,7 @@ def test_verify_passes_on_the_cx4_with_its_reviewed_spec(cx4_verify: CommandRun)
     report = (cx4_verify.output_dir / "verify-cx4_a601c_simulation.md").read_text()
     assert report.startswith("# Kinematics verification: `cx4_a601c_simulation.xml`\n\n**PASSED**")
     assert "| pass | `test_mjcf_kinematics_match_the_reviewed_spec`: Every frame" in report
+    assert "| checks | only the checks matching `-k gate or batch or chapter`, not the" in report
     assert "| **FAIL" not in report
     assert "Failed checks" not in report
     figures = dict(
@@ -258,12 +269,7 @@ def test_verify_passes_on_the_cx4_with_its_reviewed_spec(cx4_verify: CommandRun)
         for line in report.splitlines()
         if line.startswith("| `fk_worst") or line.startswith("| `ikpy_worst")
     )
-    assert set(figures) == {
-        "fk_worst_position_m",
-        "fk_worst_rotation_rad",
-        "ikpy_worst_position_m",
-        "ikpy_worst_rotation_rad",
-    }
+    assert set(figures) == {"fk_worst_position_m", "fk_worst_rotation_rad"}
     assert max(figures.values()) <= 1e-12
     chain = cx4_verify.output_dir / "verify-cx4_a601c_simulation-chain.png"
     assert chain.read_bytes().startswith(PNG_SIGNATURE)
@@ -283,7 +289,7 @@ def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
     assert main(["spec", str(copy), "--ee", "end_effector", "-o", str(tmp_path / "copy.toml")]) == 0
     altered = write_copy(tmp_path / "altered.xml", shift_body("link3", (1e-4, 0, 0)))
     argv = ["verify", str(altered), "--ee", "end_effector", "--spec", str(tmp_path / "copy.toml")]
-    argv += ["--profile", E2E_PROFILE, "--output-dir", str(tmp_path / "out")]
+    argv += [*E2E_ARGS, "--output-dir", str(tmp_path / "out")]
     capsys.readouterr()
     status = main(argv)
     out = capsys.readouterr().out
@@ -296,22 +302,30 @@ def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", OTHER_ARMS, ids=lambda case: case.id)
-def test_verify_passes_on_every_third_party_arm(
+@pytest.mark.parametrize(
+    "case", [ArmCase(CX4_MJCF, "end_effector"), *OTHER_ARMS], ids=lambda case: case.id
+)
+def test_verify_passes_the_whole_suite_on_every_arm(
     case: ArmCase, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """Each Menagerie arm, with a spec extracted on the fly, passes the whole suite (ci profile)."""
+    """The CX4 with its committed spec, each Menagerie arm with one extracted: all pass (ci)."""
     monkeypatch.setenv("HYPOTHESIS_STORAGE_DIRECTORY", str(tmp_path / "hypothesis"))
-    outcome = verify(VerifyRequest(case.mjcf, case.end_effector, output_dir=tmp_path))
+    spec = CX4_SPEC if case.mjcf == CX4_MJCF else None
+    outcome = verify(VerifyRequest(case.mjcf, case.end_effector, spec, output_dir=tmp_path))
     assert outcome.run.status == 0, [c.nodeid for c in outcome.run.suite.result.failed]
-    assert outcome.run.suite.result.count(Outcome.PASSED) > 50
+    assert outcome.run.suite.result.count(Outcome.PASSED) > 100
 
 
 @pytest.mark.slow
 def test_parallel_run_gives_the_same_results_as_one_process() -> None:
     """`-n 2` runs the same checks with the same outcomes as one process (ci: derandomised)."""
     runs = [
-        run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC, workers=workers)
+        run_suite(
+            mjcf=CX4_MJCF,
+            end_effector="end_effector",
+            spec=CX4_SPEC,
+            options=SuiteOptions(workers=workers),
+        )
         for workers in (None, "2")
     ]
     serial, parallel = ({c.nodeid: c.outcome for c in run.result.checks} for run in runs)
