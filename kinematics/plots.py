@@ -93,11 +93,14 @@ def joint_path_figure(path_q: npt.ArrayLike, spec: KinematicSpec) -> Figure:
         hinge = joint.type is JointType.HINGE
         values = np.degrees(q[:, column]) if hinge else 1000 * q[:, column]
         ax.plot(steps, values, marker=".", label=f"{joint.name} [{'deg' if hinge else 'mm'}]")
+    units = sorted({"deg" if j.type is JointType.HINGE else "mm" for j in spec.joints})
     ax.set_xlabel("waypoint")
-    ax.set_ylabel("joint value [deg or mm]")
+    ax.set_ylabel(f"joint value [{' or '.join(units)}]")
     ax.set_title(f"{spec.model}: joint values along the jump-test path")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
+    # Outside the axes: inside, the legend hides some of the lines it names.
+    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize="small")
+    fig.subplots_adjust(right=0.8)
     return fig
 
 

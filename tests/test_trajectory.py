@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -11,6 +13,7 @@ from hypothesis.extra import numpy as npst
 from kinematics import chapter
 from kinematics.arm import Arm
 from kinematics.ik import SolverName, make_solver
+from kinematics.plots import JUMP_PATH_PROPERTY
 from kinematics.trajectory import joint_jumps, solve_path, straight_line
 from tests.strategies import budget, unit_vectors
 
@@ -62,6 +65,8 @@ def test_continuity_mode_keeps_every_step_on_the_chapter_path_under_2_degrees(
     record_property("chapter_path_ours_max_joint_step_deg", jumps.max_joint_deg)
     record_property("chapter_path_ours_max_step_norm_deg", jumps.max_norm_deg)
     record_property("chapter_path_ours_worst_error_m", max(errors))
+    # The joint values along the path, for the joint-angle plot of `kinematics verify`.
+    record_property(JUMP_PATH_PROPERTY, json.dumps([r.q.tolist() for r in results]))
     assert jumps.max_joint_deg < MAX_STEP_DEG
     assert jumps.max_norm_deg < MAX_STEP_DEG
     assert max(errors) <= WAYPOINT_TOLERANCE
