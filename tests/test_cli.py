@@ -13,6 +13,7 @@ import pytest
 
 from conftest import CX4_MJCF, CX4_SPEC
 from kinematics.arm import Arm
+from kinematics.chapter import PICK
 from kinematics.cli import main
 from tests.test_chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
 from tests.tolerances import FK_POSITION_M
@@ -45,7 +46,6 @@ def run_cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
 
 
 CX4 = (str(CX4_MJCF), "--ee", "end_effector")
-PICK = (-0.18, -0.30, 0.02)  # the chapter's pick target [m]
 
 
 def test_fk_prints_the_chapter_zero_pose(capsys: pytest.CaptureFixture[str]) -> None:
@@ -81,12 +81,11 @@ def test_fk_accepts_values_outside_the_limits_only_when_allowed(
     assert out.startswith("cx4_a601c: end effector 'end_effector'")
 
 
+@pytest.mark.cx4
 def test_ik_default_solver_reaches_pick_to_1e_9_m(
     capsys: pytest.CaptureFixture[str], arm: Arm
 ) -> None:
     """`kinematics ik` uses our solver at 1e-9 m; its q puts the hand FK on PICK to 1e-9 m."""
-    if arm.mjcf.resolve() != CX4_MJCF.resolve():
-        pytest.skip("PICK is a CX4-A601C target")
     status, out = run_cli(capsys, "ik", *CX4, *(str(v) for v in PICK), "--json")
     fields = json.loads(out)
     assert status == 0

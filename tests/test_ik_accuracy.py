@@ -32,12 +32,17 @@ def assert_within_limits(arm: Arm, q: np.ndarray) -> None:
 @pytest.mark.parametrize("point", [chapter.PICK, chapter.PLACE], ids=["pick", "place"])
 @pytest.mark.parametrize("name", list(SolverName))
 def test_pick_and_place_are_reached_inside_the_limits(
-    arm: Arm, name: SolverName, point: tuple[float, float, float]
+    arm: Arm,
+    name: SolverName,
+    point: tuple[float, float, float],
+    record_property: pytest.RecordProperty,
 ) -> None:
     """Every solver reaches PICK and PLACE (gripper down for pose solvers), re-checked by MuJoCo."""
     result = suite_solver(arm, name).solve(target_for(name, point, chapter.TOP_DOWN))
     pose = arm.mujoco.forward(result.q)
     error = float(np.linalg.norm(pose[:3, 3] - point))
+    record_property("error_m", error)
+    record_property("iterations", result.iterations)
     assert error <= required_tolerance(name), f"{name}: {error:.3g} m"
     if result.orientation_error is not None:
         assert rotation_angle(pose[:3, :3], chapter.TOP_DOWN) <= SUITE_TOLERANCE
