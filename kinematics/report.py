@@ -22,7 +22,8 @@ from kinematics.spec import KinematicSpec
 from kinematics.suite import Profile, SuiteOptions, SuiteRun
 
 BENCHMARK_FILE = "benchmark.md"
-# Failure texts longer than this are cut in the report (pytest prints them in full).
+# Failure texts longer than this keep only their end, where pytest puts the assertion and
+# hypothesis its falsifying example (pytest prints them in full).
 MAX_DETAIL_LINES = 60
 EXIT_PASSED = 0
 EXIT_FAILED = 1
@@ -85,6 +86,8 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
         benchmark: content of ``benchmark.md`` to include, or None.
     """
     result = run.suite.result
+    # By test id: the same order for one process and for xdist's completion order.
+    checks = sorted(result.checks, key=lambda c: (c.file, c.name))
     verdict = "PASSED" if run.status == EXIT_PASSED else "FAILED"
     counts = ", ".join(
         f"{result.count(o)} {word}"
@@ -107,11 +110,12 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
     ]
     if run.spec_extracted:
         lines += ["", _extracted_note(run.spec_path)]
-    if result.failed:
+    failed = [c for c in checks if c in result.failed]
+    if failed:
         lines += ["", "## Failed checks"]
-        for check in result.failed:
+        for check in failed:
             lines += ["", *_failure(check)]
-    lines += ["", "## Figures", "", *_figures(result.checks, run.options.profile)]
+    lines += ["", "## Figures", "", *_figures(checks, run.options.profile)]
     if plots:
         lines += ["", "## Plots"]
         for plot in plots:
@@ -127,8 +131,8 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
             *_demote_headings(benchmark),
         ]
     lines += ["", "## All checks"]
-    for file in dict.fromkeys(c.file for c in result.checks):
-        lines += ["", *_check_table(file, [c for c in result.checks if c.file == file])]
+    for file in dict.fromkeys(c.file for c in checks):
+        lines += ["", *_check_table(file, [c for c in checks if c.file == file])]
     return "\n".join(lines) + "\n"
 
 
@@ -179,7 +183,7 @@ def _failure(check: Check) -> list[str]:
     details = (check.details or check.message).rstrip().splitlines()
     cut = len(details) - MAX_DETAIL_LINES
     if cut > 0:
-        details = [*details[:MAX_DETAIL_LINES], f"... {cut} more lines: run pytest for all"]
+        details = [f"... {cut} lines cut: run pytest for all", *details[cut:]]
     head = [f"### `{check.nodeid}` ({check.outcome.value})"]
     if check.description:
         head += ["", check.description]

@@ -195,6 +195,20 @@ def test_report_includes_the_benchmark_and_the_extraction_note() -> None:
     assert "### Timing\n\n#### PICK\n| a |" in bench
 
 
+def test_long_failure_texts_keep_their_end_and_checks_are_sorted_by_id() -> None:
+    """The assertion and falsifying example (the end) survive the cut; order is by test id."""
+    details = "\n".join(f"line {i}" for i in range(100))
+    checks = (
+        Check("tests.test_b", "test_y", Outcome.FAILED, 0.1, message="boom", details=details),
+        Check("tests.test_a", "test_x", Outcome.PASSED, 0.1),
+    )
+    text = render_report(tiny_run(SuiteResult(checks, 0.2)))
+    assert "```text\n... 40 lines cut: run pytest for all\nline 40\n" in text
+    assert "line 99\n```" in text
+    assert "line 39\n" not in text
+    assert text.index("### `tests/test_a.py`") < text.index("### `tests/test_b.py`")
+
+
 def fake_suite(calls: list[dict[str, Any]], status: int = 0) -> Any:
     def run(**kwargs: Any) -> SuiteRun:
         calls.append(kwargs)
