@@ -9,15 +9,18 @@ from pathlib import Path
 
 import pytest
 
-from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from conftest import ROOT
+from kinematics.arm import Arm
+from kinematics.spec import save_spec
 from tests.network_guard import guarded_env, guarded_processes
+from tests.test_mutations import shift_body, write_copy
 
-# The end-to-end verify runs of the default suite check the command's mechanics, so they run
-# a part of the suite in the dev profile: the gate, checks that record figures, property
-# tests (example counts) and CX4-only checks (skipped on other files). The suite's checks
-# themselves run at full strength in this very session; `pytest --slow` runs verify on the
-# whole suite for every arm. Each full run costs 12-35 s here, over the 60 s budget.
-E2E_ARGS = ("--profile", "dev", "-k", "gate or batch or chapter")
+# The end-to-end verify run of the default suite checks the command's mechanics, so it runs a
+# part of the suite in the dev profile: the gate, checks that record figures (the FK
+# batches), property tests (example counts) and a CX4-only test (skipped on a copy). The
+# suite's checks themselves run at full strength in this very session; `pytest --slow` runs
+# verify on the whole suite for every arm (12-35 s a run here, past the 60 s budget).
+E2E_ARGS = ("--profile", "dev", "-k", "gate or batch or three_ways or chapter_path_under")
 
 
 @dataclass(frozen=True)
@@ -42,17 +45,23 @@ class CommandRun:
 
 
 @pytest.fixture(scope="session")
-def cx4_verify(tmp_path_factory: pytest.TempPathFactory) -> CommandRun:
-    """`kinematics verify` on the CX4 with its committed spec, run once in a fresh interpreter.
+def altered_verify(tmp_path_factory: pytest.TempPathFactory) -> CommandRun:
+    """`kinematics verify` on a CX4 copy with link3 moved 0.1 mm, run once in a fresh interpreter.
 
-    Its whole process tree logs (and refuses) every network connection attempt.
+    MuJoCo's XML writer keeps 6 digits, so the reviewed spec is made from an unedited copy
+    written the same way. The run's whole process tree logs (and refuses) every network
+    connection attempt.
     """
+    work = tmp_path_factory.mktemp("altered")
+    spec = work / "copy.kinematics.toml"
+    save_spec(Arm.load(write_copy(work / "copy.xml"), "end_effector").spec, spec)
+    altered = write_copy(work / "altered.xml", shift_body("link3", (1e-4, 0, 0)))
     guard = tmp_path_factory.mktemp("network-guard")
-    out = tmp_path_factory.mktemp("reports")
+    out = work / "reports"
     env = guarded_env(guard)
-    env["HYPOTHESIS_STORAGE_DIRECTORY"] = str(tmp_path_factory.mktemp("hypothesis"))
-    command = [sys.executable, "-m", "kinematics", "verify", str(CX4_MJCF), "--ee", "end_effector"]
-    command += ["--spec", str(CX4_SPEC), *E2E_ARGS, "--output-dir", str(out)]
+    env["HYPOTHESIS_STORAGE_DIRECTORY"] = str(work / "hypothesis")
+    command = [sys.executable, "-m", "kinematics", "verify", str(altered), "--ee", "end_effector"]
+    command += ["--spec", str(spec), *E2E_ARGS, "--output-dir", str(out)]
     result = subprocess.run(
         command,
         cwd=ROOT,

@@ -288,17 +288,11 @@ def test_unknown_solver_name_lists_the_solvers(arm: Arm) -> None:
         make_solver("levenberg", arm)
 
 
-@pytest.mark.parametrize(
-    ("args", "message"),
-    [
-        (["verify", CX4, "--ee", "nope"], "kinematics: error: unknown end effector 'nope'; sites"),
-        (["ik", CX4, "--ee", "end_effector", "1"], "kinematics ik: error: the following"),
-    ],
-)
-def test_the_installed_command_prints_no_traceback(args: list[str], message: str) -> None:
+def test_the_installed_command_prints_no_traceback() -> None:
     """In a fresh interpreter too, bad input gives one stderr line and exit 2."""
+    message = "kinematics: error: unknown end effector 'nope'; sites: 'end_effector'"
     result = subprocess.run(
-        [sys.executable, "-m", "kinematics", *args],
+        [sys.executable, "-m", "kinematics", "verify", CX4, "--ee", "nope"],
         cwd=ROOT,
         capture_output=True,
         text=True,

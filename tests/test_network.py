@@ -39,13 +39,14 @@ def test_importing_and_using_the_package_attempts_no_connection() -> None:
 
 
 def test_a_verify_run_attempts_no_connection_in_any_of_its_processes(
-    cx4_verify: CommandRun,
+    altered_verify: CommandRun,
 ) -> None:
     """`kinematics verify`, its pytest run and everything they start open zero connections."""
-    assert cx4_verify.status == 0, cx4_verify.stdout + cx4_verify.stderr
+    # A verdict (1: the copy is altered), not a crash.
+    assert altered_verify.status == 1, altered_verify.stdout + altered_verify.stderr
     # The verify command and its pytest child at least: the guard was active in both.
-    assert cx4_verify.processes >= 2
-    assert cx4_verify.attempts == ()
+    assert altered_verify.processes >= 2
+    assert altered_verify.attempts == ()
 
 
 def test_plain_ikpy_import_does_attempt_a_connection() -> None:

@@ -1,9 +1,9 @@
 """`kinematics verify`: the suite's own run on an arm, read back into a report people can read.
 
 The unit checks feed the reader and the report hand-written JUnit records; the end-to-end
-checks run the real suite on the CX4 (passes), on a kinematically altered copy (fails, with
-the diff in the report), on a part of the suite for time; ``--slow`` runs the whole suite
-through verify on every arm.
+check runs a part of the real suite (for time) on a kinematically altered CX4 copy, which
+fails with the diff in the report; ``--slow`` runs the whole suite through verify on the CX4
+and every Menagerie arm, and compares -n 2 with one process.
 """
 
 from __future__ import annotations
@@ -35,7 +35,6 @@ from kinematics.suite import (
 )
 from kinematics.verify import VerifyRequest, report_stem, verify
 from tests.conftest import E2E_ARGS, CommandRun
-from tests.test_mutations import shift_body, write_copy
 
 pytestmark = pytest.mark.selftest
 
@@ -269,50 +268,34 @@ def test_pytest_without_a_verdict_is_a_suite_run_error(monkeypatch: pytest.Monke
         run_suite(mjcf=CX4_MJCF, end_effector="end_effector", spec=CX4_SPEC, options=SuiteOptions())
 
 
-def test_verify_passes_on_the_cx4_with_its_reviewed_spec(cx4_verify: CommandRun) -> None:
-    """The CX4 and its committed spec: exit 0, a PASSED report with the FK figures and a plot."""
-    assert cx4_verify.status == 0, cx4_verify.stdout + cx4_verify.stderr
-    report = (cx4_verify.output_dir / "verify-cx4_a601c_simulation.md").read_text()
-    assert report.startswith("# Kinematics verification: `cx4_a601c_simulation.xml`\n\n**PASSED**")
-    assert "| pass | `test_mjcf_kinematics_match_the_reviewed_spec`: Every frame" in report
-    assert "| checks | only the checks matching `-k gate or batch or chapter`, not the" in report
-    assert "| **FAIL" not in report
-    assert "Failed checks" not in report
-    figures = dict(
-        (line.split("|")[1].strip(" `"), float(line.split("|")[2]))
-        for line in report.splitlines()
-        if line.startswith("| `fk_worst") or line.startswith("| `ikpy_worst")
-    )
-    assert set(figures) == {"fk_worst_position_m", "fk_worst_rotation_rad"}
-    assert max(figures.values()) <= 1e-12
-    chain = cx4_verify.output_dir / "verify-cx4_a601c_simulation-chain.png"
-    assert chain.read_bytes().startswith(PNG_SIGNATURE)
-    assert sorted(p.name for p in cx4_verify.output_dir.iterdir()) == sorted(
-        [chain.name, "verify-cx4_a601c_simulation.md"]
-    )
-    assert cx4_verify.stdout.splitlines()[-2].startswith("PASSED cx4_a601c_simulation.xml")
-
-
 def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    altered_verify: CommandRun,
 ) -> None:
-    """link3 moved by 0.1 mm: exit 1, and the report shows the reviewed and new offsets."""
-    monkeypatch.setenv("HYPOTHESIS_STORAGE_DIRECTORY", str(tmp_path / "hypothesis"))
-    # MuJoCo's writer keeps 6 digits: the reviewed spec comes from an unedited copy it wrote.
-    copy = write_copy(tmp_path / "copy.xml")
-    assert main(["spec", str(copy), "--ee", "end_effector", "-o", str(tmp_path / "copy.toml")]) == 0
-    altered = write_copy(tmp_path / "altered.xml", shift_body("link3", (1e-4, 0, 0)))
-    argv = ["verify", str(altered), "--ee", "end_effector", "--spec", str(tmp_path / "copy.toml")]
-    argv += [*E2E_ARGS, "--output-dir", str(tmp_path / "out")]
-    capsys.readouterr()
-    status = main(argv)
-    out = capsys.readouterr().out
-    report = (tmp_path / "out" / "verify-altered.md").read_text()
-    assert status == 1, out
-    assert "FAILED tests/test_spec_gate.py::test_mjcf_kinematics_match_the_reviewed_spec" in out
+    """link3 moved by 0.1 mm: exit 1, the report shows the reviewed and new offsets."""
+    run = altered_verify
+    assert run.status == 1, run.stdout + run.stderr
+    assert (
+        "FAILED tests/test_spec_gate.py::test_mjcf_kinematics_match_the_reviewed_spec" in run.stdout
+    )
+    assert run.stdout.splitlines()[-2].startswith("FAILED altered.xml --ee end_effector: 1 failed")
+    report = (run.output_dir / "verify-altered.md").read_text()
+    assert report.startswith("# Kinematics verification: `altered.xml`\n\n**FAILED**: ")
     assert report.count("| **FAIL** |") == 1
     failures = report[report.index("## Failed checks") : report.index("## Figures")]
     assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in failures
+    assert f"| checks | only the checks matching `-k {E2E_ARGS[-1]}`, not the whole" in report
+    figures = dict(
+        (line.split("|")[1].strip(" `"), float(line.split("|")[2]))
+        for line in report.splitlines()
+        if line.startswith("| `fk_worst")
+    )
+    # The rest of the suite still passes on the copy: its FKs agree to round-off.
+    assert set(figures) == {"fk_worst_position_m", "fk_worst_rotation_rad"}
+    assert max(figures.values()) <= 1e-12
+    assert "| skip | `test_continuity_mode_keeps_every_step_on_the_chapter_path" in report
+    chain = run.output_dir / "verify-altered-chain.png"
+    assert chain.read_bytes().startswith(PNG_SIGNATURE)
+    assert sorted(p.name for p in run.output_dir.iterdir()) == [chain.name, "verify-altered.md"]
 
 
 @pytest.mark.slow
@@ -328,6 +311,15 @@ def test_verify_passes_the_whole_suite_on_every_arm(
     outcome = verify(VerifyRequest(case.mjcf, case.end_effector, spec, output_dir=tmp_path))
     assert outcome.run.status == 0, [c.nodeid for c in outcome.run.suite.result.failed]
     assert outcome.run.suite.result.count(Outcome.PASSED) > 100
+    report = outcome.report.read_text()
+    assert "**PASSED**" in report
+    assert "| checks | the whole suite |" in report
+    if spec is not None:
+        # The CX4: the chapter-path test records its joint values, drawn beside the chain.
+        assert [p.name for p in outcome.plots] == [
+            "verify-cx4_a601c_simulation-chain.png",
+            "verify-cx4_a601c_simulation-jump-path.png",
+        ]
 
 
 @pytest.mark.slow
