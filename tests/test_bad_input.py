@@ -27,6 +27,7 @@ pytestmark = pytest.mark.selftest
 CX4 = str(CX4_MJCF)
 EE = ("--ee", "end_effector")
 ZERO = ("0",) * 6
+IK = ("ik", CX4, *EE, "0", "0", "0.5")  # a reachable target; the cases add the bad option
 
 
 def write(tmp_path: Path, name: str, text: str) -> str:
@@ -163,27 +164,27 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         "bad IK target: position has non-finite values [0.0, -inf, 0.0]",
     ),
     "damping 0": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--solver", "dls-mujoco", "--damping", "0"],
+        lambda p: [*IK, "--solver", "dls-mujoco", "--damping", "0"],
         "solver 'dls-mujoco': damping=0.0 is invalid, must be a finite number > 0",
     ),
     "negative damping": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--solver", "dls-numeric", "--damping", "-1"],
+        lambda p: [*IK, "--solver", "dls-numeric", "--damping", "-1"],
         "solver 'dls-numeric': damping=-1.0 is invalid",
     ),
     "max iterations 0": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--max-iterations", "0"],
+        lambda p: [*IK, "--max-iterations", "0"],
         "solver 'ours': max_iterations=0 is invalid, must be an integer >= 1",
     ),
     "tolerance 0": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--tolerance", "0"],
+        lambda p: [*IK, "--tolerance", "0"],
         "solver 'ours': tolerance=0.0 is invalid, must be a finite number > 0",
     ),
     "parameter the solver does not have": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--damping", "0.1"],
+        lambda p: [*IK, "--damping", "0.1"],
         "solver 'ours': damping=0.1 is invalid, it is not a parameter of this solver (valid: ",
     ),
     "unknown solver": (
-        lambda p: ["ik", CX4, *EE, "0", "0", "0.5", "--solver", "newton"],
+        lambda p: [*IK, "--solver", "newton"],
         "unknown solver 'newton'; solvers: ikpy, ikpy-pose, ikpy-regularized, dls-numeric, "
         "dls-mujoco, ours",
     ),

@@ -23,35 +23,30 @@ def test_text_and_bytes_are_written_whole(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.md", "b.png"]
 
 
-def test_failed_replace_keeps_the_old_file_and_removes_the_temporary(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+@pytest.mark.parametrize(
+    ("failure", "raised", "message"),
+    [
+        (PermissionError(13, "Permission denied"), OutputError, r"report\.md'?: Permission denied"),
+        (KeyboardInterrupt(), KeyboardInterrupt, None),
+    ],
+    ids=["OSError", "interrupt"],
+)
+def test_failed_write_keeps_the_old_file_and_removes_the_temporary(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    failure: BaseException,
+    raised: type[BaseException],
+    message: str | None,
 ) -> None:
-    """If the final rename fails, the previous report is untouched and nothing is left over."""
+    """A failed rename (OutputError naming the file) or an interrupt leaves the old file whole."""
     target = tmp_path / "report.md"
     target.write_text("old report\n")
 
-    def refuse(src: str, dst: str) -> None:
-        raise PermissionError(13, "Permission denied")
+    def fail(src: str, dst: str) -> None:
+        raise failure
 
-    monkeypatch.setattr(os, "replace", refuse)
-    with pytest.raises(OutputError, match=r"report\.md'?: Permission denied"):
-        write_atomic(target, "new report\n")
-    assert target.read_text() == "old report\n"
-    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
-
-
-def test_interrupted_write_leaves_no_half_file(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """An interrupt (not an OSError) during the write propagates and leaves the old file."""
-    target = tmp_path / "report.md"
-    target.write_text("old report\n")
-
-    def interrupt(src: str, dst: str) -> None:
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(os, "replace", interrupt)
-    with pytest.raises(KeyboardInterrupt):
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(raised, match=message):
         write_atomic(target, "new report\n")
     assert target.read_text() == "old report\n"
     assert [p.name for p in tmp_path.iterdir()] == ["report.md"]
