@@ -40,6 +40,8 @@ def check_bounds(arm: Arm, name: SolverName, data: st.DataObject) -> None:
 
 
 @pytest.mark.parametrize("name", FAST_SOLVERS)
+# Unreachable targets near the edge cost ours its 200 restarts (~0.15 s): fewer examples in ci.
+@settings(max_examples=budget(dev=10, ci=50, thorough=1000))
 @given(data=st.data())
 def test_fast_solvers_stay_inside_the_limits_for_any_target(
     arm: Arm, name: SolverName, data: st.DataObject

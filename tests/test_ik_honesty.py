@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematics.arm import Arm
-from kinematics.ik import SolverName, Target
+from kinematics.ik import SolverName, Target, make_solver
 from kinematics.transforms import rotation_angle
 from kinematics.workspace import outer_sphere
 from tests.ik_cases import FAST_SOLVERS, POSE_SOLVERS, SLOW_SOLVERS, suite_solver
@@ -55,7 +55,9 @@ def test_reported_errors_are_the_true_fk_errors(arm: Arm, data: st.DataObject) -
     q = data.draw(joint_configs(arm.spec), label="q")
     pose = arm.hand(q)
     pose[:3, 3] += data.draw(st.floats(-0.05, 0.05), label="offset")  # maybe off the workspace
-    result = suite_solver(arm, SolverName.OURS).solve(pose)
+    # Restarts do not change how an error is reported; offset poses are often unreachable and
+    # would spend the default 200 of them.
+    result = make_solver(SolverName.OURS, arm, max_restarts=3).solve(pose)
     reached = arm.hand(result.q)
     assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - pose[:3, 3])) <= AGREEMENT
     assert result.orientation_error is not None

@@ -36,10 +36,10 @@ from kinematics.workspace import outer_sphere
 # Damping range of the LM step [m^2]: tiny at the bottom so the last steps are Gauss-Newton.
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e2
-# An attempt has stalled when its accepted steps cut the squared error by less than 0.1 %
+# An attempt has stalled when its accepted steps cut the squared error by less than 1 %
 # over this many steps (a local minimum with residual, or a limit it cannot leave).
-_STALL_WINDOW = 10
-_STALL_GAIN = 1e-3
+_STALL_WINDOW = 5
+_STALL_GAIN = 1e-2
 # Restart candidates drawn per restart, and the length that weighs 1 rad of orientation error
 # against position error when scoring them [m/rad].
 _RESTART_BATCH = 64
@@ -70,7 +70,7 @@ class OurSolver:
         tolerance: float = 1e-9,
         orientation_tolerance: float = 1e-9,
         max_iterations: int = 100,
-        max_restarts: int = 50,
+        max_restarts: int = 200,
         continuity: bool = False,
         seed_gain: float = 0.5,
         limit_gain: float = 0.05,
@@ -135,14 +135,20 @@ class OurSolver:
         )
 
     def _restart_point(self, goal: Target, rng: np.random.Generator) -> np.ndarray:
-        """The best of a batch of uniform draws inside the limits, scored by task error.
+        """The best of a batch of draws inside the limits, scored by task error.
 
-        Scoring a batch with the vectorised hand FK costs about as much as two LM iterations
-        and starts the next attempt near the target instead of anywhere in joint space.
+        Half the draws are uniform; in the other half each joint sits on one of its limits
+        with probability 1/4, because poses reached with several joints on their limits have
+        tiny basins that uniform draws almost never land in. Scoring the batch with the
+        vectorised hand FK costs about as much as two LM iterations and starts the next
+        attempt near the target instead of anywhere in joint space.
         """
-        candidates = rng.uniform(
-            self._draw_lower, self._draw_upper, size=(_RESTART_BATCH, self._draw_lower.shape[0])
-        )
+        shape = (_RESTART_BATCH, self._draw_lower.shape[0])
+        candidates = rng.uniform(self._draw_lower, self._draw_upper, size=shape)
+        corner = rng.random(shape)
+        corner[: _RESTART_BATCH // 2] = 0.5  # the uniform half
+        candidates = np.where(corner < 0.125, self._draw_lower, candidates)
+        candidates = np.where(corner > 0.875, self._draw_upper, candidates)
         poses = self.arm.hand(candidates)
         score = np.linalg.norm(poses[:, :3, 3] - goal.position, axis=1)
         if goal.rotation is not None:
