@@ -1,0 +1,85 @@
+"""What a benchmark records in ``benchmark.extra_info``, shared by the writer and the reader.
+
+The benchmarks in ``benchmarks/`` call :func:`ik_extra_info` / :func:`fk_extra_info`; the report
+reads the same keys back from pytest-benchmark's JSON, so the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from enum import StrEnum
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from kinematics.ik.result import IKResult
+
+
+class Group(StrEnum):
+    """The benchmark groups (pytest-benchmark's ``group``), in report order."""
+
+    IK_PICK = "ik-pick"
+    IK_SAMPLED = "ik-sampled"
+    FK = "fk"
+
+
+# Every group holds a row of this name, the ikpy measurement the group's speed-ups divide:
+# position-only IK in the IK groups, ikpy's FK in the FK group.
+REFERENCE_ROW = "ikpy"
+# MuJoCo's FK of one configuration: the cross-machine control (compiled C under a thin adapter).
+CONTROL_GROUP = Group.FK
+CONTROL_ROW = "mujoco"
+
+GROUP_TITLES: dict[str, str] = {
+    Group.IK_PICK: "IK at the chapter's PICK target from the zero seed",
+    Group.IK_SAMPLED: "IK over a fixed set of FK-sampled targets from the zero seed",
+    Group.FK: "Forward kinematics",
+}
+
+
+def ik_extra_info(row: str, results: Sequence[IKResult]) -> dict[str, Any]:
+    """``extra_info`` of an IK benchmark whose call solved ``results`` (one per target).
+
+    Args:
+        row: the row's name in the report (solver name, ``-pose`` for pose targets).
+        results: the results of one benchmarked call, already judged by MuJoCo FK.
+
+    Returns:
+        JSON-ready values: worst and median position error [m], worst orientation error
+        [rad] (pose targets) or None, solved count, target count and the tolerance [m].
+    """
+    errors = np.array([r.position_error for r in results])
+    angles = [r.orientation_error for r in results if r.orientation_error is not None]
+    return {
+        "row": row,
+        "unit": "target" if len(results) > 1 else "solve",
+        "units": len(results),
+        "error_m": float(errors.max()),
+        "median_error_m": float(np.median(errors)),
+        "orientation_error_rad": float(max(angles)) if angles else None,
+        "solved": sum(r.converged for r in results),
+        "tolerance_m": results[0].tolerance,
+        "iterations": float(np.mean([r.iterations for r in results])),
+    }
+
+
+def fk_extra_info(row: str, configurations: int, error_m: float | None) -> dict[str, Any]:
+    """``extra_info`` of an FK benchmark.
+
+    Args:
+        row: the FK back end's name in the report.
+        configurations: configurations evaluated by one benchmarked call.
+        error_m: largest position disagreement with MuJoCo's FK [m], None for MuJoCo itself.
+    """
+    return {
+        "row": row,
+        "unit": "configuration",
+        "units": configurations,
+        "error_m": error_m,
+        "median_error_m": None,
+        "orientation_error_rad": None,
+        "solved": None,
+        "tolerance_m": None,
+        "iterations": None,
+    }
