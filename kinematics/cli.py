@@ -11,6 +11,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from kinematics.bench.runner import Mode, Timing, run_benchmarks
 from kinematics.errors import KinematicsError
 from kinematics.extract import extract_spec, load_model
 from kinematics.spec import save_spec, spec_to_toml
@@ -45,6 +46,47 @@ def _cmd_spec(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    mode = Mode.QUICK if args.quick else Mode.FULL
+    outcome = run_benchmarks(
+        Path(args.output_dir), Timing.for_mode(mode), save=args.save, keyword=args.k
+    )
+    if outcome.status != 0:
+        print(
+            f"kinematics: benchmarks failed (pytest exit status {outcome.status}); "
+            "no report written, nothing saved",
+            file=sys.stderr,
+        )
+        return 1
+    for path in (outcome.markdown, outcome.json, outcome.chart, *outcome.saved):
+        print(f"wrote {path}")
+    return 0
+
+
+def _add_bench_parser(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    bench = commands.add_parser(
+        "bench",
+        help="time the IK solvers and FK back ends",
+        description="Run the pytest-benchmark suite (benchmarks/) and write benchmark.md, "
+        "benchmark.json and benchmark.png into the output folder.",
+    )
+    bench.add_argument(
+        "--quick", action="store_true", help="fewer rounds: a check in well under a minute"
+    )
+    bench.add_argument(
+        "--save",
+        metavar="NAME",
+        help="also keep the run in OUTPUT_DIR/benchmarks (pytest-benchmark numbers every save)",
+    )
+    bench.add_argument(
+        "--output-dir", default="reports", help="reports folder (default: %(default)s)"
+    )
+    bench.add_argument(
+        "-k", metavar="EXPR", help="only benchmarks matching this pytest -k expression"
+    )
+    bench.set_defaults(handler=_cmd_bench)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``kinematics`` command."""
     parser = argparse.ArgumentParser(
@@ -62,6 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     spec.add_argument("--ee", required=True, help="end-effector site or body name")
     spec.add_argument("-o", "--output", help="spec file to write (default: standard output)")
     spec.set_defaults(handler=_cmd_spec)
+    _add_bench_parser(commands)
     return parser
 
 

@@ -119,3 +119,30 @@ class UnknownSolverError(KinematicsError):
     def __init__(self, name: str, valid: Iterable[str]) -> None:
         self.name = name
         super().__init__(f"unknown solver {name!r}; solvers: {', '.join(valid)}")
+
+
+class BenchmarkRunError(KinematicsError):
+    """A benchmark run named by the user matches no saved run, or more than one."""
+
+    def __init__(self, ref: str, problem: str, candidates: Iterable[str]) -> None:
+        self.ref = ref
+        self.candidates = list(candidates)
+        listed = ", ".join(self.candidates) if self.candidates else "(none)"
+        super().__init__(f"benchmark run {ref!r}: {problem}: {listed}")
+
+
+class BenchmarkFileError(KinematicsError):
+    """A benchmark results file or the benchmark suite is missing, unreadable or malformed."""
+
+    def __init__(self, path: str | Path, problem: str) -> None:
+        self.path = Path(path)
+        self.problem = problem
+        super().__init__(f"benchmark file {str(self.path)!r}: {problem}")
+
+
+class BenchmarkOptionError(KinematicsError):
+    """A benchmark option (regression threshold, run name) has an invalid value."""
+
+    def __init__(self, option: str, value: object, requirement: str) -> None:
+        self.option = option
+        super().__init__(f"{option}={value!r} is invalid, {requirement}")

@@ -1,5 +1,7 @@
-"""Benchmarks of the IK solvers and FK back ends.
+"""Benchmarks of the IK solvers and FK back ends: running them and reporting the results.
 
 The measurements themselves are the pytest-benchmark tests in ``benchmarks/``; this package
-holds what they record (:mod:`~kinematics.bench.schema`, :mod:`~kinematics.bench.machine`).
+runs them (:mod:`~kinematics.bench.runner`), reads pytest-benchmark's JSON
+(:mod:`~kinematics.bench.results`) and writes the report (:mod:`~kinematics.bench.report`,
+:mod:`~kinematics.bench.chart`).
 """

@@ -1,0 +1,210 @@
+"""The Markdown benchmark report: machine header, one table per group, and the floors.
+
+Everything is derived from one pytest-benchmark JSON run, so a report can be regenerated from
+a saved run and two reports built from the same JSON are identical.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+from kinematics.bench.results import BenchRow, BenchRun
+from kinematics.bench.schema import GROUP_TITLES, REFERENCE_ROW, Group
+from kinematics.bench.text import (
+    DASH,
+    duration,
+    factor,
+    markdown_table,
+    percent,
+    scientific,
+)
+
+# The chapter's timing of PICK (10 runs, ikpy 4.0.0): ikpy and DLS with mj_jacSite [s], and
+# the DLS error [m] at its tolerance 1e-4.
+CHAPTER_IKPY_S = 17.6e-3
+CHAPTER_DLS_MUJOCO_S = 0.96e-3
+CHAPTER_DLS_ERROR_M = 8.4e-5
+# The issue's floors for our solver at PICK, and its accuracy there.
+OURS_FLOOR = 50.0
+OURS_GOAL = 100.0
+OURS_ERROR_M = 1e-9
+
+_COLUMNS = (
+    "row",
+    "median",
+    "IQR",
+    "rounds",
+    "ops/s",
+    "error (worst)",
+    "success",
+    "tolerance",
+    "speed-up vs ikpy",
+    "time / MuJoCo FK",
+)
+
+
+class Verdict(StrEnum):
+    """How a measured figure stands against its floor."""
+
+    MET = "met"
+    MISSED = "missed"
+    NOT_MEASURED = "not measured"
+
+
+@dataclass(frozen=True)
+class Floor:
+    """One floor of the issue, with what the run measured.
+
+    Attributes:
+        claim: what is claimed, with the measured figure.
+        verdict: met, missed, or not measured.
+    """
+
+    claim: str
+    verdict: Verdict
+
+
+def speed_up(run: BenchRun, row: BenchRow) -> float | None:
+    """How many times faster than its group's ikpy row (same run), or None."""
+    ratio = run.per_reference(row)
+    return None if ratio is None else 1.0 / ratio
+
+
+def floors(run: BenchRun) -> list[Floor]:
+    """The chapter's and the issue's floors, judged on this run."""
+    out: list[Floor] = []
+    chapter = CHAPTER_IKPY_S / CHAPTER_DLS_MUJOCO_S
+    dls = run.find(Group.IK_PICK, "dls-mujoco")
+    if dls is None or (dls_speed := speed_up(run, dls)) is None:
+        out.append(Floor("DLS with mj_jacSite vs ikpy at PICK", Verdict.NOT_MEASURED))
+    else:
+        out.append(
+            Floor(
+                f"DLS with mj_jacSite vs ikpy at PICK: {factor(dls_speed)} at "
+                f"{scientific(dls.error_m, 'm')} (chapter: {chapter:.0f}x, "
+                f"{duration(CHAPTER_DLS_MUJOCO_S)} vs {duration(CHAPTER_IKPY_S)}, at "
+                f"{scientific(CHAPTER_DLS_ERROR_M, 'm')})",
+                Verdict.MET if dls_speed > chapter else Verdict.MISSED,
+            )
+        )
+    ours = run.find(Group.IK_PICK, "ours")
+    if ours is None or (ours_speed := speed_up(run, ours)) is None:
+        out.append(Floor("ours vs ikpy position-only at PICK", Verdict.NOT_MEASURED))
+    else:
+        accurate = ours.error_m is not None and ours.error_m <= OURS_ERROR_M
+        goal = "goal met" if ours_speed >= OURS_GOAL else f"goal {OURS_GOAL:.0f}x missed"
+        out.append(
+            Floor(
+                f"ours vs ikpy position-only at PICK: {factor(ours_speed)} at "
+                f"{scientific(ours.error_m, 'm')} (floor {OURS_FLOOR:.0f}x at <= "
+                f"{scientific(OURS_ERROR_M, 'm')}; {goal})",
+                Verdict.MET if accurate and ours_speed >= OURS_FLOOR else Verdict.MISSED,
+            )
+        )
+    for name in ("ours", "ours-pose"):
+        row = run.find(Group.IK_SAMPLED, name)
+        if row is None or row.success_rate is None:
+            out.append(Floor(f"{name} on the sampled targets", Verdict.NOT_MEASURED))
+            continue
+        out.append(
+            Floor(
+                f"{name} on the {row.units} sampled targets: {percent(row.success_rate)} "
+                f"solved to {scientific(row.tolerance_m, 'm')} (floor 100 %)",
+                Verdict.MET if row.solved == row.units else Verdict.MISSED,
+            )
+        )
+    return out
+
+
+def render_report(run: BenchRun, *, json_name: str = "benchmark.json") -> str:
+    """The whole report as Markdown.
+
+    Args:
+        run: the run.
+        json_name: the JSON file the report is built from (named in the header).
+    """
+    parts = [_header(run, json_name), _machine(run)]
+    parts += [_group(run, group) for group in run.groups()]
+    parts.append(_floors(run))
+    return "\n".join(parts)
+
+
+def _header(run: BenchRun, json_name: str) -> str:
+    t = run.timing
+    warmup = t.get("warmup")
+    timing = (
+        f"at least {t.get('min_rounds', '?')} rounds and {t.get('max_time', '?')} s per "
+        f"benchmark, rounds of at least {duration(float(t.get('min_time', 0)))}, "
+        f"warm-up {'on' if warmup else 'off'}, garbage collector "
+        f"{'off' if t.get('disable_gc') else 'on'}, timer {t.get('timer', '?')}"
+    )
+    return (
+        "# Benchmark report\n\n"
+        f"Written by `kinematics bench` from `{json_name}` (pytest-benchmark "
+        f"{run.pytest_benchmark}); run {run.datetime}, commit {run.commit}.\n\n"
+        f"Timing: {timing}. Medians and IQRs are per unit of work (one solve, one target of "
+        "a set, one configuration of a batch). Speed-ups divide the group's ikpy median by the "
+        "row's; the last column divides the row's median by MuJoCo FK's, both from this run, "
+        "so they compare across machines. Errors and success are judged by MuJoCo FK.\n"
+    )
+
+
+def _machine(run: BenchRun) -> str:
+    m = run.machine
+    cores = DASH if m.cores is None else str(m.cores)
+    load = DASH if m.load_average is None else f"{m.load_average:.2f}"
+    rows = [
+        ["CPU", f"{m.cpu} ({cores} cores)"],
+        ["system", m.system],
+        ["Python", m.python],
+        ["numpy", f"{m.version('numpy')} (BLAS: {m.blas})"],
+        ["ikpy / mujoco / scipy", " / ".join(m.version(p) for p in ("ikpy", "mujoco", "scipy"))],
+        ["load average at start (1 min)", load],
+    ]
+    return "## Machine\n\n" + markdown_table(["", ""], rows, numeric=False)
+
+
+def _group(run: BenchRun, group: str) -> str:
+    rows = run.in_group(group)
+    title = GROUP_TITLES.get(group, group)
+    units = {(r.unit, r.units) for r in rows if r.units > 1}
+    note = "".join(
+        f" One round of a `{unit}` row handles {count} {unit}s; its times are per {unit}."
+        for unit, count in sorted(units)
+    )
+    if not any(r.row == REFERENCE_ROW for r in rows):
+        note += " No ikpy row in this group: no speed-ups."
+    table = markdown_table(_COLUMNS, [_cells(run, r) for r in rows])
+    intro = f"{note.strip()}\n\n" if note else ""
+    return f"## {title} (`{group}`)\n\n{intro}{table}"
+
+
+def _cells(run: BenchRun, row: BenchRow) -> list[str]:
+    error = scientific(row.error_m, "m")
+    if row.orientation_error_rad is not None:
+        error += f", {scientific(row.orientation_error_rad, 'rad')}"
+    if row.median_error_m is not None and row.units > 1:
+        error += f" (median {scientific(row.median_error_m, 'm')})"
+    success = (
+        DASH
+        if row.success_rate is None
+        else f"{percent(row.success_rate)} ({row.solved}/{row.units})"
+    )
+    return [
+        row.row,
+        duration(row.median_s),
+        duration(row.iqr_s),
+        str(row.rounds),
+        f"{row.ops:,.0f}",
+        error,
+        success,
+        scientific(row.tolerance_m, "m"),
+        factor(speed_up(run, row)),
+        factor(run.per_control(row)),
+    ]
+
+
+def _floors(run: BenchRun) -> str:
+    lines = [f"- {f.claim}: **{f.verdict.value}**" for f in floors(run)]
+    return "## Floors\n\n" + "\n".join(lines) + "\n"

@@ -1,0 +1,199 @@
+"""``kinematics bench``: run the pytest-benchmark suite in a subprocess and write the reports.
+
+The suite in ``benchmarks/`` is the only place anything is measured; this module only builds
+its pytest command line (timing options, JSON output, optional saving into pytest-benchmark's
+storage) and turns the JSON into ``benchmark.md`` and ``benchmark.png``. Every report file is
+replaced atomically, and nothing is written when a benchmark fails.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from enum import StrEnum
+from pathlib import Path
+
+from kinematics.bench.chart import draw_chart
+from kinematics.bench.files import publish, write_atomically, write_text_atomically
+from kinematics.bench.report import render_report
+from kinematics.bench.results import load_run
+from kinematics.bench.storage import check_save_name, saved_runs
+from kinematics.errors import BenchmarkFileError
+
+SUITE = "benchmarks"
+JSON_NAME = "benchmark.json"
+MARKDOWN_NAME = "benchmark.md"
+CHART_NAME = "benchmark.png"
+STORAGE_NAME = "benchmarks"
+
+
+class Mode(StrEnum):
+    """How long to measure."""
+
+    QUICK = "quick"  # a sanity check of the figures: well under a minute
+    FULL = "full"  # the committed report: stable medians, a few minutes
+
+
+@dataclass(frozen=True)
+class Timing:
+    """pytest-benchmark's timing options.
+
+    Attributes:
+        min_rounds: rounds per benchmark at least, whatever they cost.
+        max_time_s: time per benchmark to fill with rounds [s] (exceeded when min_rounds
+            rounds take longer).
+        min_time_s: time a round must last at least [s]; pytest-benchmark packs fast calls
+            into rounds of several iterations to reach it, so microsecond calls are not
+            dominated by the timer's own overhead.
+        warmup: run one untimed round first (imports, caches, allocator).
+    """
+
+    min_rounds: int
+    max_time_s: float
+    min_time_s: float
+    warmup: bool = True
+
+    @classmethod
+    def for_mode(cls, mode: Mode) -> Timing:
+        """The preset of a mode (quick: ~20 s, full: ~2 min on a 2-core machine)."""
+        if mode is Mode.QUICK:
+            return cls(min_rounds=5, max_time_s=0.3, min_time_s=1e-3)
+        # 30 rounds give the median and quartiles of the slowest rows (ikpy over 50 targets,
+        # ~1 s a round) a few percent of spread; 3 s fill the fast rows with thousands.
+        return cls(min_rounds=30, max_time_s=3.0, min_time_s=1e-3)
+
+    def pytest_args(self) -> list[str]:
+        """The pytest-benchmark options for this timing."""
+        args = [
+            f"--benchmark-min-rounds={self.min_rounds}",
+            f"--benchmark-max-time={self.max_time_s!r}",
+            f"--benchmark-min-time={self.min_time_s!r}",
+        ]
+        if self.warmup:
+            # One iteration of warm-up = one round, however many iterations a round packs.
+            args += ["--benchmark-warmup=on", "--benchmark-warmup-iterations=1"]
+        return args
+
+
+@dataclass(frozen=True)
+class BenchOutcome:
+    """What a benchmark run produced.
+
+    Attributes:
+        status: pytest's exit status (0: every benchmark passed its checks).
+        markdown: the report written, or None when the run failed.
+        json: pytest-benchmark's JSON written, or None.
+        chart: the PNG written, or None.
+        saved: runs added to the storage by ``--save`` (none when the run failed: a failed
+            run's partial save is removed again).
+    """
+
+    status: int
+    markdown: Path | None = None
+    json: Path | None = None
+    chart: Path | None = None
+    saved: tuple[Path, ...] = ()
+
+
+def source_root() -> Path:
+    """The source checkout holding this package and the benchmark suite."""
+    return Path(__file__).resolve().parents[2]
+
+
+def pytest_command(
+    json_path: Path,
+    timing: Timing,
+    storage: Path,
+    *,
+    save: str | None = None,
+    keyword: str | None = None,
+) -> list[str]:
+    """The pytest invocation of a benchmark run (to be run in the source root).
+
+    Args:
+        json_path: where pytest-benchmark writes its JSON.
+        timing: timing options.
+        storage: pytest-benchmark storage folder (used with ``save``).
+        save: name to save the run under in ``storage``, or None.
+        keyword: pytest ``-k`` expression selecting benchmarks, or None for all.
+    """
+    command = [
+        sys.executable,
+        "-m",
+        "pytest",
+        SUITE,
+        "-p",
+        "no:cacheprovider",
+        # pyproject.toml disables timing for the plain-pytest smoke run; this re-enables it.
+        "--benchmark-enable",
+        f"--benchmark-json={json_path}",
+        "--benchmark-columns=median,iqr,rounds,iterations,ops",
+        *timing.pytest_args(),
+    ]
+    if save is not None:
+        command += [f"--benchmark-storage=file://{storage}", f"--benchmark-save={save}"]
+    if keyword is not None:
+        command += ["-k", keyword]
+    return command
+
+
+def run_benchmarks(
+    output_dir: Path,
+    timing: Timing,
+    *,
+    save: str | None = None,
+    keyword: str | None = None,
+    root: Path | None = None,
+) -> BenchOutcome:
+    """Run the benchmark suite and write ``benchmark.{md,json,png}`` into ``output_dir``.
+
+    Args:
+        output_dir: the reports folder (saved runs go to its ``benchmarks/`` subfolder).
+        timing: timing options (see :meth:`Timing.for_mode`).
+        save: also keep the run in pytest-benchmark's storage under this name.
+        keyword: run only the benchmarks matching this pytest ``-k`` expression.
+        root: the source checkout (default: the one holding this package).
+
+    Raises:
+        BenchmarkFileError: no benchmark suite under ``root``.
+        BenchmarkOptionError: a ``save`` name that is not a portable file name.
+    """
+    root = source_root() if root is None else root
+    if not (root / SUITE).is_dir():
+        raise BenchmarkFileError(
+            root / SUITE, "no benchmark suite here; run `kinematics bench` from a source checkout"
+        )
+    if save is not None:
+        check_save_name(save)
+    output_dir = output_dir.resolve()
+    output_dir.mkdir(parents=True, exist_ok=True)
+    storage = output_dir / STORAGE_NAME
+    before = set(saved_runs(storage))
+    fd, name = tempfile.mkstemp(dir=output_dir, prefix=f".{JSON_NAME}.", suffix=".tmp")
+    os.close(fd)
+    raw = Path(name)
+    try:
+        command = pytest_command(raw, timing, storage, save=save, keyword=keyword)
+        status = subprocess.run(command, cwd=root, check=False).returncode
+        added = tuple(sorted(set(saved_runs(storage)) - before))
+        if status != 0:
+            # pytest-benchmark saves even when checks fail; a failed run must not be compared.
+            for path in added:
+                path.unlink()
+            return BenchOutcome(status)
+        run = load_run(raw)
+        markdown, chart, json_path = (
+            output_dir / MARKDOWN_NAME,
+            output_dir / CHART_NAME,
+            output_dir / JSON_NAME,
+        )
+        write_text_atomically(markdown, render_report(run, json_name=JSON_NAME))
+        write_atomically(chart, lambda tmp: draw_chart(run, tmp))
+        # pytest-benchmark wrote its JSON to a temporary file beside the target: rename it.
+        publish(raw, json_path)
+        return BenchOutcome(status, markdown, json_path, chart, added)
+    finally:
+        raw.unlink(missing_ok=True)

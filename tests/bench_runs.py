@@ -1,0 +1,126 @@
+"""Synthetic pytest-benchmark JSON runs for the report and compare tests (no timing involved)."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+from typing import Any
+
+from kinematics.bench.machine import MACHINE_KEY
+
+# key "group/row" -> (median seconds per benchmarked call, units per call, solved or None)
+Rows = dict[str, tuple[float, int, int | None]]
+
+MACHINE = "Linux-CPython-3.11-64bit"
+
+# A run shaped like the real suite's: 50-target rounds, a 1,000-configuration batch.
+TYPICAL: Rows = {
+    "ik-pick/ikpy": (25e-3, 1, 1),
+    "ik-pick/dls-mujoco": (0.4e-3, 1, 1),
+    "ik-pick/ours": (0.25e-3, 1, 1),
+    "ik-sampled/ikpy": (1.0, 50, 48),
+    "ik-sampled/ours": (10e-3, 50, 50),
+    "ik-sampled/ours-pose": (50e-3, 50, 50),
+    "fk/ikpy": (30e-6, 1, None),
+    "fk/mujoco": (5e-6, 1, None),
+    "fk/hand-batched": (1.5e-3, 1000, None),
+}
+
+
+def synthetic_run(rows: Rows, *, cpu: str = "Test CPU 9000", cores: int = 8) -> dict[str, Any]:
+    """A pytest-benchmark JSON document with the given medians and this suite's extra_info."""
+    benchmarks = []
+    for key, (median, units, solved) in rows.items():
+        group, row = key.split("/")
+        iqr = 0.1 * median
+        benchmarks.append(
+            {
+                "group": group,
+                "name": f"test_{row}",
+                "fullname": f"benchmarks/test_{group}.py::test_{row}",
+                "params": None,
+                "param": None,
+                "extra_info": {
+                    "row": row,
+                    "unit": "configuration" if solved is None else "target",
+                    "units": units,
+                    "error_m": 2e-10 if solved is not None else 1e-16,
+                    "median_error_m": 1e-13 if solved is not None else None,
+                    "orientation_error_rad": None,
+                    "solved": solved,
+                    "tolerance_m": 1e-9 if solved is not None else None,
+                    "iterations": 8.0 if solved is not None else None,
+                },
+                "options": {
+                    "disable_gc": False,
+                    "timer": "perf_counter",
+                    "min_rounds": 30,
+                    "max_time": 3.0,
+                    "min_time": 0.001,
+                    "warmup": 1,
+                },
+                "stats": {
+                    "min": 0.9 * median,
+                    "max": 1.5 * median,
+                    "mean": median,
+                    "stddev": iqr,
+                    "rounds": 30,
+                    "median": median,
+                    "iqr": iqr,
+                    "q1": median - iqr / 2,
+                    "q3": median + iqr / 2,
+                    "iqr_outliers": 0,
+                    "stddev_outliers": 0,
+                    "outliers": "0;0",
+                    "ld15iqr": 0.9 * median,
+                    "hd15iqr": 1.5 * median,
+                    "ops": 1.0 / median,
+                    "total": 30 * median,
+                    "iterations": 1,
+                },
+            }
+        )
+    versions = {"numpy": "2.4.6", "scipy": "1.17.1", "ikpy": "4.2.1", "mujoco": "4.0.1"}
+    return {
+        "machine_info": {
+            "node": "test",
+            "python_implementation": "CPython",
+            "python_version": "3.11.7",
+            "system": "Linux",
+            "cpu": {"brand_raw": "from cpuinfo", "count": 2},
+            MACHINE_KEY: {
+                "cpu": cpu,
+                "cores": cores,
+                "python": "CPython 3.11.7",
+                "system": "Linux test x86_64",
+                "blas": "scipy-openblas 0.3.31",
+                "versions": versions,
+                "load_average": 0.25,
+            },
+        },
+        "commit_info": {"id": "0123456789abcdef0123", "dirty": False},
+        "benchmarks": benchmarks,
+        "datetime": "2026-01-01T00:00:00+00:00",
+        "version": "5.2.3",
+    }
+
+
+def slowed(run: dict[str, Any], factor: float, *, only: str | None = None) -> dict[str, Any]:
+    """A copy of a run with the medians (and quartiles) of one row, or all rows, times factor."""
+    doctored = copy.deepcopy(run)
+    for bench in doctored["benchmarks"]:
+        if only is None or f"{bench['group']}/{bench['extra_info']['row']}" == only:
+            stats = bench["stats"]
+            for field in ("median", "mean", "q1", "q3", "iqr", "min", "max"):
+                stats[field] *= factor
+            stats["ops"] /= factor
+    return doctored
+
+
+def save(storage: Path, stem: str, run: dict[str, Any], machine: str = MACHINE) -> Path:
+    """Write a run where pytest-benchmark's file storage would keep it."""
+    path = storage / machine / f"{stem}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(run), encoding="utf-8")
+    return path

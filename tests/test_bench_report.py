@@ -1,0 +1,172 @@
+"""The benchmark report: per-unit times, same-run speed-ups, floors, machine header, chart."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from kinematics.bench.chart import draw_chart
+from kinematics.bench.files import write_atomically, write_text_atomically
+from kinematics.bench.report import Verdict, floors, render_report
+from kinematics.bench.results import load_run, parse_run
+from kinematics.bench.schema import fk_extra_info, ik_extra_info
+from kinematics.errors import BenchmarkFileError
+from kinematics.ik import IKResult
+from tests.bench_runs import TYPICAL, slowed, synthetic_run
+
+
+def typical_report() -> str:
+    return render_report(parse_run(synthetic_run(TYPICAL), "typical.json"))
+
+
+def table_row(report: str, section: str, row: str) -> list[str]:
+    """The cells of a row in the table of the section whose heading contains ``section``."""
+    body = report.split(section, 1)[1].split("\n## ", 1)[0]
+    line = next(li for li in body.splitlines() if li.startswith(f"| {row} |"))
+    return [cell.strip() for cell in line.strip("|").split("|")]
+
+
+def test_set_rows_are_reported_per_target_with_speed_up_over_the_groups_ikpy_row() -> None:
+    """A 50-target round of 10 ms is 200 µs per target, 100x the ikpy row's 20 ms."""
+    cells = table_row(typical_report(), "(`ik-sampled`)", "ours")
+    assert cells[1] == "200 µs"
+    assert cells[2] == "20 µs"  # IQR, per target too
+    assert cells[-2] == "100x"
+    assert cells[-1] == "40x"  # 200 µs over MuJoCo FK's 5 µs
+
+
+def test_batched_fk_is_reported_per_configuration() -> None:
+    """1.5 ms for 1,000 configurations is 1.5 µs each: 20x ikpy's single-configuration FK."""
+    cells = table_row(typical_report(), "(`fk`)", "hand-batched")
+    assert cells[1] == "1.5 µs"
+    assert cells[-2] == "20x"
+
+
+def test_error_and_success_come_from_extra_info() -> None:
+    """Worst error, median error, solved count and tolerance are shown as recorded."""
+    cells = table_row(typical_report(), "(`ik-sampled`)", "ikpy")
+    assert cells[5] == "2.0e-10 m (median 1.0e-13 m)"
+    assert cells[6] == "96 % (48/50)"
+    assert cells[7] == "1.0e-09 m"
+
+
+def test_header_names_cpu_cores_python_numpy_blas_and_package_versions() -> None:
+    """The machine table carries what the timings depend on."""
+    report = typical_report()
+    for text in (
+        "| CPU | Test CPU 9000 (8 cores) |",
+        "| Python | CPython 3.11.7 |",
+        "| numpy | 2.4.6 (BLAS: scipy-openblas 0.3.31) |",
+        "| ikpy / mujoco / scipy | 4.2.1 / 4.0.1 / 1.17.1 |",
+        "| load average at start (1 min) | 0.25 |",
+        "commit 0123456789ab",
+        "at least 30 rounds and 3.0 s per benchmark",
+    ):
+        assert text in report
+
+
+@pytest.mark.parametrize(
+    ("ours_slowdown", "verdict", "goal"),
+    [
+        (1.0, Verdict.MET, "goal met"),
+        (2.0, Verdict.MET, "goal 100x missed"),
+        (3.0, Verdict.MISSED, ""),
+    ],
+)
+def test_ours_floor_is_50x_and_goal_100x_over_ikpy_at_pick(
+    ours_slowdown: float, verdict: Verdict, goal: str
+) -> None:
+    """Our solver at 100x meets floor and goal; at 50x only the floor; at 33x neither."""
+    run = parse_run(slowed(synthetic_run(TYPICAL), ours_slowdown, only="ik-pick/ours"), "x")
+    (ours,) = [f for f in floors(run) if f.claim.startswith("ours vs ikpy")]
+    assert ours.verdict is verdict
+    assert goal in ours.claim
+
+
+def test_chapter_dls_floor_compares_with_its_18x() -> None:
+    """dls-mujoco at 62.5x over ikpy beats the chapter's 18x (0.96 ms vs 17.6 ms)."""
+    (dls,) = [f for f in floors(parse_run(synthetic_run(TYPICAL), "x")) if "DLS" in f.claim]
+    assert dls.verdict is Verdict.MET
+    assert "62.5x" in dls.claim
+    assert "chapter: 18x, 960 µs vs 17.6 ms" in dls.claim
+
+
+def test_missing_rows_make_floors_not_measured_and_speed_ups_dashes() -> None:
+    """A run without ikpy rows (e.g. bench -k fk) reports what it has and says what it lacks."""
+    run = parse_run(synthetic_run({"fk/mujoco": (5e-6, 1, None)}), "x")
+    report = render_report(run)
+    assert table_row(report, "(`fk`)", "mujoco")[-2] == "—"
+    assert {f.verdict for f in floors(run)} == {Verdict.NOT_MEASURED}
+
+
+def test_extra_info_written_by_benchmarks_reads_back() -> None:
+    """ik_extra_info / fk_extra_info produce exactly what the reader parses."""
+    results = [
+        IKResult(np.zeros(6), True, e, None, 8, "ours", True, 1e-9, 1e-9) for e in (1e-10, 3e-10)
+    ]
+    doc = synthetic_run({"ik-sampled/ours": (1e-3, 2, 2), "fk/hand": (1e-4, 1, None)})
+    doc["benchmarks"][0]["extra_info"] = ik_extra_info("ours", results)
+    doc["benchmarks"][1]["extra_info"] = fk_extra_info("hand", 1, 2e-16)
+    ours, hand = parse_run(doc, "x").rows
+    assert (ours.row, ours.unit, ours.units, ours.solved) == ("ours", "target", 2, 2)
+    assert (ours.error_m, ours.median_error_m, ours.median_s) == (3e-10, 2e-10, 0.5e-3)
+    assert (hand.row, hand.error_m, hand.success_rate) == ("hand", 2e-16, None)
+
+
+def test_foreign_json_without_extra_info_reports_calls() -> None:
+    """Benchmarks of another suite fall back to their test names, one call per unit."""
+    doc = synthetic_run({"misc/x": (1e-3, 1, None)})
+    doc["benchmarks"][0]["extra_info"] = {}
+    del doc["machine_info"]["kinematics"]
+    run = parse_run(doc, "x")
+    assert (run.rows[0].row, run.rows[0].unit) == ("test_x", "call")
+    assert run.machine.cpu == "from cpuinfo"
+    assert "| test_x | 1 ms |" in render_report(run)
+
+
+@pytest.mark.parametrize(
+    ("content", "problem"),
+    [("{not json", "not readable as JSON"), ('{"machine_info": {}}', "not a pytest-benchmark")],
+)
+def test_unreadable_results_raise_benchmark_file_error(
+    tmp_path: Path, content: str, problem: str
+) -> None:
+    """A file that is not pytest-benchmark JSON is a typed error naming the file."""
+    path = tmp_path / "bad.json"
+    path.write_text(content)
+    with pytest.raises(BenchmarkFileError, match=problem) as info:
+        load_run(path)
+    assert "bad.json" in str(info.value)
+
+
+def test_chart_is_a_png_with_one_panel_per_group(tmp_path: Path) -> None:
+    """The chart is a PNG file, drawn without pyplot."""
+    path = tmp_path / "chart.png"
+    draw_chart(parse_run(synthetic_run(TYPICAL), "x"), path)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_atomic_write_keeps_the_old_file_when_writing_fails(tmp_path: Path) -> None:
+    """A failed write leaves the previous report intact and no temporary file behind."""
+    path = tmp_path / "benchmark.md"
+    write_text_atomically(path, "old")
+
+    def half_then_fail(temporary: Path) -> None:
+        temporary.write_text("half a rep")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        write_atomically(path, half_then_fail)
+    assert path.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["benchmark.md"]
+
+
+def test_report_is_a_function_of_the_json(tmp_path: Path) -> None:
+    """The same JSON gives the same report, whether read from a file or a document."""
+    doc = synthetic_run(TYPICAL)
+    path = tmp_path / "benchmark.json"
+    path.write_text(json.dumps(doc))
+    assert render_report(load_run(path)) == render_report(parse_run(doc, str(path)))
