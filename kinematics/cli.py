@@ -11,7 +11,10 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from kinematics.bench.runner import Mode, Timing, run_benchmarks
+from kinematics.bench.compare import DEFAULT_THRESHOLD_PERCENT, compare_runs, render_comparison
+from kinematics.bench.results import load_run
+from kinematics.bench.runner import STORAGE_NAME, Mode, Timing, run_benchmarks
+from kinematics.bench.storage import resolve_run
 from kinematics.errors import KinematicsError
 from kinematics.extract import extract_spec, load_model
 from kinematics.spec import save_spec, spec_to_toml
@@ -63,10 +66,18 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_compare(args: argparse.Namespace) -> int:
+    storage = Path(args.output_dir) / STORAGE_NAME
+    run_a, run_b = (load_run(resolve_run(ref, storage)) for ref in (args.run_a, args.run_b))
+    comparison = compare_runs(run_a, run_b, args.threshold)
+    sys.stdout.write(render_comparison(comparison))
+    return 1 if comparison.regressions else 0
+
+
 def _add_bench_parser(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     bench = commands.add_parser(
         "bench",
-        help="time the IK solvers and FK back ends",
+        help="time the IK solvers and FK back ends; compare saved runs",
         description="Run the pytest-benchmark suite (benchmarks/) and write benchmark.md, "
         "benchmark.json and benchmark.png into the output folder.",
     )
@@ -85,6 +96,34 @@ def _add_bench_parser(commands: argparse._SubParsersAction[argparse.ArgumentPars
         "-k", metavar="EXPR", help="only benchmarks matching this pytest -k expression"
     )
     bench.set_defaults(handler=_cmd_bench)
+    sub = bench.add_subparsers(metavar="SUBCOMMAND")
+    compare = sub.add_parser(
+        "compare",
+        help="compare two runs by machine-independent ratios; exit 1 on a regression",
+        description="Print two runs side by side with each row's median over its group's "
+        "ikpy median and over MuJoCo FK's median (both from the same run), and exit 1 when a "
+        "figure of RUN_B exceeds RUN_A's by more than the threshold.",
+    )
+    for name in ("run_a", "run_b"):
+        compare.add_argument(
+            name,
+            metavar=name.upper(),
+            help="a JSON file, or a saved run's number, name or stem (e.g. 3, baseline)",
+        )
+    compare.add_argument(
+        "--threshold",
+        type=float,
+        default=DEFAULT_THRESHOLD_PERCENT,
+        metavar="PERCENT",
+        help="largest allowed increase of a figure (default: %(default)g %%)",
+    )
+    compare.add_argument(
+        "--output-dir",
+        # SUPPRESS: without the option here, `bench --output-dir DIR compare` keeps DIR.
+        default=argparse.SUPPRESS,
+        help="reports folder whose benchmarks/ holds the saved runs (default: reports)",
+    )
+    compare.set_defaults(handler=_cmd_bench_compare)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -6,16 +6,18 @@ few seconds and says nothing about timings. The failure path replaces the subpro
 
 from __future__ import annotations
 
+import json
 import subprocess
 from pathlib import Path
 
 import pytest
 
+from kinematics.bench.compare import compare_runs
 from kinematics.bench.results import load_run
 from kinematics.bench.runner import Mode, Timing, pytest_command, run_benchmarks
 from kinematics.cli import main
 from kinematics.errors import BenchmarkFileError, BenchmarkOptionError
-from tests.bench_runs import MACHINE, TYPICAL, save, synthetic_run
+from tests.bench_runs import MACHINE, TYPICAL, save, slowed, synthetic_run
 
 # One round of each benchmark, no warm-up: enough to produce a real JSON file.
 TINY = Timing(min_rounds=1, max_time_s=1e-4, min_time_s=1e-5, warmup=False)
@@ -60,6 +62,9 @@ def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) 
     assert {r.row for r in run.rows} == {"ikpy", "mujoco", "hand", "hand-batched"}
     assert run.machine.version("mujoco") != "unknown"
     assert "| hand-batched |" in (tmp_path / "benchmark.md").read_text()
+    # The real JSON, doctored: MuJoCo FK 3x slower relative to ikpy must be flagged.
+    doctored = slowed(json.loads((tmp_path / "benchmark.json").read_text()), 3.0, only="fk/mujoco")
+    assert compare_runs(run, load_run(save(tmp_path, "doctored", doctored))).regressions
 
 
 def test_failed_benchmark_writes_no_report_and_keeps_no_partial_save(
