@@ -164,3 +164,4 @@ def test_runs_from_two_machines_show_both_machines(
     out = capsys.readouterr().out
     assert "Test CPU 9000, 8 cores" in out
     assert "Arm Neoverse, 64 cores" in out
+    assert out.count("load at start 0.25") == 2

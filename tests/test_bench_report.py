@@ -142,11 +142,17 @@ def test_unreadable_results_raise_benchmark_file_error(
     assert "bad.json" in str(info.value)
 
 
-def test_chart_is_a_png_with_one_panel_per_group(tmp_path: Path) -> None:
-    """The chart is a PNG file, drawn without pyplot."""
-    path = tmp_path / "chart.png"
-    draw_chart(parse_run(synthetic_run(TYPICAL), "x"), path)
-    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+def test_chart_is_a_png_that_grows_with_the_rows(tmp_path: Path) -> None:
+    """The chart is a PNG whose height follows the number of rows (one bar each)."""
+    heights = []
+    for rows in (1, 3):
+        path = tmp_path / f"chart{rows}.png"
+        keys = list(TYPICAL)[:rows]
+        draw_chart(parse_run(synthetic_run({k: TYPICAL[k] for k in keys}), "x"), path)
+        data = path.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        heights.append(int.from_bytes(data[20:24], "big"))  # IHDR height
+    assert heights[1] > heights[0]
 
 
 def test_atomic_write_keeps_the_old_file_when_writing_fails(tmp_path: Path) -> None:

@@ -187,7 +187,10 @@ def _describe(run: BenchRun) -> str:
     m = run.machine
     versions = ", ".join(f"{p} {m.version(p)}" for p in ("numpy", "ikpy", "mujoco", "scipy"))
     cores = "?" if m.cores is None else str(m.cores)
+    # Rows are timed one after another, so load from other processes during a run skews its
+    # ratios; the load at the start is the one hint a reader gets.
+    load = "?" if m.load_average is None else f"{m.load_average:.2f}"
     return (
         f"{run.source} ({run.datetime}, commit {run.commit}): {m.cpu}, {cores} cores, "
-        f"{m.python}, BLAS {m.blas}, {versions}"
+        f"{m.python}, BLAS {m.blas}, {versions}, load at start {load}"
     )

@@ -58,7 +58,7 @@ class Timing:
 
     @classmethod
     def for_mode(cls, mode: Mode) -> Timing:
-        """The preset of a mode (quick: ~20 s, full: ~2 min on a 2-core machine)."""
+        """The preset of a mode (quick: ~30 s, full: ~2 min on a 2-core machine)."""
         if mode is Mode.QUICK:
             return cls(min_rounds=5, max_time_s=0.3, min_time_s=1e-3)
         # 30 rounds give the median and quartiles of the slowest rows (ikpy over 50 targets,
