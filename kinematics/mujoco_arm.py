@@ -58,15 +58,14 @@ class MujocoArm:
             qpos.append(int(model.jnt_qposadr[jid]))
             dofs.append(int(model.jnt_dofadr[jid]))
         self._joint_ids = np.array(ids)
-        self._qpos = np.array(qpos)
-        self._dofs = np.array(dofs)
+        self._qpos: np.ndarray | slice = _as_slice(qpos)
+        self._dofs: np.ndarray | slice = _as_slice(dofs)
         kind, self._ee = resolve_end_effector(
             model, f"{spec.end_effector_kind}:{spec.end_effector}"
         )
         self._is_site = kind is FrameKind.SITE
         self._data = mujoco.MjData(model)
-        self._jacp = np.zeros((3, model.nv))
-        self._jacr = np.zeros((3, model.nv))
+        self._jac = np.zeros((6, model.nv))  # rows 0-2 jacp, 3-5 jacr, filled in place
 
     def _kinematics(self, q: np.ndarray) -> None:
         self._data.qpos[self._qpos] = q
@@ -120,11 +119,8 @@ class MujocoArm:
         self._kinematics(np.asarray(q))
         mujoco.mj_comPos(self.model, self._data)
         jac = mujoco.mj_jacSite if self._is_site else mujoco.mj_jacBody
-        jac(self.model, self._data, self._jacp, self._jacr, self._ee)
-        out = np.empty((6, self.spec.n_joints))
-        out[:3] = self._jacp[:, self._dofs]
-        out[3:] = self._jacr[:, self._dofs]
-        return self._pose(), out
+        jac(self.model, self._data, self._jac[:3], self._jac[3:], self._ee)
+        return self._pose(), self._jac[:, self._dofs].copy()
 
     def joint_axes(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Joint anchors and axes in the world frame (MuJoCo's ``xanchor`` / ``xaxis``).
@@ -138,3 +134,10 @@ class MujocoArm:
         self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
         ids = self._joint_ids
         return self._data.xanchor[ids].copy(), self._data.xaxis[ids].copy()
+
+
+def _as_slice(indices: list[int]) -> np.ndarray | slice:
+    """A slice for consecutive indices (the usual arm: cheaper to index), else an index array."""
+    if indices and indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return np.array(indices)

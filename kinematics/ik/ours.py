@@ -109,7 +109,7 @@ class OurSolver:
         """Solve from the seed; restart from random configurations if that attempt stalls."""
         goal = Target.parse(target)
         start = checked_seed(self.arm.spec, seed)
-        rng = np.random.default_rng(self.restart_seed)
+        rng: np.random.Generator | None = None  # made on the first restart: most solves need none
         # Beyond the workspace's outer sphere no configuration can do better: do not restart.
         restart_limit = self.max_restarts if self._may_reach(goal) else 0
         best_q, best_cost, iterations, restarts = start, np.inf, 0, 0
@@ -122,6 +122,7 @@ class OurSolver:
             if done or restarts >= restart_limit:
                 break
             restarts += 1
+            rng = rng or np.random.default_rng(self.restart_seed)
             q0 = self._restart_point(goal, rng)
         return evaluate(
             self.arm,

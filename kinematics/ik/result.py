@@ -83,10 +83,12 @@ def evaluate(
         restarts: random restarts the solver used.
     """
     q = np.array(q, dtype=float)
-    pose = arm.mujoco.forward(q)
-    position_error = float(np.linalg.norm(pose[:3, 3] - target.position))
     orientation_error = None
-    if target.rotation is not None:
+    if target.rotation is None:
+        position_error = float(np.linalg.norm(arm.mujoco.position(q) - target.position))
+    else:
+        pose = arm.mujoco.forward(q)
+        position_error = float(np.linalg.norm(pose[:3, 3] - target.position))
         orientation_error = float(rotation_angle(pose[:3, :3], target.rotation))
     spec = arm.spec
     within = bool(np.all(q >= spec.lower - BOUNDS_SLACK) and np.all(q <= spec.upper + BOUNDS_SLACK))
