@@ -1,8 +1,8 @@
 """Run this project's pytest suite against one arm in a fresh interpreter and read its results.
 
 ``kinematics verify`` is a front end to the very suite ``pytest`` runs, never a second copy of
-its checks: the suite is started as ``python -m pytest tests --mjcf ... --ee ... --spec ...``
-from the checkout that holds this package, with the hypothesis profile in
+its checks: the suite is started as ``python -m pytest --mjcf ... --ee ... --spec ...`` in
+the checkout that holds this package (its configured testpaths), with the hypothesis profile in
 ``HYPOTHESIS_PROFILE`` and, on request, pytest-xdist's ``-n``. Tests marked ``selftest``
 (checks of this program itself, which do not depend on ``--mjcf``) are left out: among them
 are the tests that run ``kinematics verify``, which would otherwise recurse.
@@ -85,7 +85,6 @@ def find_suite() -> Path:
 
 
 def pytest_command(
-    suite: Path,
     *,
     mjcf: Path,
     end_effector: str,
@@ -96,30 +95,29 @@ def pytest_command(
     """The command line that runs the suite on one arm.
 
     Args:
-        suite: the checkout (see :func:`find_suite`).
         mjcf: MJCF file of the arm.
         end_effector: end-effector site or body name.
         spec: reviewed spec to gate the MJCF against.
         junit: where pytest writes its JUnit XML.
         options: workers and selection (the profile goes in the environment).
     """
+    # No test paths: from the checkout pytest collects its configured testpaths, exactly the
+    # tests a plain `pytest` there runs.
     command = [
         sys.executable,
         "-m",
         "pytest",
-        str(suite / "tests"),
         "-q",
         # The cache only serves --lf/--ff; without it a run writes nothing into the checkout.
         "-p",
         "no:cacheprovider",
         "-m",
         f"not {SELFTEST_MARKER}",
-        "--mjcf",
-        str(mjcf.resolve()),
-        "--ee",
-        end_effector,
-        "--spec",
-        str(spec.resolve()),
+        # One token each: a separate value would look like a test path to pytest's first
+        # pass over the arguments, before the suite's conftest has declared these options.
+        f"--mjcf={mjcf.resolve()}",
+        f"--ee={end_effector}",
+        f"--spec={spec.resolve()}",
         f"--junitxml={junit}",
     ]
     if options.workers is not None:
@@ -155,7 +153,7 @@ def run_suite(
     with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
         junit = Path(tmp) / "junit.xml"
         command = pytest_command(
-            suite, mjcf=mjcf, end_effector=end_effector, spec=spec, junit=junit, options=options
+            mjcf=mjcf, end_effector=end_effector, spec=spec, junit=junit, options=options
         )
         proc = subprocess.run(
             command, cwd=suite, env=env, capture_output=True, text=True, check=False

@@ -16,11 +16,12 @@ from tests.network_guard import guarded_env, guarded_processes
 from tests.test_mutations import shift_body, write_copy
 
 # The end-to-end verify run of the default suite checks the command's mechanics, so it runs a
-# part of the suite in the dev profile: the gate, checks that record figures (the FK
-# batches), property tests (example counts) and a CX4-only test (skipped on a copy). The
+# part of the suite in the dev profile: the gate, a check that records figures (the FK
+# batch), a property test (example counts) and a CX4-only test (skipped on a copy). The
 # suite's checks themselves run at full strength in this very session; `pytest --slow` runs
-# verify on the whole suite for every arm (12-35 s a run here, past the 60 s budget).
-E2E_ARGS = ("--profile", "dev", "-k", "gate or batch or three_ways or chapter_path_under")
+# verify on the whole suite for every arm (20-30 s a run here, past the 60 s budget).
+E2E_SELECTION = "gate or hand_fk_batch_agrees or end_effector_pose_agrees or chapter_path_under"
+E2E_ARGS = ("--profile", "dev", "-k", E2E_SELECTION)
 
 
 @dataclass(frozen=True)

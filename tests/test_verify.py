@@ -105,21 +105,24 @@ def test_the_suite_command_runs_the_tests_on_the_arm_without_the_selftests(
     tmp_path: Path,
 ) -> None:
     """The command is this suite's pytest with absolute --mjcf/--spec, JUnit out, selftests off."""
-    suite = kinematics.suite.find_suite()
     command = pytest_command(
-        suite,
         mjcf=Path("models/arm.xml"),
         end_effector="tcp",
         spec=Path("arm.toml"),
         junit=tmp_path / "j.xml",
         options=SuiteOptions(Profile.THOROUGH, workers="auto", select="gate or fk"),
     )
-    assert command[:4] == (sys.executable, "-m", "pytest", str(suite / "tests"))
+    # No test paths: run from the checkout, pytest collects what a plain `pytest` collects.
+    assert command[:4] == (sys.executable, "-m", "pytest", "-q")
+    assert f"--mjcf={Path('models/arm.xml').resolve()}" in command
+    assert f"--spec={Path('arm.toml').resolve()}" in command
+    assert "--ee=tcp" in command
     pairs = dict(itertools.pairwise(command))
-    assert pairs["--mjcf"] == str(Path("models/arm.xml").resolve())
-    assert pairs["--spec"] == str(Path("arm.toml").resolve())
-    assert (pairs["--ee"], pairs["-m"], pairs["-n"]) == ("tcp", f"not {SELFTEST_MARKER}", "auto")
-    assert pairs["-k"] == "gate or fk"
+    assert (pairs["-m"], pairs["-n"], pairs["-k"]) == (
+        f"not {SELFTEST_MARKER}",
+        "auto",
+        "gate or fk",
+    )
     assert f"--junitxml={tmp_path / 'j.xml'}" in command
 
 
