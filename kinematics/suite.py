@@ -11,7 +11,6 @@ are the tests that run ``kinematics verify``, which would otherwise recurse.
 from __future__ import annotations
 
 import importlib.util
-import os
 import subprocess
 import sys
 import tempfile
@@ -19,6 +18,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 
+from kinematics.checkout import child_pytest_env, source_root
 from kinematics.errors import SuiteRunError
 from kinematics.junit import SuiteResult, parse_junit
 
@@ -75,7 +75,7 @@ def find_suite() -> Path:
     Raises:
         SuiteRunError: the package is installed without its source tree.
     """
-    root = Path(__file__).resolve().parent.parent
+    root = source_root()
     if not ((root / "conftest.py").is_file() and (root / "tests").is_dir()):
         raise SuiteRunError(
             f"no test suite beside the kinematics package in {str(root)!r}; "
@@ -149,7 +149,7 @@ def run_suite(
     suite = find_suite()
     if options.workers is not None and importlib.util.find_spec("xdist") is None:
         raise SuiteRunError(f"-n {options.workers} needs pytest-xdist: pip install -e '.[test]'")
-    env = {**os.environ, "HYPOTHESIS_PROFILE": options.profile.value}
+    env = child_pytest_env(HYPOTHESIS_PROFILE=options.profile.value)
     with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
         junit = Path(tmp) / "junit.xml"
         command = pytest_command(

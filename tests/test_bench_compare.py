@@ -14,6 +14,9 @@ from kinematics.cli import main
 from kinematics.errors import BenchmarkOptionError, BenchmarkRunError
 from tests.bench_runs import MACHINE, TYPICAL, save, slowed, synthetic_run
 
+# A check of a command of this program, not of the arm under --mjcf.
+pytestmark = pytest.mark.selftest
+
 
 def compare(tmp_path: Path, *args: str) -> int:
     return main(["bench", "compare", *args, "--output-dir", str(tmp_path)])

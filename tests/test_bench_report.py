@@ -17,6 +17,9 @@ from kinematics.errors import BenchmarkFileError
 from kinematics.ik import IKResult
 from tests.bench_runs import TYPICAL, slowed, synthetic_run
 
+# A check of a command of this program, not of the arm under --mjcf.
+pytestmark = pytest.mark.selftest
+
 
 def typical_report() -> str:
     return render_report(parse_run(synthetic_run(TYPICAL), "typical.json"))

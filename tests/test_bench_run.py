@@ -19,6 +19,9 @@ from kinematics.cli import main
 from kinematics.errors import BenchmarkFileError, BenchmarkOptionError
 from tests.bench_runs import MACHINE, TYPICAL, save, slowed, synthetic_run
 
+# A check of a command of this program, not of the arm under --mjcf.
+pytestmark = pytest.mark.selftest
+
 # One round of each benchmark, no warm-up: enough to produce a real JSON file.
 TINY = Timing(min_rounds=1, max_time_s=1e-4, min_time_s=1e-5, warmup=False)
 

@@ -10,6 +10,9 @@ from conftest import CX4_MJCF
 from kinematics.cli import main
 from kinematics.trajectory_report import methods
 
+# A check of a command of this program, not of the arm under --mjcf.
+pytestmark = pytest.mark.selftest
+
 
 @pytest.mark.cx4
 def test_report_lists_every_cure_for_every_path_set(tmp_path: Path) -> None:

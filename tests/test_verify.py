@@ -20,6 +20,7 @@ import kinematics.suite
 import kinematics.verify
 from conftest import CX4_MJCF, CX4_SPEC, OTHER_ARMS, ArmCase
 from kinematics.arm import Arm
+from kinematics.checkout import child_pytest_env
 from kinematics.cli import main
 from kinematics.errors import SuiteRunError
 from kinematics.junit import Check, Outcome, SuiteResult, parse_junit
@@ -124,6 +125,18 @@ def test_the_suite_command_runs_the_tests_on_the_arm_without_the_selftests(
         "gate or fk",
     )
     assert f"--junitxml={tmp_path / 'j.xml'}" in command
+
+
+def test_child_runs_do_not_inherit_an_xdist_workers_identity(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Started from an xdist worker, the suite's pytest child is a top-level run, not a worker."""
+    monkeypatch.setenv("PYTEST_XDIST_WORKER", "gw0")
+    monkeypatch.setenv("PYTEST_XDIST_WORKER_COUNT", "2")
+    monkeypatch.setenv("KEEP_ME", "1")
+    env = child_pytest_env(HYPOTHESIS_PROFILE="dev")
+    assert not any(name.startswith("PYTEST_XDIST_WORKER") for name in env)
+    assert (env["KEEP_ME"], env["HYPOTHESIS_PROFILE"]) == ("1", "dev")
 
 
 def test_every_verify_profile_is_a_registered_hypothesis_profile() -> None:

@@ -21,6 +21,7 @@ from kinematics.bench.files import publish, write_atomically, write_text_atomica
 from kinematics.bench.report import render_report
 from kinematics.bench.results import load_run
 from kinematics.bench.storage import check_save_name, saved_runs
+from kinematics.checkout import child_pytest_env, source_root
 from kinematics.errors import BenchmarkFileError
 
 SUITE = "benchmarks"
@@ -98,11 +99,6 @@ class BenchOutcome:
     saved: tuple[Path, ...] = ()
 
 
-def source_root() -> Path:
-    """The source checkout holding this package and the benchmark suite."""
-    return Path(__file__).resolve().parents[2]
-
-
 def pytest_command(
     json_path: Path,
     timing: Timing,
@@ -177,7 +173,7 @@ def run_benchmarks(
     raw = Path(name)
     try:
         command = pytest_command(raw, timing, storage, save=save, keyword=keyword)
-        status = subprocess.run(command, cwd=root, check=False).returncode
+        status = subprocess.run(command, cwd=root, env=child_pytest_env(), check=False).returncode
         added = tuple(sorted(set(saved_runs(storage)) - before))
         if status != 0:
             # pytest-benchmark saves even when checks fail; a failed run must not be compared.
