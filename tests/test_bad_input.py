@@ -183,6 +183,10 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         lambda p: [*IK, "--damping", "0.1"],
         "solver 'ours': damping=0.1 is invalid, it is not a parameter of this solver (valid: ",
     ),
+    "position for a pose solver": (
+        lambda p: [*IK, "--solver", "ikpy-pose"],
+        "bad IK target: solver 'ikpy-pose' needs an orientation: give a (4, 4) pose",
+    ),
     "unknown solver": (
         lambda p: [*IK, "--solver", "newton"],
         "unknown solver 'newton'; solvers: ikpy, ikpy-pose, ikpy-regularized, dls-numeric, "

@@ -84,7 +84,7 @@ class DLSSolver:
         """Iterate DLS from the seed (default: zero, clipped into the limits)."""
         goal = Target.parse(target)
         if goal.rotation is not None:
-            raise TargetError(f"solver {self.name!r} solves position targets only")
+            raise TargetError(f"solver {self.name.value!r} solves position targets only")
         spec = self.arm.spec
         q = checked_seed(spec, seed)
         eye = np.eye(3) * self.damping**2

@@ -69,7 +69,9 @@ class IkpySolver:
         """Solve with ikpy; ``iterations`` counts scipy's least-squares iterations."""
         goal = Target.parse(target)
         if self.mode is IkpyMode.POSE and goal.rotation is None:
-            raise TargetError(f"solver {self.name!r} needs an orientation: give a (4, 4) pose")
+            raise TargetError(
+                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
+            )
         start = checked_seed(self.arm.spec, seed)
         iterations = [0]
 
