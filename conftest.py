@@ -77,8 +77,8 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption(
         "--slow",
         action="store_true",
-        help="also run the slow end-to-end sweeps (marker slow): kinematics verify on every "
-        "third-party arm, and -n 2 against one process",
+        help="also run the slow end-to-end sweeps (marker slow): kinematics verify with the "
+        "whole suite on the CX4 and every Menagerie arm, and -n 2 against one process",
     )
 
 
@@ -136,6 +136,7 @@ def pytest_runtest_call(item: pytest.Item) -> Generator[None, None, None]:
     # that runs once per example.
     @functools.wraps(inner)
     def counted(*args: Any, **kwargs: Any) -> Any:
+        __tracebackhide__ = True  # failures show the test, not this wrapper
         nonlocal count
         count += 1
         return inner(*args, **kwargs)
