@@ -25,6 +25,9 @@ from kinematics.junit import DESCRIPTION, EXAMPLES
 from kinematics.spec import KinematicSpec, load_spec
 from tests.strategies import active_profile
 
+# pytester runs the suite's own gate test in process on edited models (tests/test_mutations.py).
+pytest_plugins = ["pytester"]
+
 ROOT = Path(__file__).parent
 CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
 CX4_SPEC = ROOT / "models" / "cx4_a601c.kinematics.toml"

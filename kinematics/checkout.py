@@ -12,7 +12,11 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-_WORKER_VARIABLES = ("PYTEST_XDIST_WORKER", "PYTEST_XDIST_WORKER_COUNT", "PYTEST_XDIST_TESTRUNUID")
+XDIST_WORKER_VARIABLES = (
+    "PYTEST_XDIST_WORKER",
+    "PYTEST_XDIST_WORKER_COUNT",
+    "PYTEST_XDIST_TESTRUNUID",
+)
 
 
 def source_root() -> Path:
@@ -22,5 +26,5 @@ def source_root() -> Path:
 
 def child_pytest_env(**variables: str) -> dict[str, str]:
     """This process's environment for a new, top-level pytest run, with ``variables`` set."""
-    env = {k: v for k, v in os.environ.items() if k not in _WORKER_VARIABLES}
+    env = {k: v for k, v in os.environ.items() if k not in XDIST_WORKER_VARIABLES}
     return {**env, **variables}

@@ -8,8 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.bench.chart import draw_chart
-from kinematics.bench.files import write_atomically, write_text_atomically
+from kinematics.bench.chart import chart_png
 from kinematics.bench.report import Verdict, floors, render_report
 from kinematics.bench.results import load_run, parse_run
 from kinematics.bench.schema import fk_extra_info, ik_extra_info
@@ -149,28 +148,11 @@ def test_chart_is_a_png_that_grows_with_the_rows(tmp_path: Path) -> None:
     """The chart is a PNG whose height follows the number of rows (one bar each)."""
     heights = []
     for rows in (1, 3):
-        path = tmp_path / f"chart{rows}.png"
         keys = list(TYPICAL)[:rows]
-        draw_chart(parse_run(synthetic_run({k: TYPICAL[k] for k in keys}), "x"), path)
-        data = path.read_bytes()
+        data = chart_png(parse_run(synthetic_run({k: TYPICAL[k] for k in keys}), "x"))
         assert data[:8] == b"\x89PNG\r\n\x1a\n"
         heights.append(int.from_bytes(data[20:24], "big"))  # IHDR height
     assert heights[1] > heights[0]
-
-
-def test_atomic_write_keeps_the_old_file_when_writing_fails(tmp_path: Path) -> None:
-    """A failed write leaves the previous report intact and no temporary file behind."""
-    path = tmp_path / "benchmark.md"
-    write_text_atomically(path, "old")
-
-    def half_then_fail(temporary: Path) -> None:
-        temporary.write_text("half a rep")
-        raise OSError("disk full")
-
-    with pytest.raises(OSError, match="disk full"):
-        write_atomically(path, half_then_fail)
-    assert path.read_text() == "old"
-    assert [p.name for p in tmp_path.iterdir()] == ["benchmark.md"]
 
 
 def test_report_is_a_function_of_the_json(tmp_path: Path) -> None:

@@ -10,8 +10,6 @@ file written the same way (and a spec generated from it), never with the origina
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -20,6 +18,7 @@ import numpy as np
 import pytest
 
 from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from kinematics.checkout import XDIST_WORKER_VARIABLES
 from kinematics.cli import main
 from kinematics.diff import angle_unit_hint, diff_specs, format_diff
 from kinematics.errors import UnknownEndEffectorError
@@ -152,61 +151,65 @@ def reviewed_copy(tmp_path: Path) -> Path:
     return spec
 
 
-def run_suite_gate(mjcf: Path, spec: Path) -> subprocess.CompletedProcess[str]:
-    """Run the suite's gate test on ``mjcf`` as a user would, in a fresh interpreter."""
-    return subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pytest",
-            "tests/test_spec_gate.py",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            "--mjcf",
-            str(mjcf),
-            "--ee",
-            "end_effector",
-            "--spec",
-            str(spec),
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
+@pytest.fixture
+def gate_runner(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest.Pytester:
+    """pytester for a nested, top-level pytest run, also from inside an xdist worker."""
+    for name in XDIST_WORKER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    return pytester
+
+
+def run_suite_gate(pytester: pytest.Pytester, mjcf: Path, spec: Path) -> pytest.RunResult:
+    """Run the suite's gate test on ``mjcf`` as a user would (in process: no interpreter start)."""
+    return pytester.runpytest_inprocess(
+        str(ROOT / "tests" / "test_spec_gate.py"),
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "--rootdir",
+        str(ROOT),
+        "--mjcf",
+        str(mjcf),
+        "--ee",
+        "end_effector",
+        "--spec",
+        str(spec),
     )
 
 
 @pytest.mark.selftest
 def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
-    tmp_path: Path, reviewed_copy: Path
+    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
 ) -> None:
     """End to end: `pytest --mjcf edited.xml` exits 1 and prints the reviewed and new offsets."""
     mjcf = write_copy(tmp_path / "edited.xml", shift_body("link3", (1e-4, 0, 0)))
-    result = run_suite_gate(mjcf, reviewed_copy)
-    assert result.returncode == 1, result.stdout + result.stderr
-    assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in result.stdout
+    result = run_suite_gate(gate_runner, mjcf, reviewed_copy)
+    assert result.ret == 1, result.stdout.str()
+    result.stdout.fnmatch_lines(
+        ["*body 'link3' translation: [[]0, 0, 0.26] -> [[]0.0001, 0, 0.26]*"]
+    )
 
 
 @pytest.mark.selftest
 def test_pytest_fails_on_a_model_file_without_its_tcp_site(
-    tmp_path: Path, reviewed_copy: Path
+    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
 ) -> None:
     """End to end: removing the end-effector site fails pytest with an error naming it."""
-    result = run_suite_gate(write_copy(tmp_path / "no_site.xml", delete_site), reviewed_copy)
-    assert result.returncode == 1, result.stdout + result.stderr
-    assert "unknown end effector 'end_effector'; sites: (none)" in result.stdout
+    result = run_suite_gate(
+        gate_runner, write_copy(tmp_path / "no_site.xml", delete_site), reviewed_copy
+    )
+    assert result.ret == 1, result.stdout.str()
+    result.stdout.fnmatch_lines(["*unknown end effector 'end_effector'; sites: (none)*"])
 
 
 @pytest.mark.selftest
 def test_pytest_passes_on_a_cosmetically_edited_model_file(
-    tmp_path: Path, reviewed_copy: Path
+    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
 ) -> None:
     """End to end: `pytest --mjcf recoloured.xml` passes the gate."""
     mjcf = write_copy(tmp_path / "recoloured.xml", COSMETIC_EDITS["geom colour"])
-    result = run_suite_gate(mjcf, reviewed_copy)
-    assert result.returncode == 0, result.stdout + result.stderr
+    result = run_suite_gate(gate_runner, mjcf, reviewed_copy)
+    assert result.ret == 0, result.stdout.str()
 
 
 def test_angle_unit_change_is_named_as_such() -> None:

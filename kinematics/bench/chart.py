@@ -6,7 +6,7 @@ importing or calling this changes nothing for other matplotlib users in the proc
 
 from __future__ import annotations
 
-from pathlib import Path
+import io
 
 from kinematics.bench.report import speed_up
 from kinematics.bench.results import BenchRun
@@ -18,12 +18,11 @@ _PANEL_PAD_IN = 0.9
 _WIDTH_IN = 10.0
 
 
-def draw_chart(run: BenchRun, path: Path) -> None:
-    """Write the chart of a run as a PNG.
+def chart_png(run: BenchRun) -> bytes:
+    """The chart of a run, as PNG bytes (the caller writes them atomically).
 
     Args:
         run: the run (at least one row).
-        path: the PNG file to write (the caller makes the write atomic).
     """
     # matplotlib is imported here, not at module level, so that every other command of the
     # CLI does not pay its import time (~0.4 s).
@@ -67,4 +66,6 @@ def draw_chart(run: BenchRun, path: Path) -> None:
         "median time per unit of work [s], log scale (whiskers: IQR; in brackets: speed-up vs ikpy)"
     )
     figure.suptitle(f"IK and FK benchmarks - {run.machine.cpu}, {run.datetime[:19]}", fontsize=11)
-    figure.savefig(path, format="png", dpi=110)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=110)
+    return buffer.getvalue()

@@ -16,13 +16,13 @@ from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 
-from kinematics.bench.chart import draw_chart
-from kinematics.bench.files import publish, write_atomically, write_text_atomically
+from kinematics.bench.chart import chart_png
 from kinematics.bench.report import render_report
 from kinematics.bench.results import load_run
 from kinematics.bench.storage import check_save_name, saved_runs
 from kinematics.checkout import child_pytest_env, source_root
 from kinematics.errors import BenchmarkFileError
+from kinematics.files import write_atomic
 
 SUITE = "benchmarks"
 JSON_NAME = "benchmark.json"
@@ -186,10 +186,9 @@ def run_benchmarks(
             output_dir / CHART_NAME,
             output_dir / JSON_NAME,
         )
-        write_text_atomically(markdown, render_report(run, json_name=JSON_NAME))
-        write_atomically(chart, lambda tmp: draw_chart(run, tmp))
-        # pytest-benchmark wrote its JSON to a temporary file beside the target: rename it.
-        publish(raw, json_path)
+        write_atomic(markdown, render_report(run, json_name=JSON_NAME))
+        write_atomic(chart, chart_png(run))
+        write_atomic(json_path, raw.read_bytes())
         return BenchOutcome(status, markdown, json_path, chart, added)
     finally:
         raw.unlink(missing_ok=True)
