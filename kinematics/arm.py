@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import mujoco
+from mujoco import MjModel
 
 from kinematics.extract import extract_spec, load_model
 from kinematics.fk import HandFK
@@ -28,7 +28,7 @@ class Arm:
     """
 
     mjcf: Path
-    model: mujoco.MjModel
+    model: MjModel
     spec: KinematicSpec
     hand: HandFK
     mujoco: MujocoArm
@@ -43,8 +43,21 @@ class Arm:
                 :func:`~kinematics.extract.extract_spec`.
         """
         path = Path(mjcf)
-        model = load_model(path)
-        spec = extract_spec(model, end_effector)
+        return cls.from_model(load_model(path), end_effector, mjcf=path)
+
+    @classmethod
+    def from_model(
+        cls, model: MjModel, end_effector: str, *, mjcf: str | Path = "<model>"
+    ) -> Arm:
+        """The arm of an already compiled model (e.g. from ``MjModel.from_xml_string``).
+
+        Args:
+            model: compiled model.
+            end_effector: site or body name.
+            mjcf: where the model came from, for messages and reports.
+        """
+        path = Path(mjcf)
+        spec = extract_spec(model, end_effector, source=path)
         return cls(
             mjcf=path,
             model=model,

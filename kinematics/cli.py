@@ -69,7 +69,7 @@ def _workers(text: str) -> str:
 
 def _cmd_spec(args: argparse.Namespace) -> int:
     mjcf = Path(args.mjcf)
-    spec = extract_spec(load_model(mjcf), args.ee)
+    spec = extract_spec(load_model(mjcf), args.ee, source=mjcf)
     header = spec_header(mjcf, args.ee)
     if args.output is None:
         sys.stdout.write(spec_to_toml(spec, header=header))

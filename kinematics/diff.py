@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics.errors import SpecMismatchError
+from kinematics.errors import ParameterError, SpecMismatchError
 from kinematics.spec import Frame, Joint, JointType, KinematicSpec
 from kinematics.transforms import quat_angle, vector_angle
 
@@ -41,7 +41,7 @@ class Tolerances:
         for name in ("translation", "rotation", "range"):
             value = getattr(self, name)
             if not value > 0:
-                raise ValueError(f"tolerance {name} must be > 0, got {value!r}")
+                raise ParameterError(f"tolerance {name}", value, "must be > 0")
 
 
 @dataclass(frozen=True)

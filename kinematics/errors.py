@@ -16,6 +16,10 @@ def _choices(names: Iterable[str]) -> str:
     return ", ".join(repr(n) for n in listed) if listed else "(none)"
 
 
+def _in_file(source: str | Path | None) -> str:
+    return "" if source is None else f" (in {str(source)!r})"
+
+
 class KinematicsError(Exception):
     """Root of every error this package raises on bad input."""
 
@@ -32,13 +36,19 @@ class ModelLoadError(KinematicsError):
 class UnknownEndEffectorError(KinematicsError):
     """The requested end effector is neither a site nor a body of the model."""
 
-    def __init__(self, name: str, sites: Iterable[str], bodies: Iterable[str]) -> None:
+    def __init__(
+        self,
+        name: str,
+        sites: Iterable[str],
+        bodies: Iterable[str],
+        source: str | Path | None = None,
+    ) -> None:
         self.name = name
         self.sites = sorted(set(sites))
         self.bodies = sorted(set(bodies))
         super().__init__(
             f"unknown end effector {name!r}; sites: {_choices(self.sites)}; "
-            f"bodies: {_choices(self.bodies)}"
+            f"bodies: {_choices(self.bodies)}{_in_file(source)}"
         )
 
 
@@ -55,11 +65,13 @@ class AmbiguousEndEffectorError(KinematicsError):
 class UnsupportedChainError(KinematicsError):
     """The path from the world to the end effector holds something a serial chain cannot."""
 
-    def __init__(self, what: str, supported: Iterable[str] = ()) -> None:
+    def __init__(
+        self, what: str, supported: Iterable[str] = (), source: str | Path | None = None
+    ) -> None:
         self.what = what
         supported = list(supported)
         tail = f"; supported: {', '.join(supported)}" if supported else ""
-        super().__init__(f"cannot build a serial chain: {what}{tail}")
+        super().__init__(f"cannot build a serial chain: {what}{tail}{_in_file(source)}")
 
 
 class SpecFormatError(KinematicsError):
@@ -163,3 +175,11 @@ class BenchmarkOptionError(KinematicsError):
     def __init__(self, option: str, value: object, requirement: str) -> None:
         self.option = option
         super().__init__(f"{option}={value!r} is invalid, {requirement}")
+
+
+class ParameterError(KinematicsError):
+    """A parameter of a check, path or report is outside its valid range."""
+
+    def __init__(self, parameter: str, value: object, requirement: str) -> None:
+        self.parameter = parameter
+        super().__init__(f"{parameter}={value!r} is invalid: {requirement}")

@@ -8,6 +8,7 @@ that path (gripper fingers, cameras, other objects) are simply not visited.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import mujoco
@@ -54,7 +55,9 @@ def model_name(model: mujoco.MjModel) -> str:
     return raw[: raw.index(b"\0")].decode()
 
 
-def resolve_end_effector(model: mujoco.MjModel, end_effector: str) -> tuple[FrameKind, int]:
+def resolve_end_effector(
+    model: mujoco.MjModel, end_effector: str, *, source: str | Path | None = None
+) -> tuple[FrameKind, int]:
     """Find the end effector by name: a site or a body (prefix ``site:`` / ``body:`` to choose).
 
     Returns:
@@ -72,26 +75,60 @@ def resolve_end_effector(model: mujoco.MjModel, end_effector: str) -> tuple[Fram
     found = []
     for kind in kinds:
         obj = mujoco.mjtObj.mjOBJ_SITE if kind is FrameKind.SITE else mujoco.mjtObj.mjOBJ_BODY
-        obj_id = mujoco.mj_name2id(model, obj, name)
+        obj_id = element_id(model, obj, name)
         if obj_id >= 0 and not (kind is FrameKind.BODY and obj_id == 0):
             found.append((kind, obj_id))
     if not found:
         raise UnknownEndEffectorError(
             end_effector,
-            sites=[model.site(i).name for i in range(model.nsite) if model.site(i).name],
-            bodies=[model.body(i).name for i in range(1, model.nbody) if model.body(i).name],
+            sites=[element_name(model, mujoco.mjtObj.mjOBJ_SITE, i) for i in range(model.nsite)],
+            bodies=[
+                element_name(model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(1, model.nbody)
+            ],
+            source=source,
         )
     if len(found) > 1:
         raise AmbiguousEndEffectorError(name)
     return found[0]
 
 
-def extract_spec(model: mujoco.MjModel, end_effector: str) -> KinematicSpec:
+_KINDS = {
+    mujoco.mjtObj.mjOBJ_BODY: "body",
+    mujoco.mjtObj.mjOBJ_JOINT: "joint",
+    mujoco.mjtObj.mjOBJ_SITE: "site",
+}
+
+
+def element_name(model: mujoco.MjModel, obj: mujoco.mjtObj, index: int) -> str:
+    """A body, joint or site's MJCF name; ``<kind index>`` for an unnamed one.
+
+    The synthetic names are stable for a given model, so specs, diffs and errors can point at
+    unnamed elements, and :func:`element_id` finds them again.
+    """
+    return mujoco.mj_id2name(model, obj, index) or f"<{_KINDS[obj]} {index}>"
+
+
+def element_id(model: mujoco.MjModel, obj: mujoco.mjtObj, name: str) -> int:
+    """The id of a body, joint or site by name or synthetic name, or -1 if there is none."""
+    found = int(mujoco.mj_name2id(model, obj, name))
+    if found >= 0:
+        return found
+    match = re.fullmatch(rf"<{_KINDS[obj]} (\d+)>", name)
+    count = {"body": model.nbody, "joint": model.njnt, "site": model.nsite}[_KINDS[obj]]
+    if match and int(match[1]) < count and not mujoco.mj_id2name(model, obj, int(match[1])):
+        return int(match[1])
+    return -1
+
+
+def extract_spec(
+    model: mujoco.MjModel, end_effector: str, *, source: str | Path | None = None
+) -> KinematicSpec:
     """Extract the serial chain from the world to an end effector.
 
     Args:
         model: compiled MuJoCo model.
         end_effector: site or body name (``site:NAME`` / ``body:NAME`` when both exist).
+        source: the MJCF file, named in error messages.
 
     Returns:
         The spec, frames ordered from the world's child to the end effector.
@@ -100,12 +137,12 @@ def extract_spec(model: mujoco.MjModel, end_effector: str) -> KinematicSpec:
         UnknownEndEffectorError, AmbiguousEndEffectorError: see :func:`resolve_end_effector`.
         UnsupportedChainError: a ball or free joint on the path, or no joint at all.
     """
-    kind, obj_id = resolve_end_effector(model, end_effector)
+    kind, obj_id = resolve_end_effector(model, end_effector, source=source)
     frames: list[Frame] = []
     if kind is FrameKind.SITE:
         frames.append(
             Frame(
-                name=_name(model.site(obj_id).name, "site", obj_id),
+                name=element_name(model, mujoco.mjtObj.mjOBJ_SITE, obj_id),
                 kind=FrameKind.SITE,
                 translation=_vec(model.site_pos[obj_id]),
                 rotation=_quat(model.site_quat[obj_id]),
@@ -115,7 +152,7 @@ def extract_spec(model: mujoco.MjModel, end_effector: str) -> KinematicSpec:
     else:
         body = obj_id
     while body != 0:
-        frames.append(_body_frame(model, body))
+        frames.append(_body_frame(model, body, source))
         body = int(model.body_parentid[body])
     frames.reverse()
     spec = KinematicSpec(
@@ -124,23 +161,25 @@ def extract_spec(model: mujoco.MjModel, end_effector: str) -> KinematicSpec:
     if spec.n_joints == 0:
         raise UnsupportedChainError(
             f"no joint between the world and end effector {spec.end_effector!r} "
-            f"in model {spec.model!r}"
+            f"in model {spec.model!r}",
+            source=source,
         )
     return spec
 
 
-def _body_frame(model: mujoco.MjModel, body: int) -> Frame:
-    name = _name(model.body(body).name, "body", body)
+def _body_frame(model: mujoco.MjModel, body: int, source: str | Path | None) -> Frame:
+    name = element_name(model, mujoco.mjtObj.mjOBJ_BODY, body)
     joints = []
     start = int(model.body_jntadr[body])
     for jid in range(start, start + int(model.body_jntnum[body])):
         jtype = mujoco.mjtJoint(int(model.jnt_type[jid]))
-        jname = _name(model.joint(jid).name, "joint", jid)
+        jname = element_name(model, mujoco.mjtObj.mjOBJ_JOINT, jid)
         if jtype not in _JOINT_TYPES:
             raise UnsupportedChainError(
                 f"joint {jname!r} in body {name!r} is a "
                 f"{jtype.name.removeprefix('mjJNT_').lower()} joint",
                 supported=[t.value for t in JointType],
+                source=source,
             )
         limits = None
         if model.jnt_limited[jid]:
@@ -163,11 +202,6 @@ def _body_frame(model: mujoco.MjModel, body: int) -> Frame:
         rotation=_quat(model.body_quat[body]),
         joints=tuple(joints),
     )
-
-
-def _name(name: str, kind: str, index: int) -> str:
-    # Unnamed MJCF elements get a stable synthetic name so diffs and errors can point at them.
-    return name or f"<{kind} {index}>"
 
 
 def _vec(values: np.ndarray) -> tuple[float, float, float]:

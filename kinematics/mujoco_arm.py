@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from kinematics.errors import SpecMismatchError
-from kinematics.extract import model_name, resolve_end_effector
+from kinematics.extract import element_id, element_name, model_name, resolve_end_effector
 from kinematics.spec import FrameKind, JointType, KinematicSpec
 
 _MJ_TYPES = {
@@ -39,9 +39,11 @@ class MujocoArm:
         self.spec = spec
         ids, qpos, dofs = [], [], []
         for joint in spec.joints:
-            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
+            jid = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
             if jid < 0:
-                valid = ", ".join(model.joint(i).name for i in range(model.njnt))
+                valid = ", ".join(
+                    element_name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
+                )
                 raise SpecMismatchError(
                     spec.model,
                     model_name(model),

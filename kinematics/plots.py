@@ -31,9 +31,8 @@ DPI = 100
 
 def sample_pose(spec: KinematicSpec) -> np.ndarray:
     """(n,) middle of every joint's range [rad or m]; 0 for an unlimited joint."""
-    lower, upper = spec.lower, spec.upper
-    limited = np.isfinite(lower) & np.isfinite(upper)
-    return np.where(limited, (lower + upper) / 2, 0.0)
+    lower, upper = spec.finite_bounds()  # symmetric stand-ins for unlimited joints: middle 0
+    return (lower + upper) / 2
 
 
 def chain_figure(arm: Arm, q: npt.ArrayLike) -> Figure:

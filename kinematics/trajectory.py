@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from kinematics.errors import ParameterError
 from kinematics.ik.base import Solver
 from kinematics.ik.result import IKResult
 from kinematics.ik.target import Target
@@ -28,7 +29,7 @@ def straight_line(start: npt.ArrayLike, end: npt.ArrayLike, spacing: float) -> n
     """
     a, b = np.asarray(start, float), np.asarray(end, float)
     if not spacing > 0:
-        raise ValueError(f"spacing must be > 0, got {spacing!r}")
+        raise ParameterError("spacing", spacing, "must be > 0 [m]")
     count = max(1, math.ceil(float(np.linalg.norm(b - a)) / spacing - 1e-9))
     return a + np.linspace(0.0, 1.0, count + 1)[:, None] * (b - a)
 

@@ -16,11 +16,13 @@ import numpy as np
 import numpy.typing as npt
 
 from kinematics.arm import Arm
+from kinematics.errors import ParameterError
 from kinematics.ik import IKPY_REGULARIZATION, IKResult, SolverName, Target, make_solver
 from kinematics.trajectory import joint_jumps, solve_path, straight_line
 
 SPACING = 0.005
 SUCCESS_TOLERANCE = 1e-6
+SEGMENT_LENGTH = (0.05, 0.30)  # [m]
 
 
 @dataclass(frozen=True)
@@ -131,15 +133,8 @@ def path_sets(
         rng: generator for the random segments.
     """
     a, b = np.asarray(start, float), np.asarray(end, float)
-    lower, upper = (np.asarray(c, float) for c in box)
     coarse = a + np.linspace(0.0, 1.0, points)[:, None] * (b - a)
-    randoms: list[np.ndarray] = []
-    while len(randoms) < segments:
-        p = rng.uniform(lower, upper)
-        d = rng.normal(size=3)
-        q = p + rng.uniform(0.05, 0.30) * d / np.linalg.norm(d)
-        if np.all(q >= lower) and np.all(q <= upper):
-            randoms.append(straight_line(p, q, SPACING))
+    randoms = [straight_line(p, q, SPACING) for p, q in random_segments(box, segments, rng)]
     sets = [
         PathSet(f"chapter path, {points} points", (coarse,)),
         PathSet("chapter path, every 5 mm", (straight_line(a, b, SPACING),)),
@@ -147,6 +142,41 @@ def path_sets(
     if randoms:
         sets.append(PathSet(f"{segments} random segments, every 5 mm", tuple(randoms)))
     return tuple(sets)
+
+
+def random_segments(
+    box: tuple[npt.ArrayLike, npt.ArrayLike], count: int, rng: np.random.Generator
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``count`` straight segments, 5-30 cm long, with both ends inside an axis-aligned box.
+
+    Ends are drawn uniformly in the box and pairs of the wrong length redrawn.
+
+    Args:
+        box: (3,) lower and (3,) upper corners [m].
+        count: number of segments (>= 0).
+        rng: the generator.
+
+    Raises:
+        ParameterError: the corners are not ordered, or the box cannot hold a 5 cm segment.
+    """
+    lower, upper = (np.asarray(c, float) for c in box)
+    corners = [float(v) for v in (*lower, *upper)]
+    if not np.all(upper > lower):
+        raise ParameterError("box", corners, "each upper corner must exceed the lower")
+    if np.linalg.norm(upper - lower) < SEGMENT_LENGTH[0]:
+        raise ParameterError("box", corners, "its diagonal is shorter than 5 cm")
+    segments: list[tuple[np.ndarray, np.ndarray]] = []
+    # A box holding a 5 cm diagonal accepts a fair share of pairs; the cap only stops a
+    # degenerate box (a diagonal just over 5 cm) from spinning for ever.
+    for _ in range(10_000 * max(count, 1)):
+        if len(segments) == count:
+            break
+        p, q = rng.uniform(lower, upper), rng.uniform(lower, upper)
+        if SEGMENT_LENGTH[0] <= np.linalg.norm(q - p) <= SEGMENT_LENGTH[1]:
+            segments.append((p, q))
+    else:
+        raise ParameterError("box", corners, "too small for 5-30 cm segments")
+    return segments
 
 
 def measure(arm: Arm, method: Method, paths: PathSet) -> Row:

@@ -34,7 +34,8 @@ class VerifyRequest:
     Attributes:
         mjcf: MJCF file of the arm.
         end_effector: end-effector site or body name (``site:``/``body:`` prefix allowed).
-        spec: reviewed spec to gate against, or None to extract one into ``output_dir``.
+        spec: reviewed spec to gate against, or None to extract one into ``output_dir`` (as
+            ``<stem>.extracted.kinematics.toml``).
         options: hypothesis profile, pytest-xdist workers, ``-k`` selection.
         output_dir: folder of the report, its plots and an extracted spec.
     """
@@ -81,7 +82,8 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
     out = ensure_dir(request.output_dir)
     stem = report_stem(request.mjcf)
     if request.spec is None:
-        spec_path = out / f"{request.mjcf.stem}.kinematics.toml"
+        # ".extracted" keeps it from ever replacing a reviewed <stem>.kinematics.toml.
+        spec_path = out / f"{request.mjcf.stem}.extracted.kinematics.toml"
         save_spec(arm.spec, spec_path, header=spec_header(request.mjcf, request.end_effector))
     else:
         spec_path = request.spec

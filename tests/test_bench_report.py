@@ -13,7 +13,7 @@ from kinematics.bench.report import Verdict, floors, render_report
 from kinematics.bench.results import load_run, parse_run
 from kinematics.bench.schema import fk_extra_info, ik_extra_info
 from kinematics.errors import BenchmarkFileError
-from kinematics.ik import IKResult
+from kinematics.ik import IKResult, SolverName
 from tests.bench_runs import TYPICAL, slowed, synthetic_run
 
 # A check of a command of this program, not of the arm under --mjcf.
@@ -107,7 +107,8 @@ def test_missing_rows_make_floors_not_measured_and_speed_ups_dashes() -> None:
 def test_extra_info_written_by_benchmarks_reads_back() -> None:
     """ik_extra_info / fk_extra_info produce exactly what the reader parses."""
     results = [
-        IKResult(np.zeros(6), True, e, None, 8, "ours", True, 1e-9, 1e-9) for e in (1e-10, 3e-10)
+        IKResult(np.zeros(6), True, e, None, 8, SolverName.OURS, True, 1e-9, None)
+        for e in (1e-10, 3e-10)
     ]
     doc = synthetic_run({"ik-sampled/ours": (1e-3, 2, 2), "fk/hand": (1e-4, 1, None)})
     doc["benchmarks"][0]["extra_info"] = ik_extra_info("ours", results)

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from kinematics.diff import Tolerances, check_same_arm, diff_specs, format_diff
-from kinematics.errors import SpecMismatchError
+from kinematics.errors import ParameterError, SpecMismatchError
 from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec
 
 
@@ -89,8 +89,8 @@ def test_inserted_frame_does_not_misalign_later_frames() -> None:
 
 
 def test_tolerances_must_be_positive() -> None:
-    """A zero or negative tolerance is a programming error, refused at construction."""
-    with pytest.raises(ValueError, match="translation must be > 0"):
+    """A zero or negative tolerance is refused at construction with a typed error."""
+    with pytest.raises(ParameterError, match=r"tolerance translation=0\.0 is invalid: must be > 0"):
         Tolerances(translation=0.0)
 
 

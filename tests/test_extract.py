@@ -186,3 +186,23 @@ def test_model_without_joints_is_refused() -> None:
 def test_model_name_is_the_mjcf_model_attribute() -> None:
     """The spec carries the ``<mujoco model=...>`` name."""
     assert model_name(compile_mjcf('<body name="a"><joint/><geom size=".1"/></body>')) == "tiny"
+
+
+def test_unnamed_chain_elements_get_stable_names_that_every_back_end_resolves() -> None:
+    """Unnamed joints and sites are named <joint i>/<site i>; MuJoCo FK finds them again."""
+    model = compile_mjcf(
+        """<body pos="0 0 .1"><joint axis="0 0 1"/><geom size=".1"/>
+             <body pos=".2 0 0"><joint axis="0 1 0"/><geom size=".1"/>
+               <site pos=".1 0 0"/></body></body>"""
+    )
+    spec = extract_spec(model, "<site 0>")
+    assert spec.joint_names == ("<joint 0>", "<joint 1>")
+    q = np.array([0.3, 0.4])
+    np.testing.assert_allclose(MujocoArm(model, spec).forward(q), HandFK(spec)(q), atol=1e-15)
+
+
+def test_errors_about_a_file_name_the_file() -> None:
+    """Extraction errors name the MJCF file they are about, when given."""
+    model = compile_mjcf('<body name="a"><joint/><geom size=".1"/></body>')
+    with pytest.raises(UnknownEndEffectorError, match=r"bodies: 'a' \(in 'arm.xml'\)"):
+        extract_spec(model, "nope", source="arm.xml")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -86,3 +87,19 @@ def test_bad_seeds_raise_joint_vector_error(arm: Arm, seed) -> None:  # type: ig
     """Full-length ikpy vectors, NaN and out-of-range seeds raise JointVectorError."""
     with pytest.raises(JointVectorError, match=arm.spec.joint_names[0]):
         make_solver(SolverName.OURS, arm).solve([0.3, 0.0, 0.3], seed=seed(arm.spec.n_joints))
+
+
+def test_continuity_mode_works_with_unlimited_joints() -> None:
+    """An unlimited hinge has no limit to avoid: continuity mode solves without warnings."""
+    model = mujoco.MjModel.from_xml_string(
+        """<mujoco><compiler angle="radian"/><worldbody>
+             <body name="a" pos="0 0 0.1"><joint name="j1" axis="0 0 1" limited="false"/>
+               <geom size=".05"/>
+               <body name="b" pos="0.3 0 0"><joint name="j2" axis="0 1 0" range="-2 2"/>
+                 <geom size=".05"/><site name="tip" pos="0.2 0 0"/></body></body>
+           </worldbody></mujoco>"""
+    )
+    arm = Arm.from_model(model, "tip")
+    target = arm.mujoco.position([0.7, 0.4])
+    result = make_solver(SolverName.OURS, arm, continuity=True).solve(target, seed=[0.6, 0.3])
+    assert result.converged

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import CX4_MJCF
 from kinematics.cli import main
-from kinematics.trajectory_report import methods
+from kinematics.errors import ParameterError
+from kinematics.trajectory_report import methods, random_segments
 
 # A check of a command of this program, not of the arm under --mjcf.
 pytestmark = pytest.mark.selftest
@@ -51,3 +53,28 @@ def test_negative_segment_count_is_refused(capsys: pytest.CaptureFixture[str]) -
         main(["trajectories", str(CX4_MJCF), "--ee", "end_effector", "--segments", "-1"])
     assert exit_info.value.code == 2
     assert "must be >= 0" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("box", "message"),
+    [
+        (((0, 0, 0), (-0.1, 0.1, 0.1)), "each upper corner must exceed the lower"),
+        (((0, 0, 0), (0.01, 0.01, 0.01)), "diagonal is shorter than 5 cm"),
+        (((0, 0, 0), (0.029, 0.029, 0.029)), "too small for 5-30 cm segments"),
+    ],
+)
+def test_a_box_that_cannot_hold_segments_is_refused_not_looped_on(
+    box: tuple[tuple[float, ...], tuple[float, ...]], message: str
+) -> None:
+    """Inverted or tiny boxes raise ParameterError instead of drawing for ever."""
+    with pytest.raises(ParameterError, match=message):
+        random_segments(box, 3, np.random.default_rng(0))
+
+
+def test_random_segments_are_5_to_30_cm_and_inside_the_box() -> None:
+    """Every drawn segment has both ends in the box and a length in [5, 30] cm."""
+    lower, upper = np.array([-0.45, -0.2, 0.02]), np.array([-0.25, 0.2, 0.2])
+    for p, q in random_segments((lower, upper), 50, np.random.default_rng(1)):
+        for end in (p, q):
+            assert np.all(end >= lower) and np.all(end <= upper)
+        assert 0.05 <= np.linalg.norm(q - p) <= 0.30

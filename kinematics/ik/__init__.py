@@ -12,9 +12,10 @@ from typing import Any
 
 from kinematics.arm import Arm
 from kinematics.errors import SolverParameterError, UnknownSolverError
-from kinematics.ik.base import Solver, SolverName, default_seed
+from kinematics.ik.base import Solver, default_seed
 from kinematics.ik.dls import DLSSolver, JacobianSource
 from kinematics.ik.ikpy_solver import IkpyMode, IkpySolver
+from kinematics.ik.names import SolverName
 from kinematics.ik.ours import OurSolver
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target

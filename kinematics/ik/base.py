@@ -2,27 +2,16 @@
 
 from __future__ import annotations
 
-from enum import StrEnum
 from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from kinematics.errors import SolverParameterError
+from kinematics.ik.names import SolverName
 from kinematics.ik.result import IKResult
 from kinematics.ik.target import Target
 from kinematics.spec import KinematicSpec
-
-
-class SolverName(StrEnum):
-    """The solvers, by the name the CLI and reports use."""
-
-    IKPY = "ikpy"
-    IKPY_POSE = "ikpy-pose"
-    IKPY_REGULARIZED = "ikpy-regularized"
-    DLS_NUMERIC = "dls-numeric"
-    DLS_MUJOCO = "dls-mujoco"
-    OURS = "ours"
 
 
 class Solver(Protocol):

@@ -14,7 +14,8 @@ import numpy.typing as npt
 
 from kinematics.arm import Arm
 from kinematics.errors import TargetError
-from kinematics.ik.base import SolverName, checked_seed, require_count, require_positive
+from kinematics.ik.base import checked_seed, require_count, require_positive
+from kinematics.ik.names import SolverName
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target
 
@@ -104,5 +105,4 @@ class DLSSolver:
             solver=self.name,
             iterations=iterations,
             tolerance=self.tolerance,
-            orientation_tolerance=self.tolerance,
         )

@@ -15,7 +15,8 @@ import numpy.typing as npt
 
 from kinematics.arm import Arm
 from kinematics.errors import TargetError
-from kinematics.ik.base import SolverName, checked_seed, require_positive
+from kinematics.ik.base import checked_seed, require_positive
+from kinematics.ik.names import SolverName
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target
 
@@ -47,6 +48,7 @@ class IkpySolver:
         tolerance: float = 1e-6,
         orientation_tolerance: float = 1e-6,
     ) -> None:
+        mode = IkpyMode(mode)
         self.name = (
             SolverName.IKPY_POSE
             if mode is IkpyMode.POSE
@@ -72,6 +74,11 @@ class IkpySolver:
             raise TargetError(
                 f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
             )
+        if self.mode is IkpyMode.POSITION and goal.rotation is not None:
+            raise TargetError(
+                f"solver {self.name.value!r} solves position targets only; "
+                f"use {SolverName.IKPY_POSE.value!r} for a pose"
+            )
         start = checked_seed(self.arm.spec, seed)
         iterations = [0]
 
@@ -86,11 +93,9 @@ class IkpySolver:
         full = self.arm.ikpy.chain.inverse_kinematics(
             target_position=goal.position, initial_position=self.arm.ikpy.to_full(start), **kwargs
         )
-        # A position-only solver is judged on position even when handed a pose.
-        judged = goal if self.mode is IkpyMode.POSE else Target(goal.position)
         return evaluate(
             self.arm,
-            judged,
+            goal,
             np.asarray(self.arm.ikpy.from_full(full)),
             solver=self.name,
             iterations=iterations[0],

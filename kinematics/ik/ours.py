@@ -27,7 +27,8 @@ import numpy.typing as npt
 
 from kinematics.arm import Arm
 from kinematics.errors import SolverParameterError
-from kinematics.ik.base import SolverName, checked_seed, require_count, require_positive
+from kinematics.ik.base import checked_seed, require_count, require_positive
+from kinematics.ik.names import SolverName
 from kinematics.ik.result import IKResult, evaluate
 from kinematics.ik.target import Target
 from kinematics.transforms import rotation_angle
@@ -101,9 +102,10 @@ class OurSolver:
         spec = arm.spec
         self._lower, self._upper = spec.lower, spec.upper
         self._centre, self._radius = outer_sphere(spec)
-        # Restart draws: the joint ranges, one turn either way for unlimited hinges.
-        self._draw_lower = np.where(np.isfinite(spec.lower), spec.lower, -np.pi)
-        self._draw_upper = np.where(np.isfinite(spec.upper), spec.upper, np.pi)
+        self._draw_lower, self._draw_upper = spec.finite_bounds()
+        self._limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)
+        self._mid = (self._draw_lower + self._draw_upper) / 2
+        self._half = (self._draw_upper - self._draw_lower) / 2
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve from the seed; restart from random configurations if that attempt stalls."""
@@ -257,11 +259,8 @@ class OurSolver:
         Flat in the middle of a range and strongest (1 / half-range) at its ends; zero for
         unlimited joints.
         """
-        lo, hi = self._lower, self._upper
-        finite = np.isfinite(lo) & np.isfinite(hi)
-        half = np.where(finite, (hi - lo) / 2, 1.0)
-        u = np.where(finite, (q - (lo + hi) / 2) / half, 0.0)
-        return -(u**3) / half
+        u = np.where(self._limited, (q - self._mid) / self._half, 0.0)
+        return -(u**3) / self._half
 
 
 def _solve_spd(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from kinematics.arm import Arm
+from kinematics.ik.names import SolverName
 from kinematics.ik.target import Target
 from kinematics.transforms import rotation_angle
 
@@ -29,7 +30,8 @@ class IKResult:
         solver: name of the solver.
         within_bounds: q is inside every joint range (up to 1e-9).
         tolerance: position tolerance [m] ``converged`` was decided with.
-        orientation_tolerance: orientation tolerance [rad] for pose targets.
+        orientation_tolerance: orientation tolerance [rad] for pose targets; None for
+            position-only targets.
         restarts: random restarts used.
     """
 
@@ -38,10 +40,10 @@ class IKResult:
     position_error: float
     orientation_error: float | None
     iterations: int
-    solver: str
+    solver: SolverName
     within_bounds: bool
     tolerance: float
-    orientation_tolerance: float
+    orientation_tolerance: float | None
     restarts: int = 0
 
     def to_json_dict(self) -> dict[str, Any]:
@@ -53,7 +55,7 @@ class IKResult:
             "orientation_error_rad": self.orientation_error,
             "iterations": self.iterations,
             "restarts": self.restarts,
-            "solver": self.solver,
+            "solver": self.solver.value,
             "within_bounds": self.within_bounds,
             "tolerance_m": self.tolerance,
         }
@@ -64,10 +66,10 @@ def evaluate(
     target: Target,
     q: np.ndarray,
     *,
-    solver: str,
+    solver: SolverName,
     iterations: int,
     tolerance: float,
-    orientation_tolerance: float,
+    orientation_tolerance: float | None = None,
     restarts: int = 0,
 ) -> IKResult:
     """Judge joint values against a target with MuJoCo's FK.
@@ -79,9 +81,11 @@ def evaluate(
         solver: solver name.
         iterations: iterations the solver spent.
         tolerance: position tolerance [m].
-        orientation_tolerance: orientation tolerance [rad] (pose targets only).
+        orientation_tolerance: orientation tolerance [rad], required for pose targets.
         restarts: random restarts the solver used.
     """
+    if target.rotation is not None and orientation_tolerance is None:
+        raise TypeError("evaluate: a pose target needs an orientation_tolerance")
     q = np.array(q, dtype=float)
     orientation_error = None
     if target.rotation is None:
@@ -95,7 +99,10 @@ def evaluate(
     converged = (
         within
         and position_error <= tolerance
-        and (orientation_error is None or orientation_error <= orientation_tolerance)
+        and (
+            orientation_error is None
+            or (orientation_tolerance is not None and orientation_error <= orientation_tolerance)
+        )
     )
     return IKResult(
         q=q,
@@ -106,6 +113,6 @@ def evaluate(
         solver=solver,
         within_bounds=within,
         tolerance=tolerance,
-        orientation_tolerance=orientation_tolerance,
+        orientation_tolerance=None if target.rotation is None else orientation_tolerance,
         restarts=restarts,
     )
