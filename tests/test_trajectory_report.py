@@ -76,5 +76,6 @@ def test_random_segments_are_5_to_30_cm_and_inside_the_box() -> None:
     lower, upper = np.array([-0.45, -0.2, 0.02]), np.array([-0.25, 0.2, 0.2])
     for p, q in random_segments((lower, upper), 50, np.random.default_rng(1)):
         for end in (p, q):
-            assert np.all(end >= lower) and np.all(end <= upper)
+            assert np.all(end >= lower)
+            assert np.all(end <= upper)
         assert 0.05 <= np.linalg.norm(q - p) <= 0.30
