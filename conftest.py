@@ -17,12 +17,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
 from kinematics.arm import Arm
 from kinematics.junit import DESCRIPTION, EXAMPLES
 from kinematics.spec import KinematicSpec, load_spec
+from kinematics.workspace import outer_sphere
 from tests.strategies import active_profile
 
 # pytester runs the suite's own gate test in process on edited models (tests/test_mutations.py).
@@ -103,7 +105,9 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 def _is_cx4(config: pytest.Config) -> bool:
-    return bool(Path(config.getoption("--mjcf")).resolve() == CX4_MJCF.resolve())
+    """Whether the arm under test is the CX4-A601C with its TCP site (its chapter figures apply)."""
+    same_file = Path(config.getoption("--mjcf")).resolve() == CX4_MJCF.resolve()
+    return bool(same_file and config.getoption("--ee") in (None, CX4_EE, f"site:{CX4_EE}"))
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -187,3 +191,12 @@ def other_arm(request: pytest.FixtureRequest) -> Arm:
     """Each third-party Menagerie arm, loaded once."""
     case: ArmCase = request.param
     return Arm.load(case.mjcf, case.end_effector)
+
+
+@pytest.fixture(scope="session")
+def workspace(arm: Arm) -> tuple[np.ndarray, float]:
+    """Centre [m] and radius [m] of the arm's outer workspace sphere (skips if unbounded)."""
+    centre, radius = outer_sphere(arm.spec)
+    if not np.isfinite(radius):
+        pytest.skip("the workspace is unbounded (an unlimited slide joint on the chain)")
+    return centre, radius

@@ -46,9 +46,7 @@ class Arm:
         return cls.from_model(load_model(path), end_effector, mjcf=path)
 
     @classmethod
-    def from_model(
-        cls, model: MjModel, end_effector: str, *, mjcf: str | Path = "<model>"
-    ) -> Arm:
+    def from_model(cls, model: MjModel, end_effector: str, *, mjcf: str | Path = "<model>") -> Arm:
         """The arm of an already compiled model (e.g. from ``MjModel.from_xml_string``).
 
         Args:

@@ -7,12 +7,15 @@ import json
 from pathlib import Path
 from typing import Any
 
+from pytest_benchmark.utils import get_machine_id
+
 from kinematics.bench.machine import MACHINE_KEY
 
 # key "group/row" -> (median seconds per benchmarked call, units per call, solved or None)
 Rows = dict[str, tuple[float, int, int | None]]
 
-MACHINE = "Linux-CPython-3.11-64bit"
+# The folder pytest-benchmark saves this machine's runs in (e.g. Linux-CPython-3.11-64bit).
+MACHINE = get_machine_id()
 
 # A run shaped like the real suite's: 50-target rounds, a 1,000-configuration batch.
 TYPICAL: Rows = {

@@ -7,6 +7,7 @@ import numpy.typing as npt
 
 from kinematics.arm import Arm
 from kinematics.ik import Solver, SolverName, Target, make_solver
+from kinematics.ik.result import BOUNDS_SLACK
 
 POSE_SOLVERS = frozenset({SolverName.IKPY_POSE})
 # Solvers at 2-25 ms a solve (ikpy, and DLS differencing the Python hand FK): properties run
@@ -44,3 +45,9 @@ def target_for(name: SolverName, position: npt.ArrayLike, rotation: npt.ArrayLik
     """The target a solver is given: pose solvers get the orientation too."""
     p = np.asarray(position, float)
     return Target(p, np.asarray(rotation, float)) if name in POSE_SOLVERS else Target(p)
+
+
+def assert_within_limits(arm: Arm, q: np.ndarray) -> None:
+    """Assert q (n,) is inside the joint ranges, up to the round-off slack of a clipped limit."""
+    assert np.all(q >= arm.spec.lower - BOUNDS_SLACK), f"below a lower limit: {q!r}"
+    assert np.all(q <= arm.spec.upper + BOUNDS_SLACK), f"above an upper limit: {q!r}"

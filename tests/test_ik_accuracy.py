@@ -14,18 +14,12 @@ from kinematics.transforms import rotation_angle
 from tests.ik_cases import (
     OURS_TOLERANCE,
     SUITE_TOLERANCE,
+    assert_within_limits,
     required_tolerance,
     suite_solver,
     target_for,
 )
 from tests.strategies import budget, joint_configs, uniform_configs
-
-BOUNDS_SLACK = 1e-9  # clipping and bounded optimisers land on a limit up to round-off
-
-
-def assert_within_limits(arm: Arm, q: np.ndarray) -> None:
-    assert np.all(q >= arm.spec.lower - BOUNDS_SLACK), f"below a lower limit: {q!r}"
-    assert np.all(q <= arm.spec.upper + BOUNDS_SLACK), f"above an upper limit: {q!r}"
 
 
 @pytest.mark.cx4

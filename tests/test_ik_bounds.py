@@ -8,20 +8,21 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematics.arm import Arm
-from kinematics.ik import SolverName, Target
-from kinematics.workspace import outer_sphere
-from tests.ik_cases import FAST_SOLVERS, POSE_SOLVERS, SLOW_SOLVERS, suite_solver
+from kinematics.ik import SolverName, Target, default_seed
+from tests.ik_cases import (
+    FAST_SOLVERS,
+    POSE_SOLVERS,
+    SLOW_SOLVERS,
+    assert_within_limits,
+    suite_solver,
+)
 from tests.strategies import budget, joint_configs, positions_beyond, rotations
 
-BOUNDS_SLACK = 1e-9  # the limits up to float round-off of clipping / bounded optimisers
 
-
-def any_target(arm: Arm) -> st.SearchStrategy[np.ndarray]:
+def any_target(arm: Arm, workspace: tuple[np.ndarray, float]) -> st.SearchStrategy[np.ndarray]:
     """Reachable points, points near the workspace's edge, far outside it, and on the J1 axis."""
-    centre, radius = outer_sphere(arm.spec)
-    _, axes = arm.mujoco.joint_axes(
-        np.clip(np.zeros(arm.spec.n_joints), arm.spec.lower, arm.spec.upper)
-    )
+    centre, radius = workspace
+    _, axes = arm.mujoco.joint_axes(default_seed(arm.spec))
     return st.one_of(
         joint_configs(arm.spec).map(lambda q: arm.mujoco.position(q)),
         positions_beyond(centre, radius, (-0.05, 0.05)),
@@ -30,12 +31,13 @@ def any_target(arm: Arm) -> st.SearchStrategy[np.ndarray]:
     )
 
 
-def check_bounds(arm: Arm, name: SolverName, data: st.DataObject) -> None:
-    position = data.draw(any_target(arm), label="position")
+def check_bounds(
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
+) -> None:
+    position = data.draw(any_target(arm, workspace), label="position")
     rotation = data.draw(rotations(), label="rotation") if name in POSE_SOLVERS else None
     result = suite_solver(arm, name).solve(Target(position, rotation))
-    assert np.all(result.q >= arm.spec.lower - BOUNDS_SLACK), result.q
-    assert np.all(result.q <= arm.spec.upper + BOUNDS_SLACK), result.q
+    assert_within_limits(arm, result.q)
     assert result.within_bounds
 
 
@@ -44,17 +46,17 @@ def check_bounds(arm: Arm, name: SolverName, data: st.DataObject) -> None:
 @settings(max_examples=budget(dev=10, ci=50, thorough=1000))
 @given(data=st.data())
 def test_fast_solvers_stay_inside_the_limits_for_any_target(
-    arm: Arm, name: SolverName, data: st.DataObject
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
 ) -> None:
     """MuJoCo-Jacobian DLS and ours stay inside the ranges: reachable, edge, far, on-axis."""
-    check_bounds(arm, name, data)
+    check_bounds(arm, workspace, name, data)
 
 
 @pytest.mark.parametrize("name", SLOW_SOLVERS)
 @settings(max_examples=budget(dev=5, ci=10, thorough=200))
 @given(data=st.data())
 def test_slow_solvers_stay_inside_the_limits_for_any_target(
-    arm: Arm, name: SolverName, data: st.DataObject
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
 ) -> None:
     """ikpy's solvers and the numeric DLS (fewer examples: 2-25 ms a solve) stay inside too."""
-    check_bounds(arm, name, data)
+    check_bounds(arm, workspace, name, data)

@@ -10,43 +10,45 @@ from hypothesis import strategies as st
 from kinematics.arm import Arm
 from kinematics.ik import SolverName, Target, make_solver
 from kinematics.transforms import rotation_angle
-from kinematics.workspace import outer_sphere
 from tests.ik_cases import FAST_SOLVERS, POSE_SOLVERS, SLOW_SOLVERS, suite_solver
 from tests.strategies import budget, joint_configs, positions_beyond, rotations
+from tests.tolerances import FK_POSITION_M, FK_ROTATION_RAD
 
-# The reported errors are recomputed here with the hand FK: MuJoCo and it agree to 1e-12.
-AGREEMENT = 1e-12
+# The reported errors are recomputed here with the hand FK, which agrees with MuJoCo's to
+# FK_POSITION_M (and FK_ROTATION_RAD).
 
 
-def check_unreachable(arm: Arm, name: SolverName, data: st.DataObject) -> None:
-    centre, radius = outer_sphere(arm.spec)
+def check_unreachable(
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
+) -> None:
+    centre, radius = workspace
     position = data.draw(positions_beyond(centre, radius, (1e-3, 2.0)), label="position")
     rotation = data.draw(rotations(), label="rotation") if name in POSE_SOLVERS else None
     result = suite_solver(arm, name).solve(Target(position, rotation))
     gap = float(np.linalg.norm(position - centre)) - radius
     assert not result.converged
-    assert result.position_error >= gap - AGREEMENT
+    assert result.position_error >= gap - FK_POSITION_M
     reached = arm.hand(result.q)
-    assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - position)) <= AGREEMENT
+    assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - position)) <= FK_POSITION_M
 
 
 @pytest.mark.parametrize("name", FAST_SOLVERS)
 @given(data=st.data())
 def test_unreachable_targets_are_never_reported_reached(
-    arm: Arm, name: SolverName, data: st.DataObject
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
 ) -> None:
     """Beyond the workspace sphere: not converged, error >= distance to the sphere, and true."""
-    check_unreachable(arm, name, data)
+    check_unreachable(arm, workspace, name, data)
 
 
 @pytest.mark.parametrize("name", SLOW_SOLVERS)
 @settings(max_examples=budget(dev=5, ci=10, thorough=200))
 @given(data=st.data())
 def test_slow_solvers_never_report_an_unreachable_target_reached(
-    arm: Arm, name: SolverName, data: st.DataObject
+    arm: Arm, workspace: tuple[np.ndarray, float], name: SolverName, data: st.DataObject
 ) -> None:
     """ikpy clamps silently; judged by MuJoCo, its results are still never called converged."""
-    check_unreachable(arm, name, data)
+    check_unreachable(arm, workspace, name, data)
 
 
 @given(data=st.data())
@@ -59,8 +61,11 @@ def test_reported_errors_are_the_true_fk_errors(arm: Arm, data: st.DataObject) -
     # would spend the default 200 of them.
     result = make_solver(SolverName.OURS, arm, max_restarts=3).solve(pose)
     reached = arm.hand(result.q)
-    assert abs(result.position_error - np.linalg.norm(reached[:3, 3] - pose[:3, 3])) <= AGREEMENT
+    assert (
+        abs(result.position_error - np.linalg.norm(reached[:3, 3] - pose[:3, 3])) <= FK_POSITION_M
+    )
     assert result.orientation_error is not None
     assert (
-        abs(result.orientation_error - rotation_angle(reached[:3, :3], pose[:3, :3])) <= AGREEMENT
+        abs(result.orientation_error - rotation_angle(reached[:3, :3], pose[:3, :3]))
+        <= FK_ROTATION_RAD
     )

@@ -103,3 +103,22 @@ def test_continuity_mode_works_with_unlimited_joints() -> None:
     target = arm.mujoco.position([0.7, 0.4])
     result = make_solver(SolverName.OURS, arm, continuity=True).solve(target, seed=[0.6, 0.3])
     assert result.converged
+
+
+@pytest.mark.parametrize(
+    ("params", "message"),
+    [
+        ({"continuity": True, "max_restarts": 5}, "continuity mode never restarts"),
+        ({"seed_gain": 0.3}, "applies to continuity mode only"),
+        ({"limit_gain": 0.1}, "applies to continuity mode only"),
+        ({"continuity": True, "seed_gain": 0.0}, "must be a finite number > 0"),
+        ({"continuity": True, "seed_gain": 1.5}, "must be <= 1"),
+        ({"continuity": True, "limit_gain": -0.1}, "must be >= 0"),
+    ],
+)
+def test_conflicting_or_mode_less_parameters_of_ours_are_refused(
+    arm: Arm, params: dict[str, object], message: str
+) -> None:
+    """No parameter of ours is silently ignored: mode-specific ones need their mode."""
+    with pytest.raises(SolverParameterError, match=message):
+        make_solver(SolverName.OURS, arm, **params)

@@ -21,8 +21,8 @@ from kinematics.bench.report import render_report
 from kinematics.bench.results import load_run
 from kinematics.bench.storage import check_save_name, saved_runs
 from kinematics.checkout import child_pytest_env, source_root
-from kinematics.errors import BenchmarkFileError
-from kinematics.files import write_atomic
+from kinematics.errors import BenchmarkFileError, OutputError
+from kinematics.files import ensure_dir, write_atomic
 
 SUITE = "benchmarks"
 JSON_NAME = "benchmark.json"
@@ -164,11 +164,13 @@ def run_benchmarks(
         )
     if save is not None:
         check_save_name(save)
-    output_dir = output_dir.resolve()
-    output_dir.mkdir(parents=True, exist_ok=True)
+    output_dir = ensure_dir(output_dir.resolve())
     storage = output_dir / STORAGE_NAME
     before = set(saved_runs(storage))
-    fd, name = tempfile.mkstemp(dir=output_dir, prefix=f".{JSON_NAME}.", suffix=".tmp")
+    try:
+        fd, name = tempfile.mkstemp(dir=output_dir, prefix=f".{JSON_NAME}.", suffix=".tmp")
+    except OSError as exc:
+        raise OutputError(output_dir, exc.strerror or str(exc)) from None
     os.close(fd)
     raw = Path(name)
     try:

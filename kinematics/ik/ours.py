@@ -57,11 +57,18 @@ class OurSolver:
         tolerance: position tolerance [m] (default 1e-9).
         orientation_tolerance: orientation tolerance [rad] for pose targets (default 1e-9).
         max_iterations: iterations per attempt.
-        max_restarts: random restarts after a stalled attempt (ignored in continuity mode).
+        max_restarts: random restarts after a stalled attempt (default 200); continuity mode
+            never restarts (a restart would be a jump) and refuses a positive value.
         continuity: trajectory mode - no restarts, null-space pull toward the seed.
-        seed_gain: null-space gain toward the seed in continuity mode (0..1 per iteration).
-        limit_gain: null-space gain of the repulsion from joint limits in continuity mode.
+        seed_gain: continuity mode only: fraction in (0, 1] of the distance to the seed pulled
+            back per iteration in the null space (default 0.5).
+        limit_gain: continuity mode only: gain >= 0 of the null-space push away from the joint
+            limits (default 0.05; 0 turns it off).
         restart_seed: seed of the generator that draws restart configurations.
+
+    Raises:
+        SolverParameterError: a value out of range, or a continuity-mode parameter given
+            without ``continuity=True`` (or restarts with it).
     """
 
     def __init__(
@@ -71,33 +78,46 @@ class OurSolver:
         tolerance: float = 1e-9,
         orientation_tolerance: float = 1e-9,
         max_iterations: int = 100,
-        max_restarts: int = 200,
+        max_restarts: int | None = None,
         continuity: bool = False,
-        seed_gain: float = 0.5,
-        limit_gain: float = 0.05,
+        seed_gain: float | None = None,
+        limit_gain: float | None = None,
         restart_seed: int = 0,
     ) -> None:
         name = SolverName.OURS
-        require_positive(
-            name,
-            tolerance=tolerance,
-            orientation_tolerance=orientation_tolerance,
-            seed_gain=seed_gain,
-            limit_gain=limit_gain,
-        )
-        if seed_gain > 1:
-            raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1 (a fraction)")
+        require_positive(name, tolerance=tolerance, orientation_tolerance=orientation_tolerance)
         require_count(name, 1, max_iterations=max_iterations)
-        require_count(name, 0, max_restarts=max_restarts, restart_seed=restart_seed)
+        require_count(name, 0, restart_seed=restart_seed)
+        if continuity:
+            if max_restarts:
+                raise SolverParameterError(
+                    name, "max_restarts", max_restarts, "continuity mode never restarts"
+                )
+            max_restarts = 0
+            seed_gain = 0.5 if seed_gain is None else seed_gain
+            limit_gain = 0.05 if limit_gain is None else limit_gain
+            require_positive(name, seed_gain=seed_gain)
+            if seed_gain > 1:
+                raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1")
+            if not (np.isfinite(limit_gain) and limit_gain >= 0):
+                raise SolverParameterError(name, "limit_gain", limit_gain, "must be >= 0")
+        else:
+            for parameter, value in (("seed_gain", seed_gain), ("limit_gain", limit_gain)):
+                if value is not None:
+                    raise SolverParameterError(
+                        name, parameter, value, "applies to continuity mode only"
+                    )
+            max_restarts = 200 if max_restarts is None else max_restarts
+            require_count(name, 0, max_restarts=max_restarts)
         self.name = name
         self.arm = arm
         self.tolerance = tolerance
         self.orientation_tolerance = orientation_tolerance
         self.max_iterations = max_iterations
-        self.max_restarts = 0 if continuity else max_restarts
+        self.max_restarts: int = max_restarts
         self.continuity = continuity
-        self.seed_gain = seed_gain
-        self.limit_gain = limit_gain
+        self.seed_gain = 0.0 if seed_gain is None else seed_gain
+        self.limit_gain = 0.0 if limit_gain is None else limit_gain
         self.restart_seed = restart_seed
         spec = arm.spec
         self._lower, self._upper = spec.lower, spec.upper
