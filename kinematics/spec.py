@@ -287,6 +287,7 @@ def spec_from_toml(text: str, *, source: str = "<string>") -> KinematicSpec:
     except tomllib.TOMLDecodeError as exc:
         raise SpecFormatError(source, "file", f"not valid TOML ({exc})") from None
     r = _Reader(source)
+    r.known(doc, _TOP_KEYS, "top level")
     version = r.get(doc, "format", int, "top level")
     if version != FORMAT_VERSION:
         raise SpecFormatError(
@@ -307,6 +308,9 @@ def spec_from_toml(text: str, *, source: str = "<string>") -> KinematicSpec:
 
 
 _T = TypeVar("_T")
+_TOP_KEYS = frozenset({"format", "model", "end_effector", "frame"})
+_FRAME_KEYS = frozenset({"name", "kind", "translation", "rotation", "joint"})
+_JOINT_KEYS = frozenset({"name", "type", "axis", "anchor", "range", "reference"})
 
 
 @dataclass(frozen=True)
@@ -317,6 +321,15 @@ class _Reader:
 
     def fail(self, where: str, problem: str) -> SpecFormatError:
         return SpecFormatError(self.source, where, problem)
+
+    def known(self, table: Any, keys: frozenset[str], where: str) -> None:
+        # A misspelt key would otherwise be dropped silently (a "rnage" makes a joint unlimited).
+        unknown = sorted(set(table) - keys) if isinstance(table, Mapping) else []
+        if unknown:
+            valid = ", ".join(sorted(keys))
+            raise self.fail(
+                where, f"unknown field(s) {', '.join(map(repr, unknown))}; valid: {valid}"
+            )
 
     def get(self, table: Any, key: str, kind: type[_T], where: str) -> _T:
         if not isinstance(table, Mapping):
@@ -362,6 +375,7 @@ class _Reader:
         where = f"frame[{index}]"
         name = self.get(raw, "name", str, where)
         where = f"frame[{index}] {name!r}"
+        self.known(raw, _FRAME_KEYS, where)
         raw_joints = raw.get("joint", []) if isinstance(raw, Mapping) else []
         if not isinstance(raw_joints, list):
             raise self.fail(f"{where}.joint", "expected an array of tables")
@@ -376,6 +390,7 @@ class _Reader:
     def joint(self, raw: Any, where: str) -> Joint:
         name = self.get(raw, "name", str, where)
         where = f"{where} {name!r}"
+        self.known(raw, _JOINT_KEYS, where)
         limits = None
         if isinstance(raw, Mapping) and "range" in raw:
             lo, hi = self.floats(raw, "range", 2, where)

@@ -132,6 +132,13 @@ def test_minimal_spec_parses() -> None:
         ('end_effector = "b"', 'end_effector = "c"', "'c' is not the last frame"),
         ("[[frame.joint]]", "[frame.joint]", "frame[0] 'b'.joint: expected an array"),
         ("format = 1", "format = 1\n[[[", "not valid TOML"),
+        (
+            "range = [-1.0, 1.0]",
+            "rnage = [-1.0, 1.0]",
+            "unknown field\\(s\\) 'rnage'; valid: anchor",
+        ),
+        ('kind = "body"', 'kind = "body"\ncolour = "red"', "unknown field\\(s\\) 'colour'"),
+        ("format = 1", "format = 1\nversion = 2", "top level: unknown field\\(s\\) 'version'"),
     ],
 )
 def test_malformed_spec_names_the_bad_field(old: str, new: str, message: str) -> None:
