@@ -33,12 +33,10 @@ from kinematics.files import write_atomic
 from kinematics.ik import SolverName, Target, make_solver
 from kinematics.output import ik_fields, ik_text, pose_fields, pose_text
 from kinematics.spec import save_spec, spec_header, spec_to_toml
+from kinematics.status import ExitStatus
 from kinematics.suite import Profile, SuiteOptions
 from kinematics.verify import VerifyRequest, verify
 
-EXIT_OK = 0
-EXIT_BAD_INPUT = 2
-EXIT_NOT_CONVERGED = 3
 NEGATIVE_NUMBERS = "Write values like -1e-3 after a lone -- (argparse would read them as options)."
 
 
@@ -57,7 +55,7 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with status 2."""
         line = one_line(f"{self.prog}: error: {message} (see {self.prog} --help)")
-        self.exit(EXIT_BAD_INPUT, line + "\n")
+        self.exit(ExitStatus.BAD_INPUT, line + "\n")
 
 
 def _workers(text: str) -> str:
@@ -79,7 +77,7 @@ def _cmd_spec(args: argparse.Namespace) -> int:
             f"wrote {args.output}: {spec.n_joints} joints {', '.join(spec.joint_names)} "
             f"-> {spec.end_effector_kind} {spec.end_effector!r}"
         )
-    return EXIT_OK
+    return ExitStatus.OK
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
@@ -99,7 +97,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         )
     for check in run.suite.result.failed:
         print(f"FAILED {check.nodeid}: {(check.message.splitlines() or [''])[0]}")
-    verdict = "PASSED" if run.status == EXIT_OK else "FAILED"
+    verdict = "PASSED" if run.status == ExitStatus.OK else "FAILED"
     print(f"{verdict} {request.mjcf.name} --ee {request.end_effector}: {run.suite.summary}")
     print(f"report: {outcome.report} (plots: {', '.join(p.name for p in outcome.plots)})")
     return run.status
@@ -110,7 +108,7 @@ def _cmd_fk(args: argparse.Namespace) -> int:
     q = arm.spec.check_q(args.q, within_limits=not args.allow_out_of_range)
     fields = pose_fields(arm.spec, q, arm.mujoco.forward(q))
     sys.stdout.write(json.dumps(fields) + "\n" if args.json else pose_text(fields))
-    return EXIT_OK
+    return ExitStatus.OK
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
@@ -127,7 +125,7 @@ def _cmd_ik(args: argparse.Namespace) -> int:
         print(json.dumps(ik_fields(result, target.position)))
     else:
         sys.stdout.write(ik_text(result, arm.spec))
-    return EXIT_OK if result.converged else EXIT_NOT_CONVERGED
+    return ExitStatus.OK if result.converged else ExitStatus.NOT_CONVERGED
 
 
 def _cmd_trajectories(args: argparse.Namespace) -> int:
@@ -147,7 +145,7 @@ def _cmd_trajectories(args: argparse.Namespace) -> int:
     ]
     write_atomic(args.output, trajectory_report.render(arm, rows))
     print(f"wrote {args.output}")
-    return EXIT_OK
+    return ExitStatus.OK
 
 
 def _count(text: str) -> int:
@@ -168,10 +166,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             "no report written, nothing saved",
             file=sys.stderr,
         )
-        return 1
+        return ExitStatus.FAILED
     for path in (outcome.markdown, outcome.json, outcome.chart, *outcome.saved):
         print(f"wrote {path}")
-    return 0
+    return ExitStatus.OK
 
 
 def _cmd_bench_compare(args: argparse.Namespace) -> int:
@@ -179,7 +177,7 @@ def _cmd_bench_compare(args: argparse.Namespace) -> int:
     run_a, run_b = (load_run(resolve_run(ref, storage)) for ref in (args.run_a, args.run_b))
     comparison = compare_runs(run_a, run_b, args.threshold)
     sys.stdout.write(render_comparison(comparison))
-    return 1 if comparison.regressions else 0
+    return ExitStatus.FAILED if comparison.regressions else ExitStatus.OK
 
 
 def _add_bench_parser(commands: argparse._SubParsersAction[_Parser]) -> None:
@@ -386,5 +384,5 @@ def main(argv: Sequence[str] | None = None) -> int:
         status: int = args.handler(args)
     except KinematicsError as exc:
         print(one_line(f"kinematics: error: {exc}"), file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return ExitStatus.BAD_INPUT
     return status

@@ -12,7 +12,6 @@ import re
 from pathlib import Path
 
 import mujoco
-import numpy as np
 
 from kinematics.errors import (
     AmbiguousEndEffectorError,
@@ -20,7 +19,7 @@ from kinematics.errors import (
     UnknownEndEffectorError,
     UnsupportedChainError,
 )
-from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec
+from kinematics.spec import Frame, FrameKind, Joint, JointType, KinematicSpec, quat, vec3
 
 _JOINT_TYPES = {
     mujoco.mjtJoint.mjJNT_HINGE: JointType.HINGE,
@@ -144,8 +143,8 @@ def extract_spec(
             Frame(
                 name=element_name(model, mujoco.mjtObj.mjOBJ_SITE, obj_id),
                 kind=FrameKind.SITE,
-                translation=_vec(model.site_pos[obj_id]),
-                rotation=_quat(model.site_quat[obj_id]),
+                translation=vec3(model.site_pos[obj_id]),
+                rotation=quat(model.site_quat[obj_id]),
             )
         )
         body = int(model.site_bodyid[obj_id])
@@ -189,8 +188,8 @@ def _body_frame(model: mujoco.MjModel, body: int, source: str | Path | None) -> 
             Joint(
                 name=jname,
                 type=_JOINT_TYPES[jtype],
-                axis=_vec(model.jnt_axis[jid]),
-                anchor=_vec(model.jnt_pos[jid]),
+                axis=vec3(model.jnt_axis[jid]),
+                anchor=vec3(model.jnt_pos[jid]),
                 range=limits,
                 reference=float(model.qpos0[model.jnt_qposadr[jid]]),
             )
@@ -198,17 +197,7 @@ def _body_frame(model: mujoco.MjModel, body: int, source: str | Path | None) -> 
     return Frame(
         name=name,
         kind=FrameKind.BODY,
-        translation=_vec(model.body_pos[body]),
-        rotation=_quat(model.body_quat[body]),
+        translation=vec3(model.body_pos[body]),
+        rotation=quat(model.body_quat[body]),
         joints=tuple(joints),
     )
-
-
-def _vec(values: np.ndarray) -> tuple[float, float, float]:
-    x, y, z = (float(v) for v in values)
-    return (x, y, z)
-
-
-def _quat(values: np.ndarray) -> tuple[float, float, float, float]:
-    w, x, y, z = (float(v) for v in values)
-    return (w, x, y, z)

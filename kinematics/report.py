@@ -13,20 +13,19 @@ import shlex
 from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+from kinematics.bench.machine import installed_version
 from kinematics.junit import Check, Outcome
 from kinematics.plots import JUMP_PATH_PROPERTY
 from kinematics.spec import KinematicSpec
+from kinematics.status import ExitStatus
 from kinematics.suite import Profile, SuiteOptions, SuiteRun
 
 BENCHMARK_FILE = "benchmark.md"
 # Failure texts longer than this keep only their end, where pytest puts the assertion and
 # hypothesis its falsifying example (pytest prints them in full).
 MAX_DETAIL_LINES = 60
-EXIT_PASSED = 0
-EXIT_FAILED = 1
 
 _RESULT = {
     Outcome.PASSED: "pass",
@@ -61,7 +60,7 @@ class VerifyRun:
     def status(self) -> int:
         """0 when every check passed (skips allowed), 1 when any failed or pytest said so."""
         failed = self.suite.status != 0 or bool(self.suite.result.failed)
-        return EXIT_FAILED if failed else EXIT_PASSED
+        return ExitStatus.FAILED if failed else ExitStatus.OK
 
 
 @dataclass(frozen=True)
@@ -88,7 +87,7 @@ def render_report(run: VerifyRun, plots: Sequence[Plot] = (), benchmark: str | N
     result = run.suite.result
     # By test id: the same order for one process and for xdist's completion order.
     checks = sorted(result.checks, key=lambda c: (c.file, c.name))
-    verdict = "PASSED" if run.status == EXIT_PASSED else "FAILED"
+    verdict = "PASSED" if run.status == ExitStatus.OK else "FAILED"
     counts = ", ".join(
         f"{result.count(o)} {word}"
         for o, word in (
@@ -163,7 +162,9 @@ def _summary_table(run: VerifyRun) -> list[str]:
         if options.select is None
         else f"only the checks matching `-k {options.select}`, not the whole suite"
     )
-    versions = ", ".join(f"{name} {_version(name)}" for name in ("mujoco", "ikpy", "numpy"))
+    versions = ", ".join(
+        f"{name} {installed_version(name)}" for name in ("mujoco", "ikpy", "numpy")
+    )
     when = datetime.now(UTC).isoformat(timespec="seconds")
     rows = {
         "MJCF": f"`{run.mjcf}`, model `{spec.model}`",
@@ -254,10 +255,3 @@ def _demote_headings(markdown: str) -> list[str]:
 def _reproduce(command: Sequence[str]) -> str:
     # The JUnit file was a temporary of the run; the rest is the command as it ran.
     return shlex.join(arg for arg in command if not arg.startswith("--junitxml="))
-
-
-def _version(package: str) -> str:
-    try:
-        return version(package)
-    except PackageNotFoundError:
-        return "(not installed)"

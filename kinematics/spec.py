@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
@@ -382,8 +382,8 @@ class _Reader:
         return Frame(
             name=name,
             kind=self.enum(raw, "kind", FrameKind, where),
-            translation=_vec3(self.floats(raw, "translation", 3, where)),
-            rotation=_quat(self.unit(self.floats(raw, "rotation", 4, where), f"{where}.rotation")),
+            translation=vec3(self.floats(raw, "translation", 3, where)),
+            rotation=quat(self.unit(self.floats(raw, "rotation", 4, where), f"{where}.rotation")),
             joints=tuple(self.joint(j, f"{where}.joint[{k}]") for k, j in enumerate(raw_joints)),
         )
 
@@ -400,8 +400,8 @@ class _Reader:
         return Joint(
             name=name,
             type=self.enum(raw, "type", JointType, where),
-            axis=_vec3(self.unit(self.floats(raw, "axis", 3, where), f"{where}.axis")),
-            anchor=_vec3(self.floats(raw, "anchor", 3, where)),
+            axis=vec3(self.unit(self.floats(raw, "axis", 3, where), f"{where}.axis")),
+            anchor=vec3(self.floats(raw, "anchor", 3, where)),
             range=limits,
             reference=self.number(raw, "reference", where),
         )
@@ -412,12 +412,16 @@ def _is_number(value: object) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def _vec3(values: Sequence[float]) -> Vec3:
-    return (values[0], values[1], values[2])
+def vec3(values: Iterable[float]) -> Vec3:
+    """A 3-vector as a tuple of Python floats (from a sequence or a numpy array)."""
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
 
 
-def _quat(values: Sequence[float]) -> Quat:
-    return (values[0], values[1], values[2], values[3])
+def quat(values: Iterable[float]) -> Quat:
+    """A quaternion (w, x, y, z) as a tuple of Python floats."""
+    w, x, y, z = (float(v) for v in values)
+    return (w, x, y, z)
 
 
 def _toml_float(value: float) -> str:

@@ -244,7 +244,7 @@ def test_without_a_spec_one_is_extracted_beside_the_report_and_gated_against(
         ["verify", str(case.mjcf), "--ee", case.end_effector, "--output-dir", str(tmp_path)]
     )
     out = capsys.readouterr().out
-    spec_path = tmp_path / "ur5e_kinematic.kinematics.toml"
+    spec_path = tmp_path / "ur5e_kinematic.extracted.kinematics.toml"
     assert status == 0
     assert [c["spec"] for c in calls] == [spec_path]
     assert load_spec(spec_path) == Arm.load(case.mjcf, case.end_effector).spec
