@@ -253,8 +253,8 @@ def test_argument_errors_are_one_line_naming_help_and_exit_2(
 
 @pytest.mark.parametrize(
     "target",
-    [np.zeros(4), np.zeros((3, 3)), np.eye(4)[:3], [[1.0, 2.0], [3.0, 4.0]], "a b c"],
-    ids=["(4,)", "(3, 3)", "(3, 4)", "(2, 2)", "text"],
+    [np.zeros(4), np.zeros((3, 3)), np.eye(4)[:3], [[1.0, 2.0], [3.0, 4.0]], "a b c", [0.1, 0.2]],
+    ids=["(4,)", "(3, 3)", "(3, 4)", "(2, 2)", "text", "(2,)"],
 )
 def test_target_of_the_wrong_shape_is_a_target_error(arm: Arm, target: object) -> None:
     """Targets that are not a position (3,) or a pose (4, 4) raise TargetError naming the shape."""
@@ -277,12 +277,15 @@ def test_pose_target_with_an_improper_rotation_is_a_target_error() -> None:
         ("ours", {"tolerance": -1e-9}, "tolerance=-1e-09 is invalid"),
         ("ours", {"max_iterations": 2.5}, "max_iterations=2.5 is invalid"),
         ("ikpy", {"tolerance": float("nan")}, "tolerance=nan is invalid"),
+        ("ours", {"max_restarts": 1.5}, "max_restarts=1.5 is invalid, must be an integer"),
+        ("ikpy-regularized", {"regularization": 0.0}, "regularization=0.0 is invalid"),
+        ("ikpy", {"damping": 0.1}, "damping=0.1 is invalid, it is not a parameter of this solver"),
     ],
 )
 def test_bad_solver_parameters_are_solver_parameter_errors(
     arm: Arm, name: str, params: dict[str, float], message: str
 ) -> None:
-    """Damping <= 0, max iterations < 1 or non-integer, tolerance <= 0 or NaN: refused."""
+    """Damping <= 0, counts < 1 or non-integer, tolerance <= 0 or NaN, unknown names: refused."""
     with pytest.raises(SolverParameterError, match=message):
         make_solver(name, arm, **params)
 

@@ -11,9 +11,8 @@ from kinematics.errors import (
     JointVectorError,
     SolverParameterError,
     TargetError,
-    UnknownSolverError,
 )
-from kinematics.ik import SolverName, Target, make_solver
+from kinematics.ik import SolverName, Target, default_seed, make_solver
 
 
 def test_every_named_solver_is_built_and_names_itself(arm: Arm) -> None:
@@ -21,60 +20,18 @@ def test_every_named_solver_is_built_and_names_itself(arm: Arm) -> None:
     for name in SolverName:
         solver = make_solver(name, arm)
         assert solver.name is name
-        pose = arm.mujoco.forward(
-            np.clip(np.zeros(arm.spec.n_joints), arm.spec.lower, arm.spec.upper)
-        )
+        pose = arm.mujoco.forward(default_seed(arm.spec))
         assert solver.solve(pose if name is SolverName.IKPY_POSE else pose[:3, 3]).solver == name
 
 
-def test_unknown_solver_lists_the_valid_names(arm: Arm) -> None:
-    """An unknown name raises UnknownSolverError listing every solver."""
-    with pytest.raises(UnknownSolverError, match=r"'nope'; solvers: ikpy, ikpy-pose, .*ours"):
-        make_solver("nope", arm)
-
-
 @pytest.mark.parametrize(
-    ("name", "params", "message"),
-    [
-        (
-            SolverName.DLS_MUJOCO,
-            {"damping": 0.0},
-            "damping=0.0 is invalid, must be a finite number > 0",
-        ),
-        (SolverName.DLS_MUJOCO, {"max_iterations": 0}, "max_iterations=0 is invalid"),
-        (SolverName.OURS, {"tolerance": -1e-9}, "tolerance=-1e-09 is invalid"),
-        (SolverName.OURS, {"tolerance": float("nan")}, "tolerance=nan is invalid"),
-        (SolverName.OURS, {"max_restarts": 1.5}, "max_restarts=1.5 is invalid, must be an integer"),
-        (SolverName.IKPY_REGULARIZED, {"regularization": 0.0}, "regularization=0.0 is invalid"),
-        (SolverName.IKPY, {"damping": 0.1}, r"damping=0.1 is invalid, it is not a parameter"),
-    ],
-)
-def test_bad_solver_parameters_are_refused_by_name(
-    arm: Arm, name: SolverName, params: dict[str, float], message: str
-) -> None:
-    """Invalid or unknown parameters raise SolverParameterError naming solver and parameter."""
-    with pytest.raises(SolverParameterError, match=f"solver '{name}': {message}"):
-        make_solver(name, arm, **params)
-
-
-@pytest.mark.parametrize(
-    "target", [[0.1, 0.2], [0.1, np.nan, 0.2], [[0.0] * 3] * 3, "abc", np.eye(4) * 2]
-)
-def test_bad_targets_raise_target_error(arm: Arm, target: object) -> None:
-    """Wrong shapes, NaN, text and improper rotations raise TargetError."""
-    with pytest.raises(TargetError, match="bad IK target"):
-        make_solver(SolverName.OURS, arm).solve(target)  # type: ignore[arg-type]
-
-
-@pytest.mark.parametrize(
-    "name", [SolverName.DLS_MUJOCO, SolverName.DLS_NUMERIC, SolverName.IKPY_POSE]
+    "name",
+    [SolverName.DLS_MUJOCO, SolverName.DLS_NUMERIC, SolverName.IKPY, SolverName.IKPY_POSE],
 )
 def test_solvers_refuse_targets_they_cannot_judge(arm: Arm, name: SolverName) -> None:
-    """The position-only DLS refuses pose targets; ikpy's pose mode refuses bare positions."""
+    """Position-only DLS and ikpy refuse pose targets; ikpy's pose mode refuses positions."""
     pose = np.eye(4)
-    pose[:3, 3] = arm.mujoco.position(
-        np.clip(np.zeros(arm.spec.n_joints), arm.spec.lower, arm.spec.upper)
-    )
+    pose[:3, 3] = arm.mujoco.position(default_seed(arm.spec))
     target = pose[:3, 3] if name is SolverName.IKPY_POSE else Target(pose[:3, 3], pose[:3, :3])
     with pytest.raises(TargetError):
         make_solver(name, arm).solve(target)

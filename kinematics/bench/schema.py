@@ -47,7 +47,8 @@ def ik_extra_info(row: str, results: Sequence[IKResult]) -> dict[str, Any]:
 
     Returns:
         JSON-ready values: worst and median position error [m], worst orientation error
-        [rad] (pose targets) or None, solved count, target count and the tolerance [m].
+        [rad] (pose targets) or None, solved count, target count, the tolerance [m] and the
+        mean iteration count (kept in the JSON for tools; the Markdown report leaves it out).
     """
     errors = np.array([r.position_error for r in results])
     angles = [r.orientation_error for r in results if r.orientation_error is not None]

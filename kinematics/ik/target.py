@@ -31,11 +31,6 @@ class Target:
                 raise TargetError("rotation is not a proper rotation matrix (R R^T = I, det R = 1)")
             object.__setattr__(self, "rotation", r)
 
-    @property
-    def is_pose(self) -> bool:
-        """Whether the orientation is constrained too."""
-        return self.rotation is not None
-
     @classmethod
     def parse(cls, value: Target | npt.ArrayLike) -> Target:
         """A Target from a Target, a position (3,) [m] or a homogeneous pose (4, 4).
