@@ -12,8 +12,8 @@ import pytest
 from conftest import ROOT
 from kinematics.arm import Arm
 from kinematics.spec import save_spec
+from tests.model_edits import shift_body, write_copy
 from tests.network_guard import guarded_env, guarded_processes
-from tests.test_mutations import shift_body, write_copy
 
 # The end-to-end verify run of the default suite checks the command's mechanics, so it runs a
 # part of the suite in the dev profile: the gate, a check that records figures (the FK

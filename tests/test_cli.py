@@ -15,7 +15,7 @@ from conftest import CX4_MJCF, CX4_SPEC
 from kinematics.arm import Arm
 from kinematics.chapter import PICK
 from kinematics.cli import main
-from tests.test_chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
+from tests.chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
 from tests.tolerances import FK_POSITION_M
 
 pytestmark = pytest.mark.selftest

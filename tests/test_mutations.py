@@ -9,81 +9,29 @@ file written the same way (and a spec generated from it), never with the origina
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
 from pathlib import Path
 
 import mujoco
-import numpy as np
 import pytest
 
-from conftest import CX4_MJCF, CX4_SPEC, ROOT
+from conftest import CX4_SPEC, ROOT
 from kinematics.checkout import XDIST_WORKER_VARIABLES
 from kinematics.cli import main
 from kinematics.diff import angle_unit_hint, diff_specs, format_diff
 from kinematics.errors import UnknownEndEffectorError
-from kinematics.extract import extract_spec
-from kinematics.spec import KinematicSpec, load_spec
+from kinematics.spec import load_spec
+from tests.model_edits import (
+    add_visual_geom,
+    angles_in_degrees,
+    delete_site,
+    edited_spec,
+    set_attr,
+    shift_body,
+    tilt,
+    write_copy,
+)
 
 pytestmark = pytest.mark.cx4
-
-Edit = Callable[[mujoco.MjSpec], None]
-
-
-def tilt(angle_deg: float, axis: tuple[float, float, float]) -> np.ndarray:
-    half = math.radians(angle_deg) / 2
-    return np.array([math.cos(half), *(math.sin(half) * np.asarray(axis, float))])
-
-
-def shift_body(name: str, delta: tuple[float, float, float]) -> Edit:
-    def edit(s: mujoco.MjSpec) -> None:
-        s.body(name).pos = s.body(name).pos + np.asarray(delta)
-
-    return edit
-
-
-def set_attr(kind: str, name: str, attr: str, value: object) -> Edit:
-    def edit(s: mujoco.MjSpec) -> None:
-        setattr(getattr(s, kind)(name), attr, value)
-
-    return edit
-
-
-def angles_in_degrees(s: mujoco.MjSpec) -> None:
-    # As if the file lost <compiler angle="radian">: MJCF's default unit is the degree.
-    s.compiler.degree = True
-
-
-def delete_site(s: mujoco.MjSpec) -> None:
-    s.delete(s.site("end_effector"))
-
-
-def add_visual_geom(s: mujoco.MjSpec) -> None:
-    geom = s.body("link3").add_geom()
-    geom.name = "decoration"
-    geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
-    geom.size = [0.03, 0, 0]
-    geom.pos = [-0.1, 0, 0.02]
-    geom.contype = 0
-    geom.conaffinity = 0
-    geom.group = 2
-
-
-def edited(edit: Edit | None = None) -> mujoco.MjSpec:
-    spec = mujoco.MjSpec.from_file(str(CX4_MJCF))
-    if edit is not None:
-        edit(spec)
-    return spec
-
-
-def edited_spec(edit: Edit) -> KinematicSpec:
-    return extract_spec(edited(edit).compile(), "end_effector")
-
-
-def write_copy(path: Path, edit: Edit | None = None) -> Path:
-    path.write_text(edited(edit).to_xml(), encoding="utf-8")
-    return path
-
 
 KINEMATIC_EDITS = {
     "body offset 0.1 mm": (shift_body("link3", (1e-4, 0, 0)), "body 'link3' translation"),
