@@ -9,6 +9,7 @@ link comes last, without which the last joint could not move the end effector at
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -17,11 +18,6 @@ from scipy.spatial.transform import Rotation
 from kinematics.offline import import_ikpy
 from kinematics.spec import JointType, KinematicSpec
 from kinematics.transforms import homogeneous, quat_to_matrix
-
-import_ikpy()
-# Must follow import_ikpy(): importing ikpy first would start its analytics thread.
-from ikpy.chain import Chain  # noqa: E402
-from ikpy.link import Link, OriginLink, URDFLink  # noqa: E402
 
 TOOL_LINK = "end_effector_offset"
 
@@ -42,7 +38,13 @@ class IkpyArm:
         self.spec = spec
         self.tool_link = tool_link
         self._reference = np.array([j.reference for j in spec.joints])
-        links: list[Link] = [OriginLink()]
+        # Imported here, through the guard, not at module import: importing this module has no
+        # side effect, and commands that never build a chain never import ikpy.
+        import_ikpy()
+        from ikpy.chain import Chain
+        from ikpy.link import OriginLink
+
+        links: list[Any] = [OriginLink()]
         pending = np.eye(4)
         for frame in spec.frames:
             pending = pending @ homogeneous(quat_to_matrix(frame.rotation), frame.translation)
@@ -88,7 +90,7 @@ def _link(
     *,
     rotation: npt.ArrayLike | None = None,
     translation: npt.ArrayLike | None = None,
-) -> URDFLink:
+) -> Any:
     with warnings.catch_warnings():
         # At pitch = +-90 deg roll and yaw are not unique; scipy warns and picks yaw = 0,
         # which still represents the rotation exactly. Any other warning still surfaces.
@@ -99,6 +101,8 @@ def _link(
         if rotation is None and translation is None
         else ("revolute" if rotation is not None else "prismatic")
     )
+    from ikpy.link import URDFLink  # imported by IkpyArm through the guard already
+
     return URDFLink(
         name=name,
         origin_translation=origin[:3, 3],

@@ -7,14 +7,16 @@ import pytest
 
 from kinematics.arm import Arm
 from kinematics.errors import JointVectorError
-
-# Through kinematics.ikpy_chain, so ikpy is imported with its analytics thread disabled.
-from kinematics.ikpy_chain import TOOL_LINK, IkpyArm, OriginLink, URDFLink
+from kinematics.ikpy_chain import TOOL_LINK, IkpyArm
+from kinematics.offline import import_ikpy
 from tests.strategies import uniform_configs
 
 
 def test_chain_is_origin_then_one_link_per_joint_then_the_fixed_tool(arm: Arm) -> None:
     """OriginLink, one active URDFLink per joint with the joint's bounds, fixed tool last."""
+    import_ikpy()  # the guard first: a plain `import ikpy` would start its analytics thread
+    from ikpy.link import OriginLink, URDFLink
+
     links = arm.ikpy.chain.links
     n = arm.spec.n_joints
     assert isinstance(links[0], OriginLink)
