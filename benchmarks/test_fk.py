@@ -15,6 +15,7 @@ from pytest_benchmark.fixture import BenchmarkFixture
 from benchmarks.cases import FK_BATCH
 from kinematics.arm import Arm
 from kinematics.bench.schema import CONTROL_ROW, Group, fk_extra_info
+from kinematics.transforms import rotation_angle
 from tests.tolerances import FK_POSITION_M, FK_ROTATION_RAD
 
 pytestmark = pytest.mark.benchmark(group=Group.FK.value)
@@ -28,7 +29,7 @@ _SINGLE: dict[str, Callable[[Arm], Callable[[np.ndarray], np.ndarray]]] = {
 
 def _agreement(poses: np.ndarray, reference: np.ndarray) -> float:
     """Largest position difference [m], after checking the rotations agree to round-off."""
-    assert np.max(np.abs(poses[..., :3, :3] - reference[..., :3, :3])) <= FK_ROTATION_RAD
+    assert np.max(rotation_angle(poses[..., :3, :3], reference[..., :3, :3])) <= FK_ROTATION_RAD
     return float(np.max(np.linalg.norm(poses[..., :3, 3] - reference[..., :3, 3], axis=-1)))
 
 

@@ -22,8 +22,16 @@ def active_profile() -> str:
 
 
 def budget(*, dev: int, ci: int, thorough: int) -> int:
-    """A sample count for the active profile, for sweeps that are not hypothesis properties."""
-    return {"dev": dev, "ci": ci, "thorough": thorough}[active_profile()]
+    """A count for the active profile.
+
+    Of a sweep's targets, or of a property's examples where its cost calls for fewer than the
+    profile's own max_examples.
+    """
+    counts = {"dev": dev, "ci": ci, "thorough": thorough}
+    profile = active_profile()
+    if profile not in counts:
+        raise ValueError(f"{PROFILE_VARIABLE}={profile!r}; profiles: {', '.join(counts)}")
+    return counts[profile]
 
 
 # Unlimited joints are sampled over two turns (hinges) or +-1 m (slides): every angle is

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -44,12 +46,16 @@ def test_pick_and_place_are_reached_inside_the_limits(
     assert result.converged
 
 
+# The chapter's (and the issue's) acceptance for its grid: 100 % of the points under 1 mm.
+GRID_TOLERANCE = 1e-3
+
+
 @pytest.mark.cx4
 @pytest.mark.parametrize("name", list(SolverName))
 def test_chapter_grid_is_reached_under_a_millimetre(
     arm: Arm, name: SolverName, record_property: pytest.RecordProperty
 ) -> None:
-    """All 18 grid points are reached to under 1 mm by every solver (median and max recorded)."""
+    """All 18 grid points are reached to under 1 mm by every solver, by ours to 1e-9 m."""
     solver = suite_solver(arm, name)
     reacher = make_solver(SolverName.OURS, arm)
     errors = []
@@ -60,12 +66,14 @@ def test_chapter_grid_is_reached_under_a_millimetre(
         errors.append(float(np.linalg.norm(arm.mujoco.position(result.q) - point)))
     record_property(f"grid_median_error_m[{name}]", float(np.median(errors)))
     record_property(f"grid_max_error_m[{name}]", max(errors))
-    assert max(errors) < 1e-3, f"{name}: errors {errors}"
+    assert max(errors) < GRID_TOLERANCE, f"{name}: errors {errors}"
+    if name is SolverName.OURS:
+        assert max(errors) <= OURS_TOLERANCE, f"ours: errors {errors}"
 
 
 @pytest.mark.parametrize("kind", ["position", "pose"])
 def test_round_trip_from_one_fixed_seed_always_succeeds_with_ours(
-    arm: Arm, kind: str, record_property: pytest.RecordProperty
+    arm: Arm, kind: Literal["position", "pose"], record_property: pytest.RecordProperty
 ) -> None:
     """TRAC-IK style: q -> FK -> IK from the default seed succeeds for every sampled q."""
     count = budget(dev=50, ci=200, thorough=1000)

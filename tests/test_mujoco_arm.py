@@ -13,6 +13,7 @@ from kinematics.errors import JointVectorError, SpecMismatchError
 from kinematics.mujoco_arm import MujocoArm
 from kinematics.spec import JointType
 from tests.strategies import uniform_configs
+from tests.tolerances import FK_POSITION_M
 
 # Central differences with step h: truncation ~h^2/6 |p'''| ~ 2e-13, round-off ~eps |p| / h
 # ~ 2e-10 for |p| ~ 1 m and h = 1e-6. 1e-8 bounds both with margin.
@@ -20,24 +21,40 @@ FD_STEP = 1e-6
 FD_TOL = 1e-8
 
 
-def test_caller_mjdata_is_left_untouched(arm: Arm) -> None:
-    """FK and Jacobian calls never change a caller's MjData for the same model."""
+def test_caller_mjdata_and_the_model_are_left_untouched(arm: Arm) -> None:
+    """FK and Jacobian calls change neither a caller's MjData nor the shared MjModel."""
     data = mujoco.MjData(arm.model)
     data.qpos[:] = 0.3
     mujoco.mj_forward(arm.model, data)
+    model_before = (arm.model.qpos0.copy(), arm.model.body_pos.copy(), arm.model.jnt_range.copy())
     before = (data.qpos.copy(), data.site_xpos.copy(), data.xpos.copy())
     q = uniform_configs(arm.spec, np.random.default_rng(1), 1)[0]
     arm.mujoco.forward(q)
     arm.mujoco.jacobian(q)
     for was, now in zip(before, (data.qpos, data.site_xpos, data.xpos), strict=True):
         np.testing.assert_array_equal(was, now)
+    now = (arm.model.qpos0, arm.model.body_pos, arm.model.jnt_range)
+    for was, after in zip(model_before, now, strict=True):
+        np.testing.assert_array_equal(was, after)
+
+
+def test_two_adapters_on_one_model_do_not_share_state(arm: Arm) -> None:
+    """An adapter's answer does not depend on what another adapter of the model computed last."""
+    other = MujocoArm(arm.model, arm.spec)
+    q_a, q_b = uniform_configs(arm.spec, np.random.default_rng(12), 2)
+    alone = arm.mujoco.forward(q_a)
+    other.forward(q_b)
+    np.testing.assert_array_equal(arm.mujoco.position(q_a), alone[:3, 3])
+    _, jac = arm.mujoco.jacobian(q_a)
+    other.jacobian(q_b)
+    np.testing.assert_array_equal(arm.mujoco.jacobian(q_a)[1], jac)
 
 
 def test_jacobian_matches_central_differences_of_the_hand_fk(arm: Arm) -> None:
     """MuJoCo's linear Jacobian equals finite differences of the independent hand FK."""
     for q in uniform_configs(arm.spec, np.random.default_rng(2), 10):
         pose, jac = arm.mujoco.jacobian(q)
-        np.testing.assert_allclose(pose, arm.hand(q), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(pose, arm.hand(q), rtol=0, atol=FK_POSITION_M)
         steps = np.eye(arm.spec.n_joints) * FD_STEP
         fd = (arm.hand(q + steps)[:, :3, 3] - arm.hand(q - steps)[:, :3, 3]).T / (2 * FD_STEP)
         np.testing.assert_allclose(jac[:3], fd, rtol=0, atol=FD_TOL)
@@ -49,6 +66,8 @@ def test_angular_jacobian_columns_are_the_hinge_axes(arm: Arm) -> None:
     _, jac = arm.mujoco.jacobian(q)
     _, axes = arm.mujoco.joint_axes(q)
     hinges = [i for i, j in enumerate(arm.spec.joints) if j.type is JointType.HINGE]
+    # MuJoCo's angular Jacobian column of a hinge is that joint's xaxis: the same numbers, so
+    # only a last-bit difference (1e-15, a few ulp of a unit vector) is allowed.
     np.testing.assert_allclose(jac[3:, hinges], axes[hinges].T, rtol=0, atol=1e-15)
 
 

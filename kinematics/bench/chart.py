@@ -24,8 +24,7 @@ def chart_png(run: BenchRun) -> bytes:
     Args:
         run: the run (at least one row).
     """
-    # matplotlib is imported here, not at module level, so that every other command of the
-    # CLI does not pay its import time (~0.4 s).
+    # matplotlib is imported when a chart is drawn, not when this module is imported.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
