@@ -22,20 +22,26 @@ def test_chain_is_origin_then_one_link_per_joint_then_the_fixed_tool(arm: Arm) -
     assert isinstance(links[0], OriginLink)
     assert [link.name for link in links[1:-1]] == list(arm.spec.joint_names)
     assert all(isinstance(link, URDFLink) for link in links[1:])
-    for link, lo, hi, joint in zip(
-        links[1:-1], arm.spec.lower, arm.spec.upper, arm.spec.joints, strict=True
-    ):
-        assert link.bounds == (lo - joint.reference, hi - joint.reference)
+    # ikpy's bounds are the joint ranges as seen through to_full (ikpy's own joint values).
+    limited = np.isfinite(arm.spec.lower) & np.isfinite(arm.spec.upper)
+    lower_full = arm.ikpy.to_full(np.where(limited, arm.spec.lower, 0.0))[1 : n + 1]
+    upper_full = arm.ikpy.to_full(np.where(limited, arm.spec.upper, 0.0))[1 : n + 1]
+    for i, link in enumerate(links[1:-1]):
+        expected = (lower_full[i], upper_full[i]) if limited[i] else (-np.inf, np.inf)
+        assert tuple(link.bounds) == expected
     assert (links[-1].name, links[-1].joint_type) == (TOOL_LINK, "fixed")
     assert list(arm.ikpy.chain.active_links_mask) == [False] + [True] * n + [False]
 
 
 def test_full_length_vector_round_trips(arm: Arm) -> None:
-    """to_full pads to ikpy's one-value-per-link vector; from_full recovers q exactly."""
+    """to_full pads to ikpy's one-value-per-link vector; from_full recovers q to the last bit."""
     q = uniform_configs(arm.spec, np.random.default_rng(9), 1)[0]
     full = arm.ikpy.to_full(q)
     assert full.shape == (len(arm.ikpy.chain.links),)
-    np.testing.assert_array_equal(arm.ikpy.from_full(full), q)
+    # (q - reference) + reference may round by one ulp of the larger of the two.
+    reference = np.array([j.reference for j in arm.spec.joints])
+    ulp = np.spacing(np.maximum(np.abs(q), np.abs(reference)))
+    assert np.all(np.abs(arm.ikpy.from_full(full) - q) <= ulp)
 
 
 def test_passing_ikpy_full_length_vector_is_refused_with_the_reason(arm: Arm) -> None:

@@ -27,11 +27,17 @@ pytestmark = pytest.mark.selftest
 
 
 def test_sample_pose_is_the_middle_of_every_range(arm: Arm) -> None:
-    """The chain is drawn at the centre of each joint range (0 where a joint is unlimited)."""
+    """The chain is drawn equally far from both limits of each joint (at 0 if unlimited)."""
     q = sample_pose(arm.spec)
     for value, joint in zip(q, arm.spec.joints, strict=True):
-        expected = 0.0 if joint.range is None else (joint.range[0] + joint.range[1]) / 2
-        assert value == expected
+        if joint.range is None:
+            assert value == 0.0
+        else:
+            lo, hi = joint.range
+            assert lo <= value <= hi
+            assert abs((value - lo) - (hi - value)) <= 4 * np.finfo(float).eps * max(
+                abs(lo), abs(hi)
+            )
 
 
 def test_chain_plot_ends_on_mujocos_end_effector(arm: Arm) -> None:

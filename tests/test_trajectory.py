@@ -15,7 +15,7 @@ from kinematics.arm import Arm
 from kinematics.ik import SolverName, make_solver
 from kinematics.plots import JUMP_PATH_PROPERTY
 from kinematics.trajectory import joint_jumps, solve_path, straight_line
-from tests.strategies import budget, unit_vectors
+from tests.strategies import budget
 
 pytestmark = pytest.mark.cx4
 
@@ -77,20 +77,19 @@ LOWER = np.array(chapter.WELL_CONDITIONED_LOWER)
 UPPER = np.array(chapter.WELL_CONDITIONED_UPPER)
 
 
-@settings(max_examples=budget(dev=5, ci=50, thorough=500))
-@given(
-    start=npst.arrays(np.float64, 3, elements=st.floats(0.0, 1.0)).map(
-        lambda u: LOWER + u * (UPPER - LOWER)
-    ),
-    direction=unit_vectors(),
-    length=st.floats(0.05, 0.30),
+box_points = npst.arrays(np.float64, 3, elements=st.floats(0.0, 1.0)).map(
+    lambda u: LOWER + u * (UPPER - LOWER)
 )
+
+
+@settings(max_examples=budget(dev=5, ci=50, thorough=500))
+@given(start=box_points, end=box_points)
 def test_continuity_mode_keeps_random_segments_smooth(
-    arm: Arm, start: np.ndarray, direction: np.ndarray, length: float
+    arm: Arm, start: np.ndarray, end: np.ndarray
 ) -> None:
     """Any 5-30 cm straight segment in the well-conditioned box: steps < 2 deg, TCP <= 1e-6 m."""
-    end = start + length * direction
-    assume(bool(np.all(end >= LOWER) and np.all(end <= UPPER)))
+    # Both ends drawn in the box: long segments are as likely as short ones.
+    assume(0.05 <= float(np.linalg.norm(end - start)) <= 0.30)
     path = straight_line(start, end, SPACING)
     first = make_solver(SolverName.OURS, arm).solve(path[0])
     results = (
