@@ -8,13 +8,6 @@ import numpy.typing as npt
 
 from kinematics.ik import IKResult, Solver, Target
 
-# The chapter's pick point [m] (its place point adds nothing a timing could show).
-PICK = (-0.18, -0.30, 0.02)
-# Gripper pointing straight down: the tool's approach axis (-x of the tool frame, along which
-# the TCP sits off the flange) along world -z, i.e. R_y(-90 deg). A real pick orientation,
-# reachable at PICK, for the pose solvers.
-GRIPPER_DOWN = ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.0))
-
 # The sampled set: joint vectors drawn uniformly in the joint ranges from this generator
 # seed, mapped to targets by MuJoCo's FK, so every target is reachable.
 SAMPLED_SEED = 20_240_804

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
-from benchmarks.cases import GRIPPER_DOWN, PICK
 from kinematics.arm import Arm
 from kinematics.bench.schema import Group, ik_extra_info
+from kinematics.chapter import PICK
+from kinematics.chapter import TOP_DOWN as GRIPPER_DOWN
 from kinematics.ik import Target, make_solver
 
 pytestmark = [pytest.mark.cx4, pytest.mark.benchmark(group=Group.IK_PICK.value)]

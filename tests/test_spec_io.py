@@ -29,7 +29,7 @@ names = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), min_si
 
 
 @st.composite
-def unit_vectors(draw: st.DrawFn, size: int) -> tuple[float, ...]:
+def unit_tuples(draw: st.DrawFn, size: int) -> tuple[float, ...]:
     v = np.array(draw(st.lists(st.floats(-1, 1), min_size=size, max_size=size)))
     if np.linalg.norm(v) < 1e-3:
         v[0] = 1.0
@@ -42,7 +42,7 @@ def joints(draw: st.DrawFn, name: str) -> Joint:
     return Joint(
         name=name,
         type=draw(st.sampled_from(JointType)),
-        axis=draw(unit_vectors(3)),
+        axis=draw(unit_tuples(3)),
         anchor=draw(vec3),
         range=draw(st.none() | st.floats(0, 10).map(lambda w: (lo, lo + w))),
         reference=draw(finite),
@@ -69,7 +69,7 @@ def specs(draw: st.DrawFn) -> KinematicSpec:
                 name,
                 kind,
                 draw(vec3),
-                draw(unit_vectors(4)),
+                draw(unit_tuples(4)),
                 tuple(draw(joints(next(joint_names))) for _ in range(count)),
             )
         )
