@@ -30,10 +30,10 @@ def accuracy_grid() -> np.ndarray:
 
 
 # A well-conditioned box for trajectory checks, in front of the arm at table level
-# (x in [-0.45, -0.25], y in [-0.20, 0.20], z in [0.02, 0.20] m): at least 0.25 m from the base
-# axis (J1's singularity), 0.23-0.50 m from the shoulder (the elbow stays 5 degrees or more
-# clear of its -63 degree limit, the arm short of full stretch at 0.66 m). Over 500 IK
-# solutions in it the smallest singular value of the position Jacobian is 0.136 m/rad, so a
-# 5 mm step needs about 2 degrees of joint motion at the very worst.
+# (x in [-0.45, -0.30], y in [-0.20, 0.20], z in [0.02, 0.20] m): at least 0.30 m from the base
+# axis (J1's singularity) and clear of the folded-elbow region nearer the shoulder. On a
+# 9 x 9 x 9 grid of IK solutions in it the smallest singular value of the position Jacobian is
+# 0.157 m/rad, so a 5 mm minimum-norm step moves the joints by at most 5 mm / 0.157 = 1.82 deg
+# (norm) to first order, under the suite's 2 degrees. (x = -0.25 would let it fall to 0.125.)
 WELL_CONDITIONED_LOWER = (-0.45, -0.20, 0.02)
-WELL_CONDITIONED_UPPER = (-0.25, 0.20, 0.20)
+WELL_CONDITIONED_UPPER = (-0.30, 0.20, 0.20)
