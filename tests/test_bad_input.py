@@ -262,6 +262,12 @@ def test_target_of_the_wrong_shape_is_a_target_error(arm: Arm, target: object) -
         make_solver("ours", arm).solve(target)
 
 
+def test_target_beyond_a_kilometre_is_a_target_error(arm: Arm) -> None:
+    """A finite but absurd target (found by the CLI fuzz: 1.3e154 m overflowed a norm) is refused."""
+    with pytest.raises(TargetError, match="farther than 1000 m from the origin"):
+        make_solver("ours", arm).solve([0.0, 0.0, 1.3407807929942597e154])
+
+
 def test_pose_target_with_an_improper_rotation_is_a_target_error() -> None:
     """A (4, 4) pose whose rotation part is a reflection is refused."""
     pose = np.diag([1.0, 1.0, -1.0, 1.0])

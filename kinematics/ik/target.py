@@ -9,6 +9,9 @@ import numpy.typing as npt
 
 from kinematics.errors import TargetError
 
+# No arm reaches a kilometre; far beyond, squares of coordinates overflow in error norms.
+MAX_DISTANCE = 1e3
+
 
 @dataclass(frozen=True, eq=False)
 class Target:
@@ -24,6 +27,10 @@ class Target:
 
     def __post_init__(self) -> None:
         p = _finite(self.position, (3,), "position")
+        if np.max(np.abs(p)) > MAX_DISTANCE:
+            raise TargetError(
+                f"position {p.tolist()} is farther than {MAX_DISTANCE:g} m from the origin"
+            )
         object.__setattr__(self, "position", p)
         if self.rotation is not None:
             r = _finite(self.rotation, (3, 3), "rotation")
