@@ -263,7 +263,7 @@ def test_target_of_the_wrong_shape_is_a_target_error(arm: Arm, target: object) -
 
 
 def test_target_beyond_a_kilometre_is_a_target_error(arm: Arm) -> None:
-    """A finite but absurd target (found by the CLI fuzz: 1.3e154 m overflowed a norm) is refused."""
+    """A finite but absurd target is refused (the CLI fuzz found 1.3e154 m overflowing a norm)."""
     with pytest.raises(TargetError, match="farther than 1000 m from the origin"):
         make_solver("ours", arm).solve([0.0, 0.0, 1.3407807929942597e154])
 
