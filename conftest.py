@@ -24,6 +24,7 @@ from hypothesis import HealthCheck, settings
 from kinematics.arm import Arm
 from kinematics.junit import DESCRIPTION, EXAMPLES
 from kinematics.spec import KinematicSpec, load_spec
+from kinematics.suite import Profile
 from kinematics.workspace import outer_sphere
 from tests.strategies import active_profile
 
@@ -88,12 +89,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    settings.register_profile("dev", max_examples=15, deadline=None)
+    settings.register_profile(Profile.DEV, max_examples=15, deadline=None)
     settings.register_profile(
-        "ci", parent=settings.get_profile("ci"), max_examples=100, print_blob=True
+        Profile.CI, parent=settings.get_profile("ci"), max_examples=100, print_blob=True
     )
     settings.register_profile(
-        "thorough",
+        Profile.THOROUGH,
         max_examples=2000,
         deadline=None,
         print_blob=True,

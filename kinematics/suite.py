@@ -23,6 +23,8 @@ from kinematics.errors import SuiteRunError
 from kinematics.junit import SuiteResult, parse_junit
 
 SELFTEST_MARKER = "selftest"
+# The environment variable the suite's conftest reads its hypothesis profile from.
+PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
 # pytest's exit statuses: 0 all passed, 1 some test failed; anything else means no verdict.
 PYTEST_PASSED = 0
 PYTEST_FAILED = 1
@@ -149,7 +151,7 @@ def run_suite(
     suite = find_suite()
     if options.workers is not None and importlib.util.find_spec("xdist") is None:
         raise SuiteRunError(f"-n {options.workers} needs pytest-xdist: pip install -e '.[test]'")
-    env = child_pytest_env(HYPOTHESIS_PROFILE=options.profile.value)
+    env = child_pytest_env(**{PROFILE_VARIABLE: options.profile.value})
     with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
         junit = Path(tmp) / "junit.xml"
         command = pytest_command(

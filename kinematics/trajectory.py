@@ -43,17 +43,12 @@ def solve_path(
 
     Args:
         solver: any IK solver.
-        targets: Targets or (m, 3) positions [m].
+        targets: Targets or (m, 3) positions [m] (each row is what ``solver.solve`` takes).
         seed: (n,) seed of the first waypoint; None for the solver's default seed.
     """
-    points = (
-        targets
-        if isinstance(targets, Sequence) and all(isinstance(t, Target) for t in targets)
-        else [Target(p) for p in np.asarray(targets, float)]
-    )
     results: list[IKResult] = []
     current = seed
-    for target in points:
+    for target in targets:  # type: ignore[union-attr]  # ArrayLike rows or Targets
         result = solver.solve(target, current)
         results.append(result)
         current = result.q

@@ -10,10 +10,10 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as npst
 
 from kinematics.spec import JointType, KinematicSpec
+from kinematics.suite import PROFILE_VARIABLE, Profile
 from kinematics.transforms import axis_angle_matrix
 
-PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
-DEFAULT_PROFILE = "ci"
+DEFAULT_PROFILE = Profile.CI
 
 
 def active_profile() -> str:
@@ -27,7 +27,7 @@ def budget(*, dev: int, ci: int, thorough: int) -> int:
     Of a sweep's targets, or of a property's examples where its cost calls for fewer than the
     profile's own max_examples.
     """
-    counts = {"dev": dev, "ci": ci, "thorough": thorough}
+    counts = {Profile.DEV: dev, Profile.CI: ci, Profile.THOROUGH: thorough}
     profile = active_profile()
     if profile not in counts:
         raise ValueError(f"{PROFILE_VARIABLE}={profile!r}; profiles: {', '.join(counts)}")
