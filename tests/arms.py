@@ -26,6 +26,10 @@ class MenagerieArm:
         return f"{self.mjcf.stem}:{self.end_effector}"
 
 
+# A real 6R arm with no known analytic IK decomposition: its file writes two 180-degree turns to
+# six digits, which tilts joint3's axis 7.3e-6 rad off joint2's (tests/test_analytic.py).
+ARX_L5 = MenagerieArm(THIRD_PARTY / "arx_l5" / "arx_l5_kinematic.xml", "link6")
+
 # The Menagerie arms the extractor must handle untouched (their traps: tests/models/...).
 OTHER_ARMS = (
     MenagerieArm(THIRD_PARTY / "universal_robots_ur5e" / "ur5e_kinematic.xml", "attachment_site"),
@@ -38,4 +42,5 @@ OTHER_ARMS = (
         THIRD_PARTY / "ufactory_lite6" / "lite6_gripper_narrow_kinematic.xml", "end_effector"
     ),
     MenagerieArm(THIRD_PARTY / "trossen_vx300s" / "vx300s.xml", "pinch"),
+    ARX_L5,
 )

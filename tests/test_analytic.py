@@ -28,11 +28,11 @@ from kinematics.ik.analytic import (
     TWO_PI,
     branch_distance,
     configuration_distance,
-    lockable_joints,
 )
+from kinematics.ik.decomposition import lockable_joints
 from kinematics.model.sampling import uniform_configs
 from kinematics.model.task import load_task
-from tests.arms import CX4_TASK, OTHER_ARMS, MenagerieArm
+from tests.arms import ARX_L5, CX4_TASK, OTHER_ARMS, MenagerieArm
 from tests.model_edits import edited, shift_body
 
 # Found configurations and solutions agree with the originals to the solver's 1e-9 (EAIK's
@@ -75,7 +75,7 @@ def assert_found(solver: AnalyticSolver, q: np.ndarray) -> None:
 
 @pytest.mark.parametrize(
     "case",
-    [c for c in OTHER_ARMS if "panda" not in c.mjcf.name],
+    [c for c in OTHER_ARMS if "panda" not in c.mjcf.name and c is not ARX_L5],
     ids=lambda c: c.id,
 )
 def test_the_decomposition_is_the_arm_s_own_kinematics(case: MenagerieArm) -> None:
@@ -330,6 +330,14 @@ def cx4_with_its_wrist_moved() -> Arm:
             "kinematic family 6R-Unknown Kinematic Class; use an",
         ),
         (
+            # j6's axis (x) 10 um above j5's (y): the common normal is z, 1e-5 m long.
+            lambda _: Arm.from_model(
+                edited(shift_body("link6", (0, 0, 1e-5))).compile(), "end_effector"
+            ),
+            None,
+            "tests are exact to round-off .*: the axes of j5 and j6 pass 1e-05 m apart",
+        ),
+        (
             lambda _: Arm.from_model(mujoco.MjModel.from_xml_string(SLIDE_ARM), "tip"),
             None,
             r"2-joint chain with slide joints \(s1\); the decomposition solves revolute",
@@ -349,7 +357,14 @@ def cx4_with_its_wrist_moved() -> Arm:
         ),
         (lambda _: wrist_arm(), {"j6": 0.0}, "6R with j6 locked, 5 free joints; a pose needs six"),
     ],
-    ids=["6R without a decomposition", "slide joint", "7R unlocked", "7R badly locked", "5 free"],
+    ids=[
+        "6R without a decomposition",
+        "wrist 10 um apart",
+        "slide joint",
+        "7R unlocked",
+        "7R badly locked",
+        "5 free",
+    ],
 )
 def test_arms_without_a_known_decomposition_are_refused_naming_the_family(
     panda: Arm, make: Callable[[Arm], Arm], lock: dict[str, float] | None, message: str
@@ -358,6 +373,21 @@ def test_arms_without_a_known_decomposition_are_refused_naming_the_family(
     with pytest.raises(NoDecompositionError, match="no known analytic IK decomposition") as info:
         AnalyticSolver(make(panda), lock=lock)
     assert info.match(message)
+
+
+def test_a_real_arm_a_rounding_away_from_a_decomposition_is_refused_naming_the_miss() -> None:
+    """The ARX L5's rounded 180-degree turn tilts joint3 off joint2: the refusal says by how much.
+
+    Its file writes link3's rotation as the quaternion (-3.67321e-06, -1, 0, 0): a turn of
+    pi + 2 asin(3.67321e-06) about x, so joint3's axis (y) is 2 asin(3.67321e-06) = 7.3e-06
+    rad from parallel to joint2's, where EAIK's test of parallel axes is exact to 1e-13.
+    """
+    tilt = 2 * math.asin(3.67321e-06)
+    with pytest.raises(NoDecompositionError, match="6R-Unknown Kinematic Class") as info:
+        AnalyticSolver(Arm.load(ARX_L5.mjcf, ARX_L5.end_effector))
+    assert info.match(f"joint2 and joint3 are {tilt:.2g} rad from parallel")
+    assert info.match(f"joint2 and joint4 are {tilt:.2g} rad from parallel")
+    assert info.match("use an iterative solver such as 'ours'$")
 
 
 @pytest.mark.parametrize(

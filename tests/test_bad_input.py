@@ -21,7 +21,7 @@ from kinematics.cli.main import main
 from kinematics.errors import SolverParameterError, TargetError, UnknownSolverError
 from kinematics.ik import Target, make_solver
 from kinematics.model.spec_file import save_spec
-from tests.arms import CX4_MJCF, CX4_SPEC, OTHER_ARMS, ROOT
+from tests.arms import ARX_L5, CX4_MJCF, CX4_SPEC, OTHER_ARMS, ROOT
 from tests.model_edits import shift_body, write_copy
 
 CX4 = str(CX4_MJCF)
@@ -212,6 +212,16 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         ],
         "no known analytic IK decomposition for arm 'cx4_a601c': kinematic family "
         "6R-Unknown Kinematic Class; use an iterative solver such as 'ours'",
+    ),
+    "pose for a real arm without a decomposition": (
+        lambda p: [
+            "ik",
+            str(ARX_L5.mjcf),
+            *("--ee", ARX_L5.end_effector),
+            *("0.3", "0", "0.2", "--quat", "1", "0", "0", "0", "--solver", "analytic"),
+        ],
+        "no known analytic IK decomposition for arm 'ARX L5': kinematic family 6R-Unknown "
+        "Kinematic Class; nearly a pattern EAIK solves, but its tests are exact to round-off",
     ),
     "position for the analytic solver": (
         lambda p: [*IK, "--solver", "analytic"],

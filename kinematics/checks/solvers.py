@@ -45,15 +45,16 @@ def suite_solver(arm: Arm, name: SolverName) -> Solver:
 
 
 def analytic_or_skip(arm: Arm, **params: Any) -> AnalyticSolver:
-    """The arm's analytic solver, or a skip of the calling check naming the kinematic family.
+    """The arm's analytic solver, or a skip of the calling check saying why there is none.
 
     The skip is for an arm without a known decomposition (a 7-joint arm without ``lock``, for
-    one): the analytic solver does not exist there.
+    one): the analytic solver does not exist there. Its reason is the refusal's message: the
+    kinematic family, and the axes that just miss a pattern EAIK solves, if any.
     """
     try:
         return AnalyticSolver(arm, **params)
     except NoDecompositionError as exc:
-        pytest.skip(f"no known analytic IK decomposition: kinematic family {exc.family}")
+        pytest.skip(str(exc))
 
 
 def required_tolerance(name: SolverName) -> float:

@@ -21,7 +21,8 @@ from kinematics.checks.strategies import positions_beyond, rotations
 from kinematics.errors import NoDecompositionError
 from kinematics.fk.tolerance import FK_POSITION_M
 from kinematics.ik import AnalyticSolver, IKResult, SolverName, Target
-from kinematics.ik.analytic import configuration_distance, lockable_joints
+from kinematics.ik.analytic import configuration_distance
+from kinematics.ik.decomposition import lockable_joints
 from kinematics.model.sampling import uniform_configs
 from kinematics.verify.junit import RecordFigure
 

@@ -23,7 +23,8 @@ What the solver adds to EAIK's raw output:
 
 7-joint arms are solved with a joint locked (``lock={"joint7": 0.0}``). Arms with slide joints,
 a number of free joints other than six, or no known decomposition are refused with
-:class:`~kinematics.errors.NoDecompositionError`, which names the kinematic family found.
+:class:`~kinematics.errors.NoDecompositionError`, which names the kinematic family found
+(:mod:`kinematics.ik.decomposition` builds the chain EAIK solves, or says why it cannot).
 """
 
 from __future__ import annotations
@@ -38,16 +39,15 @@ from typing import Any
 import mujoco
 import numpy as np
 import numpy.typing as npt
-from eaik.pybindings import EAIK
 
 from kinematics.arm import Arm
-from kinematics.errors import NoDecompositionError, SolverParameterError, TargetError
+from kinematics.errors import SolverParameterError, TargetError
 from kinematics.ik.base import checked_seed, default_seed, require_positive
+from kinematics.ik.decomposition import decompose
 from kinematics.ik.names import SolverName
 from kinematics.ik.result import BOUNDS_SLACK, IKResult, evaluate, evaluate_many
 from kinematics.ik.target import Target
-from kinematics.model.types import JointType, KinematicSpec
-from kinematics.transforms import homogeneous, quat_to_matrix
+from kinematics.model.types import KinematicSpec
 
 TWO_PI = 2 * math.pi
 # ||R_a - R_b||_F = 2 sqrt(2) sin(angle / 2) (transforms.rotation_angle).
@@ -60,9 +60,6 @@ _TURN_SQUARED = math.pi**2 - 1e-9
 # sqrt(eps) = 1.5e-8 rad apart (q5 = +-1.49e-8 at the CX4's wrist singularity); distinct
 # branches away from singularities are radians apart.
 DUPLICATE_RAD = 1e-6
-# A pose is six constraints: the decomposition solves six free joints.
-FREE_JOINTS = 6
-_ITERATIVE = f"use an iterative solver such as {SolverName.OURS.value!r}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -133,31 +130,6 @@ class PoseSolutions:
         }
 
 
-def screw_axes(spec: KinematicSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The chain at its reference configuration, as EAIK takes it.
-
-    Args:
-        spec: the chain.
-
-    Returns:
-        (n, 3) unit joint axes in the world frame; (n + 1, 3) offsets [m]: the first joint's
-        anchor from the world origin, each anchor from the previous one, and the end effector
-        from the last anchor; (3, 3) the end effector's rotation in the world frame.
-    """
-    pose = np.eye(4)
-    axes: list[np.ndarray] = []
-    anchors: list[np.ndarray] = []
-    for frame in spec.frames:
-        pose = pose @ homogeneous(quat_to_matrix(frame.rotation), frame.translation)
-        # At the reference configuration every joint's own motion is the identity.
-        for joint in frame.joints:
-            axes.append(pose[:3, :3] @ np.asarray(joint.axis, float))
-            anchors.append(pose[:3, :3] @ np.asarray(joint.anchor, float) + pose[:3, 3])
-    points = np.array([*anchors, pose[:3, 3]])
-    offsets = np.vstack([points[:1], np.diff(points, axis=0)])
-    return np.array(axes), offsets, pose[:3, :3]
-
-
 def wrap(angles: npt.ArrayLike) -> np.ndarray:
     """Angles moved by whole turns into [-pi, pi) [rad]."""
     return np.remainder(np.asarray(angles, float) + math.pi, TWO_PI) - math.pi
@@ -225,7 +197,7 @@ class AnalyticSolver:
         self.tolerance = tolerance
         self.orientation_tolerance = orientation_tolerance
         self.lock = _checked_lock(spec, lock)
-        self.robot = _decompose(spec, self.lock)
+        self.robot = decompose(spec, self.lock)
         self.family: str = self.robot.get_kinematic_family()
         self._locked = [spec.joint_names.index(name) for name in self.lock]
         self._locked_values = np.array(list(self.lock.values()), dtype=float)
@@ -728,68 +700,3 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
             )
         checked[name] = float(value)
     return {name: checked[name] for name in names if name in checked}
-
-
-def _eaik_robot(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
-    """The EAIK robot of a revolute chain with six free joints (decomposable or not)."""
-    axes, offsets, rotation = screw_axes(spec)
-    names = spec.joint_names
-    fixed = [
-        (names.index(name), value - spec.joints[names.index(name)].reference)
-        for name, value in lock.items()
-    ]
-    return EAIK.Robot(axes.T, offsets.T, rotation, fixed, True)
-
-
-def lockable_joints(spec: KinematicSpec) -> dict[str, float]:
-    """Joints of a 7-joint revolute chain whose locking leaves a known decomposition.
-
-    Each joint is tried at the middle of its range (its reference when unlimited).
-
-    Returns:
-        Joint name -> the value tried [rad], in chain order; empty when the chain does not
-        have seven revolute joints or no single lock works.
-    """
-    if spec.n_joints != FREE_JOINTS + 1 or any(j.type is JointType.SLIDE for j in spec.joints):
-        return {}
-    found: dict[str, float] = {}
-    for joint in spec.joints:
-        value = joint.reference if joint.range is None else sum(joint.range) / 2
-        if _eaik_robot(spec, {joint.name: value}).has_known_decomposition():
-            found[joint.name] = value
-    return found
-
-
-def _decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
-    """The EAIK robot of the chain, or NoDecompositionError naming the family found."""
-    slides = [j.name for j in spec.joints if j.type is JointType.SLIDE]
-    if slides:
-        raise NoDecompositionError(
-            spec.model,
-            f"{spec.n_joints}-joint chain with slide joints ({', '.join(slides)})",
-            f"the decomposition solves revolute chains only; {_ITERATIVE}",
-        )
-    free = spec.n_joints - len(lock)
-    locked = f" with {', '.join(lock)} locked" if lock else ""
-    if free != FREE_JOINTS:
-        family = f"{spec.n_joints}R{locked}, {free} free joints"
-        if free < FREE_JOINTS:
-            hint = f"a pose needs six free joints; {_ITERATIVE}"
-        else:
-            hint = (
-                f"lock {free - FREE_JOINTS} joint(s): lock={{NAME: VALUE}}, or kinematics ik "
-                f"--lock NAME=VALUE{_lock_hint(spec)}"
-            )
-        raise NoDecompositionError(spec.model, family, hint)
-    robot = _eaik_robot(spec, lock)
-    if not robot.has_known_decomposition():
-        hint = _ITERATIVE + (_lock_hint(spec) if lock else "")
-        raise NoDecompositionError(spec.model, robot.get_kinematic_family() + locked, hint)
-    return robot
-
-
-def _lock_hint(spec: KinematicSpec) -> str:
-    lockable = lockable_joints(spec)
-    if not lockable:
-        return " (no single joint's lock leaves a known decomposition)"
-    return f" (locking one of {', '.join(lockable)} leaves a known decomposition)"
