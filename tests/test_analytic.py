@@ -84,7 +84,8 @@ def test_the_decomposition_is_the_arm_s_own_kinematics(case: MenagerieArm) -> No
     solver = AnalyticSolver(arm)
     for q in uniform_configs(arm.spec, np.random.default_rng(1), 5):
         reference = np.array([j.reference for j in arm.spec.joints])
-        assert_poses_agree(solver.robot.fwdkin(q - reference), arm.mujoco.forward(q), case.id)
+        theta = solver.axis_signs * (q - reference)
+        assert_poses_agree(solver.robot.fwdkin(theta), arm.mujoco.forward(q), case.id)
 
 
 def test_the_panda_with_a_locked_joint_keeps_it_at_its_value(panda: Arm) -> None:
@@ -388,6 +389,23 @@ def test_a_real_arm_a_rounding_away_from_a_decomposition_is_refused_naming_the_m
     assert info.match(f"joint2 and joint3 are {tilt:.2g} rad from parallel")
     assert info.match(f"joint2 and joint4 are {tilt:.2g} rad from parallel")
     assert info.match("use an iterative solver such as 'ours'$")
+
+
+def test_the_arx_l5_with_its_turns_written_exactly_has_a_decomposition() -> None:
+    """With the two rounded 180-degree turns exact, the ARX L5 solves in closed form, completely.
+
+    The exact turn of link3 about x points joint3's and joint4's axes (y) and joint5's (z)
+    opposite to joint2's and joint1's: EAIK is given them reversed, or its three-parallel
+    solver misses every pose.
+    """
+    spec = mujoco.MjSpec.from_file(str(ARX_L5.mjcf))
+    for body in ("link3", "link6"):
+        spec.body(body).quat = [0.0, 1.0, 0.0, 0.0]
+    solver = AnalyticSolver(Arm.from_model(spec.compile(), ARX_L5.end_effector))
+    assert solver.family == "6R-THREE_INNER_PARALLEL"
+    assert solver.axis_signs.tolist() == [1, 1, -1, -1, -1, 1]
+    for q in uniform_configs(solver.arm.spec, np.random.default_rng(4), 20):
+        assert_found(solver, q)
 
 
 @pytest.mark.parametrize(

@@ -171,6 +171,9 @@ class AnalyticSolver:
 
     Attributes:
         robot: the EAIK robot (``robot.calculate_IK(pose)`` is the bare call this wraps).
+        axis_signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed
+            (:func:`~kinematics.ik.decomposition.axis_signs`): EAIK's angle of joint i is
+            ``axis_signs[i] * (q[i] - reference[i])``.
         family: EAIK's kinematic family of the (locked) chain.
 
     Raises:
@@ -197,8 +200,12 @@ class AnalyticSolver:
         self.tolerance = tolerance
         self.orientation_tolerance = orientation_tolerance
         self.lock = _checked_lock(spec, lock)
-        self.robot = decompose(spec, self.lock)
+        decomposition = decompose(spec, self.lock)
+        self.robot = decomposition.robot
+        self.axis_signs = decomposition.signs
         self.family: str = self.robot.get_kinematic_family()
+        # None when EAIK is given every axis as it is (the usual arm: no cost on the fast path).
+        self._signs = None if np.all(self.axis_signs > 0) else self.axis_signs
         self._locked = [spec.joint_names.index(name) for name in self.lock]
         self._locked_values = np.array(list(self.lock.values()), dtype=float)
         self._reference = np.array([j.reference for j in spec.joints])
@@ -320,7 +327,7 @@ class AnalyticSolver:
         pose[:3, :3] = rotation
         pose[:3, 3] = goal.position
         solution = self.robot.calculate_IK(pose)
-        theta, least_squares = solution.Q, solution.is_LS
+        theta, least_squares = self._signed(solution.Q), solution.is_LS
         if theta.ndim == 2 and theta.shape[0] and least_squares.shape == theta.shape[:1]:
             result = self._first_inside(goal, theta, least_squares, start)
             if result is not None:
@@ -353,7 +360,9 @@ class AnalyticSolver:
         flags = [o.is_LS for o in outputs]
         owner = np.repeat(np.arange(len(goals)), [len(f) for f in flags])
         theta, least_squares = self._outputs(
-            np.concatenate([o.Q.reshape(-1, self._reference.shape[0]) for o in outputs]),
+            self._signed(
+                np.concatenate([o.Q.reshape(-1, self._reference.shape[0]) for o in outputs])
+            ),
             np.concatenate(flags),
         )
         theta, least_squares, owner = _finite(theta, least_squares, owner)
@@ -406,10 +415,14 @@ class AnalyticSolver:
     ) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's angles (k, n) as joint values, and its least-squares flags (k,)."""
         angles, least_squares = self._outputs(theta, is_ls)
-        q = angles + self._reference
+        q = self._signed(angles) + self._reference
         if self._locked:
             q[:, self._locked] = self._locked_values  # exactly, not theta + ref to round-off
         return q, least_squares
+
+    def _signed(self, theta: np.ndarray) -> np.ndarray:
+        """EAIK's angles (k, n) [rad] in the joints' own senses (reversed axes negated)."""
+        return theta if self._signs is None else theta * self._signs
 
     def _ranked(
         self,

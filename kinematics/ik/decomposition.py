@@ -10,6 +10,10 @@ rotations are written to six digits (a 180-degree turn as ``-3.67321e-06 -1 0 0`
 1.5708 in a URDF it came from) misses them by microradians, and the arm has no known
 decomposition; the refusal then names these near misses, so that the user can see which
 joints are meant to be parallel or to meet.
+
+EAIK is given every axis that is anti-parallel to an earlier one reversed (its angle negated):
+its solvers for parallel axes take them to point the same way (ik-geo's ``three_parallel``,
+which it builds on, has the same gauge assumption) and return wrong angles otherwise.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from enum import StrEnum
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from eaik.pybindings import EAIK
 
 from kinematics.errors import NoDecompositionError
@@ -132,15 +137,54 @@ def near_misses(spec: KinematicSpec, lock: Mapping[str, float] | None = None) ->
     return found
 
 
-def eaik_robot(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
+@dataclass(frozen=True, eq=False)
+class Decomposition:
+    """A chain as EAIK is given it.
+
+    Attributes:
+        robot: the EAIK robot (decomposable or not).
+        signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed: EAIK's angle of
+            joint i is ``signs[i] * (q[i] - reference[i])``.
+    """
+
+    robot: Any
+    signs: np.ndarray
+
+
+def axis_signs(axes: npt.ArrayLike) -> np.ndarray:
+    """(n,) -1 for each axis anti-parallel to an earlier one it is parallel to, else +1.
+
+    Turning about -h by -theta is turning about h by theta: reversing an axis only negates its
+    angle. EAIK's solver of three parallel axes returns wrong angles for anti-parallel ones
+    (the ARX L5 with its turns written exactly: every output 1.6-1.7 m off the pose, and right
+    once they point the same way), so each is reversed to point as the first of its parallel
+    group does. Axes within :data:`NEAR_MISS` of parallel count as parallel: reversing is exact
+    either way.
+
+    Args:
+        axes: (n, 3) unit joint axes.
+    """
+    h = np.asarray(axes, float)
+    signs = np.ones(len(h))
+    for i in range(1, len(h)):
+        for j in range(i):
+            if np.linalg.norm(np.cross(h[j], h[i])) < NEAR_MISS:
+                signs[i] = signs[j] if h[j] @ h[i] > 0 else -signs[j]
+                break
+    return signs
+
+
+def eaik_robot(spec: KinematicSpec, lock: Mapping[str, float]) -> Decomposition:
     """The EAIK robot of a revolute chain with six free joints (decomposable or not)."""
     axes, offsets, rotation = screw_axes(spec)
+    signs = axis_signs(axes)
     names = spec.joint_names
-    fixed = [
-        (names.index(name), value - spec.joints[names.index(name)].reference)
-        for name, value in lock.items()
-    ]
-    return EAIK.Robot(axes.T, offsets.T, rotation, fixed, True)
+    fixed = []
+    for name, value in lock.items():
+        i = names.index(name)
+        fixed.append((i, signs[i] * (value - spec.joints[i].reference)))
+    robot = EAIK.Robot((axes * signs[:, None]).T, offsets.T, rotation, fixed, True)
+    return Decomposition(robot, signs)
 
 
 def lockable_joints(spec: KinematicSpec) -> dict[str, float]:
@@ -157,13 +201,13 @@ def lockable_joints(spec: KinematicSpec) -> dict[str, float]:
     found: dict[str, float] = {}
     for joint in spec.joints:
         value = joint.reference if joint.range is None else sum(joint.range) / 2
-        if eaik_robot(spec, {joint.name: value}).has_known_decomposition():
+        if eaik_robot(spec, {joint.name: value}).robot.has_known_decomposition():
             found[joint.name] = value
     return found
 
 
-def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
-    """The EAIK robot of the chain, when it has a known decomposition.
+def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Decomposition:
+    """The chain as EAIK is given it, when it has a known decomposition.
 
     Args:
         spec: the chain.
@@ -192,7 +236,8 @@ def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
                 f"--lock NAME=VALUE{_lock_hint(spec)}"
             )
         raise NoDecompositionError(spec.model, family, hint)
-    robot = eaik_robot(spec, lock)
+    decomposition = eaik_robot(spec, lock)
+    robot = decomposition.robot
     if not robot.has_known_decomposition():
         misses = near_misses(spec, lock)
         hint = _ITERATIVE + (_lock_hint(spec) if lock else "")
@@ -203,7 +248,7 @@ def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Any:
                 f"{', '.join(map(str, misses))} (rounded rotations in the file?); {hint}"
             )
         raise NoDecompositionError(spec.model, robot.get_kinematic_family() + locked, hint)
-    return robot
+    return decomposition
 
 
 def _lock_hint(spec: KinematicSpec) -> str:
