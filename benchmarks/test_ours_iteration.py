@@ -16,16 +16,21 @@ import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from kinematics.arm import Arm
-from kinematics.ik import OurSolver, PeerName, Target, default_seed, make_solver, solver_name
-from kinematics.ik.peers import peer_unavailable
-from tests.arms import CX4_EE, CX4_MJCF
-
-PICK = np.array([-0.18, -0.30, 0.02])
+from kinematics.bench.suite.cases import bench_solver
+from kinematics.ik import OurSolver, PeerName, Target, default_seed, make_solver
+from kinematics.model.task import load_task
+from tests.arms import CX4_EE, CX4_MJCF, CX4_TASK
 
 
 @pytest.fixture(scope="module")
 def arm() -> Arm:
     return Arm.load(CX4_MJCF, CX4_EE)
+
+
+@pytest.fixture(scope="module")
+def pick() -> Target:
+    """The task table's PICK position."""
+    return Target(np.array(load_task(CX4_TASK).target("pick").position))
 
 
 @pytest.fixture(scope="module")
@@ -35,13 +40,12 @@ def ours(arm: Arm) -> OurSolver:
     return solver
 
 
-def parts(solver: OurSolver, arm: Arm) -> dict[str, Callable[[], object]]:
+def parts(solver: OurSolver, arm: Arm, goal: Target) -> dict[str, Callable[[], object]]:
     """One call of each part of an iteration, at a configuration inside every range."""
     q = (arm.spec.lower.clip(-1, 1) + arm.spec.upper.clip(-1, 1)) / 2 + 0.1
     state = solver._states[0]
     state.kinematics(q)
     state.jacobian_at_pose(angular=False)
-    goal = Target(PICK)
     error, _, _ = solver._error(goal, state, None)
     jac = state.jacobian[:3]
     return {
@@ -54,19 +58,18 @@ def parts(solver: OurSolver, arm: Arm) -> dict[str, Callable[[], object]]:
 
 
 @pytest.mark.parametrize("part", ["kinematics", "jacobian", "step", "limits", "error"])
-def test_iteration_part(benchmark: BenchmarkFixture, arm: Arm, ours: OurSolver, part: str) -> None:
+def test_iteration_part(
+    benchmark: BenchmarkFixture, arm: Arm, ours: OurSolver, pick: Target, part: str
+) -> None:
     """One part of an LM iteration of ours."""
     benchmark.group = "ours-iteration"
-    benchmark(parts(ours, arm)[part])
+    benchmark(parts(ours, arm, pick)[part])
 
 
 @pytest.mark.parametrize("name", ["ours", *(p.value for p in PeerName)])
-def test_solve_at_pick(benchmark: BenchmarkFixture, arm: Arm, name: str) -> None:
+def test_solve_at_pick(benchmark: BenchmarkFixture, arm: Arm, pick: Target, name: str) -> None:
     """A whole PICK solve from the zero seed: ours beside the peers (skipped without [peers])."""
-    key = solver_name(name)
-    if isinstance(key, PeerName) and (reason := peer_unavailable(key)) is not None:
-        pytest.skip(reason)
     benchmark.group = "pick-solve"
-    solver = make_solver(name, arm)
-    result = benchmark(solver.solve, Target(PICK), default_seed(arm.spec))
+    solver = bench_solver(name, arm)
+    result = benchmark(solver.solve, pick, default_seed(arm.spec))
     assert result.converged

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -86,6 +86,14 @@ def best_output(solver: AnalyticSolver, target: Target, solution: Any) -> IKResu
         judged,
         key=lambda r: (not r.converged, r.position_error, r.orientation_error or 0.0),
     )
+
+
+T = TypeVar("T")
+
+
+def smoke_trimmed(benchmark: BenchmarkFixture, targets: Sequence[T]) -> Sequence[T]:
+    """The targets a set benchmark solves: the first :data:`SMOKE_COUNT` in an untimed run."""
+    return targets[:SMOKE_COUNT] if benchmark.disabled else targets
 
 
 def set_rounds(config: pytest.Config, *, share: int = 3) -> int:

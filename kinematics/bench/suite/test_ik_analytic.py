@@ -31,14 +31,14 @@ from kinematics.bench.schema import (
     target_group,
 )
 from kinematics.bench.suite.cases import (
-    SMOKE_COUNT,
-    bench_solver,
     best_output,
     set_rounds,
+    smoke_trimmed,
     solve_all,
     task_pose,
 )
-from kinematics.ik import AnalyticSolver, IKResult, SolverName, Target
+from kinematics.checks.solvers import analytic_or_skip
+from kinematics.ik import AnalyticSolver, IKResult, Target
 from kinematics.model.task import TaskTarget
 
 SET_ROWS = (
@@ -47,13 +47,6 @@ SET_ROWS = (
     EAIK_ROW,
     EAIK_ROW + BATCHED_SUFFIX,
 )
-
-
-def analytic_solver(arm: Arm) -> AnalyticSolver:
-    """The arm's analytic solver, or a skip naming why its chain has no decomposition."""
-    solver = bench_solver(SolverName.ANALYTIC.value, arm)
-    assert isinstance(solver, AnalyticSolver)
-    return solver
 
 
 def bare_calls(solver: AnalyticSolver, poses: Sequence[np.ndarray]) -> list[Any]:
@@ -122,7 +115,7 @@ def test_closed_form_at_the_task_target_pose(
     """analytic solves the target's pose from the zero seed; the bare call's best reaches it."""
     target = task_pose(task_target)
     benchmark.group = target_group(task_target.name)
-    solver = analytic_solver(arm)
+    solver = analytic_or_skip(arm)
     if row == ANALYTIC_ROW:
         result = benchmark(solver.solve, target, zero_seed)
     else:
@@ -142,7 +135,7 @@ def test_closed_form_on_sampled_poses(
 ) -> None:
     """Each closed-form row over the sampled poses: analytic solves all, judged by MuJoCo FK."""
     benchmark.group = Group.IK_SAMPLED.value
-    solver = analytic_solver(arm)
+    solver = analytic_or_skip(arm)
     targets = sampled_targets["pose"]
     results = timed_set(benchmark, row, solver, targets, zero_seed, rounds=None)
     benchmark.extra_info.update(ik_extra_info(row, results))
@@ -160,8 +153,8 @@ def test_closed_form_batch_throughput(
 ) -> None:
     """Each closed-form row over the batch's 1,000 poses: analytic solves every one."""
     benchmark.group = Group.IK_BATCH.value
-    solver = analytic_solver(arm)
-    targets = batch_pose_targets[:SMOKE_COUNT] if benchmark.disabled else batch_pose_targets
+    solver = analytic_or_skip(arm)
+    targets = smoke_trimmed(benchmark, batch_pose_targets)
     rounds = set_rounds(pytestconfig, share=10)
     results = timed_set(benchmark, row, solver, targets, zero_seed, rounds)
     benchmark.extra_info.update(ik_extra_info(row, results))

@@ -20,10 +20,10 @@ from pytest_benchmark.fixture import BenchmarkFixture
 from kinematics.arm import Arm
 from kinematics.bench.schema import Group, ik_extra_info, tolerance_row
 from kinematics.bench.suite.cases import (
-    SMOKE_COUNT,
     TOLERANCES,
     bench_solver,
     set_rounds,
+    smoke_trimmed,
     solve_rounds,
 )
 from kinematics.ik import PeerName, Target
@@ -51,7 +51,7 @@ def test_batch_throughput(
     """Each solver over the 1,000-target batch: at least its floor, inside the limits."""
     benchmark.group = Group.IK_BATCH.value
     ik = bench_solver(solver, arm)
-    targets = batch_targets[:SMOKE_COUNT] if benchmark.disabled else batch_targets
+    targets = smoke_trimmed(benchmark, batch_targets)
     # ikpy takes about 25 ms a target: one round of the batch is its whole measurement.
     rounds = 1 if solver == "ikpy" else set_rounds(pytestconfig, share=10)
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
@@ -75,8 +75,7 @@ def test_time_against_tolerance(
     """Each solver over the sampled position set at the tolerance, every error within it."""
     benchmark.group = Group.IK_TOLERANCE.value
     ik = bench_solver(solver, arm, tolerance=tolerance)
-    targets = sampled_targets["position"]
-    targets = targets[:SMOKE_COUNT] if benchmark.disabled else targets
+    targets = smoke_trimmed(benchmark, sampled_targets["position"])
     results = solve_rounds(benchmark, set_rounds(pytestconfig), ik, targets, zero_seed)
     benchmark.extra_info.update(
         ik_extra_info(tolerance_row(solver, tolerance), results, series=solver)

@@ -21,9 +21,9 @@ from pytest_benchmark.fixture import BenchmarkFixture
 from kinematics.arm import Arm
 from kinematics.bench.schema import POSE_SUFFIX, Group, ik_extra_info, target_group
 from kinematics.bench.suite.cases import (
-    SMOKE_COUNT,
     bench_solver,
     set_rounds,
+    smoke_trimmed,
     solve_rounds,
     task_pose,
 )
@@ -87,7 +87,7 @@ def test_peer_on_sampled_targets(
     """Each peer over the sampled set from the zero seed: at least its floor, all honest."""
     benchmark.group = Group.IK_SAMPLED.value
     ik = bench_solver(solver, arm)
-    targets = sampled_targets[kind][:SMOKE_COUNT] if benchmark.disabled else sampled_targets[kind]
+    targets = smoke_trimmed(benchmark, sampled_targets[kind])
     results = solve_rounds(benchmark, set_rounds(pytestconfig), ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row_name(solver, kind), results))
     check_honest(arm, targets, results)
