@@ -109,21 +109,17 @@ class MujocoArm:
         self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
         return (self._data.site_xpos if self._is_site else self._data.xpos)[self._ee].copy()
 
-    def jacobian(self, q: npt.ArrayLike, *, validate: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Pose and geometric Jacobian at the end effector (``mj_jacSite`` / ``mj_jacBody``).
 
         Args:
             q: (n,) joint values [rad or m].
-            validate: check q's shape and finiteness; solvers that produced q themselves from
-                a validated seed pass False to skip the check in their inner loop.
 
         Returns:
             The (4, 4) pose and the (6, n) Jacobian: rows 0-2 linear velocity [m/unit],
             rows 3-5 angular velocity [rad/unit], both in the world frame.
         """
-        if validate:
-            q = self.spec.check_q(q).reshape(self.spec.n_joints)
-        self._kinematics(np.asarray(q))
+        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
         mujoco.mj_comPos(self.model, self._data)
         jac = mujoco.mj_jacSite if self._is_site else mujoco.mj_jacBody
         jac(self.model, self._data, self._jac[:3], self._jac[3:], self._ee)

@@ -397,11 +397,18 @@ class AnalyticSolver:
         """
         goal = Target.parse(target)
         q, least_squares = self.branches(goal)
+        representatives = [self._representatives(row) for row in q]
+        if not representatives:
+            return PoseSolutions(goal, self.family, ())
+        # Every branch's representatives in one MuJoCo pass, split back by branch.
+        stacked = np.concatenate(representatives)
+        judged = self._judge_many([goal] * len(stacked), stacked)
         branches = []
-        for i, (row, ls) in enumerate(zip(q, least_squares, strict=True)):
-            representatives = self._representatives(row)
-            judged = self._judge_many([goal] * len(representatives), representatives)
-            solutions = tuple(_unconverged(r) if ls else r for r in judged)
+        begin = 0
+        for i, (row, ls, rows) in enumerate(zip(q, least_squares, representatives, strict=True)):
+            own = judged[begin : begin + len(rows)]
+            begin += len(rows)
+            solutions = tuple(_unconverged(r) if ls else r for r in own)
             branches.append(Branch(i, row, bool(ls), solutions))
         return PoseSolutions(goal, self.family, tuple(branches))
 
