@@ -187,7 +187,7 @@ class ReaderReport:
             hidden = len(self.differences) - SHOWN
             if hidden > 0:
                 lines.append(f"  and {hidden} more quantities down the chain to the tip")
-            lines.append(f"  worst tip position difference at q = {_fmt(self.worst_q)}")
+            lines.append(f"  worst tip position difference at q = {fmt_vec(self.worst_q)}")
         lines += [f"  {d}" for d in self.ranges]
         if self.zero_offset is not None:
             lines.append(f"  explained by a {self.zero_offset}")
@@ -309,7 +309,7 @@ def _axis(
         angle,
         tol.rotation,
         "rad",
-        lambda i: (_fmt(u[i]), _fmt(u_r[i])),
+        lambda i: (fmt_vec(u[i]), fmt_vec(u_r[i])),
     )
     if kind is JointType.HINGE:
         offset = seen.anchors[:, k] - mj.anchors[:, k]
@@ -320,7 +320,10 @@ def _axis(
             np.linalg.norm(across, axis=-1),
             tol.position,
             "m",
-            lambda i: (f"through {_fmt(mj.anchors[i, k])}", f"through {_fmt(seen.anchors[i, k])}"),
+            lambda i: (
+                f"through {fmt_vec(mj.anchors[i, k])}",
+                f"through {fmt_vec(seen.anchors[i, k])}",
+            ),
         )
     return out
 
@@ -334,7 +337,7 @@ def _pose(where: str, seen: np.ndarray, mj: np.ndarray, tol: Tolerance) -> list[
         distance,
         tol.position,
         "m",
-        lambda i: (_fmt(mj[i, :3, 3]), _fmt(seen[i, :3, 3])),
+        lambda i: (fmt_vec(mj[i, :3, 3]), fmt_vec(seen[i, :3, 3])),
     ) + _worst(
         where,
         Quantity.ROTATION,
@@ -482,14 +485,17 @@ def describe_transform(pose: np.ndarray) -> str:
     """A transform as ``xyz [..] rpy [..] (turn A rad about [..])`` for people."""
     x, y, z, roll, pitch, yaw = xyz_rpy(pose)
     if not np.isfinite(roll):
-        return f"xyz {_fmt((x, y, z))}, {_quat(pose)}"
+        return f"xyz {fmt_vec((x, y, z))}, {_quat(pose)}"
     rotvec = Rotation.from_matrix(pose[:3, :3]).as_rotvec()
     angle = float(np.linalg.norm(rotvec))
-    about = f" about {_fmt(rotvec / angle)}" if angle > 0 else ""
-    return f"xyz {_fmt((x, y, z))} rpy {_fmt((roll, pitch, yaw))} (turn {angle:.6g} rad{about})"
+    about = f" about {fmt_vec(rotvec / angle)}" if angle > 0 else ""
+    return (
+        f"xyz {fmt_vec((x, y, z))} rpy {fmt_vec((roll, pitch, yaw))} (turn {angle:.6g} rad{about})"
+    )
 
 
-def _fmt(values: Any) -> str:
+def fmt_vec(values: Any) -> str:
+    """Values as ``[a, b, ...]``, six significant digits (the readers' reports)."""
     return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
 
 
@@ -501,15 +507,15 @@ def is_rotation(matrix: np.ndarray) -> bool:
 def _quat(pose: np.ndarray) -> str:
     matrix = pose[:3, :3]
     if not is_rotation(matrix):
-        return f"no rotation (det {np.linalg.det(matrix):.6g}) {_fmt(matrix.ravel())}"
+        return f"no rotation (det {np.linalg.det(matrix):.6g}) {fmt_vec(matrix.ravel())}"
     x, y, z, w = Rotation.from_matrix(matrix).as_quat()
-    return f"quat (w x y z) {_fmt((w, x, y, z))}"
+    return f"quat (w x y z) {fmt_vec((w, x, y, z))}"
 
 
 def _fmt_range(limits: tuple[float, float]) -> str:
     if not np.isfinite(limits[0]) and not np.isfinite(limits[1]):
         return "unlimited"
-    return _fmt(limits)
+    return fmt_vec(limits)
 
 
 def _finite(value: float) -> float | None:

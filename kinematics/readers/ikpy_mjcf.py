@@ -39,7 +39,7 @@ from kinematics.fk.ikpy_import import import_ikpy
 from kinematics.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from kinematics.model.types import Frame, FrameKind, JointType
 from kinematics.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
-from kinematics.readers.compare import ReaderReport
+from kinematics.readers.compare import ReaderReport, fmt_vec
 from kinematics.readers.ikpy_links import LinkPoses
 from kinematics.readers.limits import (
     EULER_RULE,
@@ -54,14 +54,14 @@ from kinematics.readers.limits import (
     moving_axes_euler,
     quat_matrix,
 )
-from kinematics.transforms import rotation_angle
+from kinematics.transforms import rotation_angle, vector_angle
 
 TOLERANCE = Tolerance(
     position=FK_POSITION_M,
     rotation=FK_ROTATION_RAD,
     range=1e-12,
     reason="ikpy reads the same numbers from the same file as MuJoCo; what remains is the FK "
-    "round-off of kinematics.checks.tolerances (RPY and axis-angle products, <= 6e-14 on "
+    "round-off of kinematics.fk.tolerance (RPY and axis-angle products, <= 6e-14 on "
     "these arms); ranges are the same decimal text parsed twice",
 )
 
@@ -263,11 +263,11 @@ def _joint(arm: ArmModel, spec: mujoco.MjSpec, name: str, link: Any) -> list[Lim
     axis = written / length if length > 0 else written
     if link.joint_type != _IKPY_TYPES[joint.type]:
         found.append(f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}")
-    elif rotation_angle_of_axes(axis, mj.axis) > TOLERANCE.rotation:
+    elif float(vector_angle(axis, mj.axis)) > TOLERANCE.rotation:
         if not np.array_equal(written, _FALLBACK_AXIS):
             return []
         found.append(
-            f"axis: MuJoCo {_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0], its fallback when "
+            f"axis: MuJoCo {fmt_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0], its fallback when "
             "neither the joint nor the one class it looks in (the joint's class attribute or "
             "its own body's childclass, that class's own <joint>) writes an axis"
         )
@@ -308,23 +308,14 @@ def _range(
     limited = ("false", "true", "auto")[int(spec.joint(mj.name).limited)]
     if unlimited:
         return [
-            f"range: MuJoCo {_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy "
+            f"range: MuJoCo {fmt_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy "
             'unlimited: it keeps a range only with limited="true" or none, and only one '
             "written on the joint or its own class's <joint>"
         ]
     degrees = tuple(math.degrees(v) for v in limits)
     if spec.compiler.degree and np.allclose(bounds, degrees, rtol=1e-12, atol=0):
         return [
-            f"range: MuJoCo {_vec(limits)} rad (class {cls!r}), ikpy {_vec(bounds)}: it "
+            f"range: MuJoCo {fmt_vec(limits)} rad (class {cls!r}), ikpy {fmt_vec(bounds)}: it "
             "converts from degrees only a range written on the joint, not one from a class"
         ]
     return None
-
-
-def rotation_angle_of_axes(a: np.ndarray, b: np.ndarray) -> float:
-    """Angle between two unit vectors [rad], accurate at 0 and pi."""
-    return float(math.atan2(np.linalg.norm(np.cross(a, b)), float(np.dot(a, b))))
-
-
-def _vec(values: Any) -> str:
-    return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"

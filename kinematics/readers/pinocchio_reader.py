@@ -64,7 +64,7 @@ MJCF_TOLERANCE = Tolerance(
     rotation=FK_ROTATION_RAD,
     range=1e-12,
     reason="pinocchio reads the same numbers from the same file as MuJoCo; what remains is "
-    "the round-off of composing rigid transforms (kinematics.checks.tolerances: <= 6e-14 on "
+    "the round-off of composing rigid transforms (kinematics.fk.tolerance: <= 6e-14 on "
     "these arms); ranges are the same decimal text parsed twice",
 )
 # pinocchio writes "no limit" as the largest double.
