@@ -133,13 +133,17 @@ class KinematicSpec:
         """(n,) upper joint limits [rad or m]; +inf for unlimited joints."""
         return np.array([math.inf if j.range is None else j.range[1] for j in self.joints])
 
-    def finite_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+    def finite_bounds(self, *, hinge: float = math.pi) -> tuple[np.ndarray, np.ndarray]:
         """(n,) lower and upper bounds to sample or draw from.
 
-        The joint ranges; for an unlimited joint one turn either way (hinge [rad]) or +-1 m
-        (slide).
+        Args:
+            hinge: an unlimited hinge's stand-in bound either way [rad] (default: one half turn,
+                so that the bounds span one turn); an unlimited slide's is 1 m.
+
+        Returns:
+            The joint ranges, the stand-ins for unlimited joints.
         """
-        stand_in = np.array([math.pi if j.type is JointType.HINGE else 1.0 for j in self.joints])
+        stand_in = np.array([hinge if j.type is JointType.HINGE else 1.0 for j in self.joints])
         lower = np.where(np.isfinite(self.lower), self.lower, -stand_in)
         upper = np.where(np.isfinite(self.upper), self.upper, stand_in)
         return lower, upper
