@@ -6,7 +6,8 @@ whatever form the model is written in: an orientation is read back through MuJoC
 ``MjSpec.resolve_orientation`` (whatever its representation, angle unit and Euler sequence),
 a range or reference is shifted in the model's own angle unit, a default class is derived from
 the element's own class. No XML text is written or read here: MuJoCo's XML writer saves the
-edited spec itself (:func:`to_xml`), with ``<compiler savecompiled="false"
+edited spec itself (``spec.to_xml()`` of a spec from
+:func:`kinematics.readers.limits.authored_spec`), with ``<compiler savecompiled="false"
 savecanonical="false">``, which keeps the authored representation (frames, default classes,
 units, ``euler``/``xyaxes``/...) and writes every float as its shortest exact text, so the
 file reloads into the same spec. (Its default, savecompiled="true", writes 6 significant
@@ -34,7 +35,6 @@ from scipy.spatial.transform import Rotation
 from kinematics.checks.strategies import unit_vectors
 from kinematics.model.diff import EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD
 from kinematics.model.types import FrameKind, KinematicSpec
-from kinematics.readers.limits import authored_spec
 from kinematics.transforms import quat_angle
 
 EDIT_MIN = max(EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD)
@@ -70,11 +70,6 @@ class GateArm:
     reference: KinematicSpec
 
     @property
-    def bodies(self) -> tuple[str, ...]:
-        """Names of the bodies on the chain."""
-        return tuple(f.name for f in self.reference.frames if f.kind is FrameKind.BODY)
-
-    @property
     def tip(self) -> tuple[str, str]:
         """Kind and name of the end effector (the TCP site, or a body)."""
         last = self.reference.frames[-1]
@@ -89,20 +84,6 @@ class GateArm:
     def joints(self) -> tuple[str, ...]:
         """Names of the chain's joints."""
         return self.reference.joint_names
-
-
-def load_base(mjcf: Path) -> mujoco.MjSpec:
-    """The arm's MjSpec, set to be saved as authored, at full precision, from anywhere.
-
-    The product's own (:func:`kinematics.readers.limits.authored_spec`): mesh and texture
-    folders made absolute, so a copy saved elsewhere still finds them.
-    """
-    return authored_spec(mjcf)
-
-
-def to_xml(spec: mujoco.MjSpec) -> str:
-    """MuJoCo's own XML text of an (edited) spec, at full precision."""
-    return spec.to_xml()
 
 
 # --- reading and writing orientations, whatever their form ---------------------------------

@@ -25,7 +25,7 @@ def flipped(q: np.ndarray) -> np.ndarray:
 
 def test_small_motions_stay_on_one_branch(arm: Arm) -> None:
     """Twenty 1-degree steps of every joint: every step is within one branch."""
-    path = Q + np.radians(np.arange(20))[:, None] * np.ones(6) / 20
+    path = Q + np.radians(np.arange(20))[:, None] * np.ones(6)
     branches = label_branches(AnalyticSolver(arm), path)
     assert len(set(branches.labels)) == 1
     assert set(branches.steps) == {StepKind.WITHIN_BRANCH}

@@ -40,11 +40,11 @@ from kinematics.checks.tolerances import assert_poses_agree
 from kinematics.cli.main import main
 from kinematics.fk.hand import HandFK
 from kinematics.fk.mujoco_fk import MujocoArm
-from kinematics.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
-from kinematics.model.diff import Tolerances, diff_specs, format_diff
+from kinematics.model.diff import diff_specs, format_diff
 from kinematics.model.extract import extract_spec
 from kinematics.model.spec_file import spec_from_toml, spec_to_toml
 from kinematics.model.types import KinematicSpec
+from kinematics.readers.limits import EQUIVALENT, authored_spec
 from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
 from tests.gate_rewrites import (
     EDIT_KINDS,
@@ -53,10 +53,8 @@ from tests.gate_rewrites import (
     GateArm,
     Step,
     edit,
-    load_base,
     rewrite,
     rewrites,
-    to_xml,
 )
 
 ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTHER_ARMS))
@@ -64,9 +62,6 @@ ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTH
 # 2e-12 for a rotation, less for the rest) plus round-off.
 SIZE_SLACK = 1e-11
 MJCF_NAME = "arm.xml"
-# The suite's round-off tolerance (kinematics.checks.tolerances); rewrites have moved compiled
-# values by 9.2e-16 at most.
-ROUND_OFF = Tolerances(translation=FK_POSITION_M, rotation=FK_ROTATION_RAD, range=FK_POSITION_M)
 
 
 @dataclass(frozen=True)
@@ -106,7 +101,7 @@ def bench(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFacto
     spec_file.write_text(text, encoding="utf-8")
     return Bench(
         arm=GateArm(name, mjcf, end_effector, original.spec),
-        base=load_base(mjcf),
+        base=authored_spec(mjcf),
         original=original,
         reviewed=spec_from_toml(text),
         text=text,
@@ -119,7 +114,7 @@ def saved_model(bench: Bench, steps: list[Step]) -> mujoco.MjModel:
     spec = bench.base.copy()
     for step in steps:
         step.apply(spec)
-    bench.mjcf.write_text(to_xml(spec), encoding="utf-8")
+    bench.mjcf.write_text(spec.to_xml(), encoding="utf-8")
     return mujoco.MjModel.from_xml_path(str(bench.mjcf))
 
 
@@ -137,8 +132,9 @@ def assert_equivalent(bench: Bench, steps: list[Step], q: np.ndarray) -> None:
     spec = extract_spec(model, bench.arm.end_effector)
     changes = diff_specs(bench.reviewed, spec)
     assert not changes, format_diff(changes)
-    # Stronger than the gate: no compiled value moved by more than round-off.
-    moved = diff_specs(bench.original.spec, spec, ROUND_OFF)
+    # Stronger than the gate: no compiled value moved by more than round-off (the most a
+    # rewrite has moved one is 9.2e-16).
+    moved = diff_specs(bench.original.spec, spec, EQUIVALENT)
     assert not moved, format_diff(moved)
     assert spec_to_toml(spec, mjcf=MJCF_NAME) == bench.text
     status, out = spec_check(bench)

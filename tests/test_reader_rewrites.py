@@ -32,7 +32,7 @@ from kinematics.model.sampling import uniform_configs
 from kinematics.readers.chain import ArmFile, ReaderName
 from kinematics.readers.compare import compare
 from kinematics.readers.ikpy_mjcf import explain_ikpy
-from kinematics.readers.limits import Explanation, Fix
+from kinematics.readers.limits import Explanation, Fix, authored_spec
 from kinematics.readers.pinocchio_reader import (
     MISSING,
     PinocchioReading,
@@ -46,9 +46,7 @@ from tests.gate_rewrites import (
     REWRITE_KINDS,
     GateArm,
     Step,
-    load_base,
     rewrite,
-    to_xml,
     wrap_in_frame,
 )
 
@@ -95,7 +93,6 @@ class Outcome:
     """One reader on one file: None agrees; else the explanation (fixes it needed)."""
 
     explanation: Explanation | None
-    root: bool = False  # pinocchio's dropped root body pose (no rewrite removes it)
 
     @property
     def fixes(self) -> frozenset[Fix]:
@@ -117,7 +114,7 @@ def outcome(name: ReaderName, arm: ArmFile) -> Outcome:
     if report.agrees:
         return Outcome(None)
     if isinstance(built, PinocchioReading) and built.root_note(report) is not None:
-        return Outcome(None, root=True)
+        return Outcome(None)  # pinocchio's dropped root body pose: no rewrite removes it
     explain: Callable[[ArmFile, np.ndarray], Explanation | None] = (
         explain_ikpy if name is ReaderName.IKPY_MJCF else explain_pinocchio
     )
@@ -142,7 +139,7 @@ class Bench:
         for step in steps:
             step.apply(spec)
         path = self.folder / "arm.xml"
-        path.write_text(to_xml(spec), encoding="utf-8")
+        path.write_text(spec.to_xml(), encoding="utf-8")
         return ArmFile.load(path, self.arm.end_effector)
 
 
@@ -156,7 +153,7 @@ def bench(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFacto
     name, mjcf, end_effector = request.param
     arm = GateArm(name, mjcf, end_effector, Arm.load(mjcf, end_effector).spec)
     folder = tmp_path_factory.mktemp(f"readers-{name.replace(':', '-')}")
-    partial = Bench(arm, load_base(mjcf), folder, {})
+    partial = Bench(arm, authored_spec(mjcf), folder, {})
     unedited = partial.saved([])
     return Bench(arm, partial.base, folder, {r: outcome(r, unedited) for r in READERS})
 
@@ -199,7 +196,7 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
 ) -> None:
     """MuJoCo's writer leaves out j1's axis (0 0 1, its default): ikpy reads 0 1 0 there only."""
     mjcf = tmp_path / "cx4.xml"
-    mjcf.write_text(to_xml(load_base(CX4_MJCF)), encoding="utf-8")
+    mjcf.write_text(authored_spec(CX4_MJCF).to_xml(), encoding="utf-8")
     arm = ArmFile.load(mjcf, CX4_EE)
     why = outcome(ReaderName.IKPY_MJCF, arm).explanation
     assert why is not None
@@ -219,10 +216,10 @@ def test_the_shipped_check_xfails_a_body_in_a_zero_frame_naming_it(
     """CX4 with link3 in a zero <frame>: both MJCF readers xfail naming body 'link3', no error."""
     for variable in XDIST_WORKER_VARIABLES:
         monkeypatch.delenv(variable, raising=False)
-    spec = load_base(CX4_MJCF)
+    spec = authored_spec(CX4_MJCF)
     wrap_in_frame("body", "link3").apply(spec)
     mjcf = tmp_path / "cx4_framed.xml"
-    mjcf.write_text(to_xml(spec), encoding="utf-8")
+    mjcf.write_text(spec.to_xml(), encoding="utf-8")
     checks = ROOT / "kinematics" / "checks" / "test_readers.py"
     result = pytester.runpytest_inprocess(
         str(checks),
