@@ -14,6 +14,7 @@ import sys
 import pytest
 
 from kinematics.arm import Arm
+from kinematics.child_run import XDIST_WORKER_VARIABLES
 from kinematics.model.spec_file import load_spec, save_spec
 from kinematics.model.types import KinematicSpec
 from tests.arms import CX4_EE, CX4_MJCF, CX4_SPEC, CX4_TASK, OTHER_ARMS, MenagerieArm
@@ -38,6 +39,14 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(slow)
+
+
+@pytest.fixture
+def nested_pytester(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest.Pytester:
+    """pytester for a nested, top-level pytest run, also from inside an xdist worker."""
+    for name in XDIST_WORKER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    return pytester
 
 
 @pytest.fixture(scope="session")

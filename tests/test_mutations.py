@@ -17,7 +17,6 @@ import mujoco
 import pytest
 
 from kinematics.checks import test_spec_gate as spec_gate
-from kinematics.child_run import XDIST_WORKER_VARIABLES
 from kinematics.cli.main import main
 from kinematics.errors import UnknownEndEffectorError
 from kinematics.model.diff import angle_unit_hint, diff_specs, format_diff
@@ -41,6 +40,7 @@ from tests.model_edits import (
     write_copy,
     written_in_degrees,
 )
+from tests.nested_runs import run_shipped_check
 
 KINEMATIC_EDITS = {
     "body offset 0.1 mm": (shift_body("link3", (1e-4, 0, 0)), "body 'link3' translation"),
@@ -102,23 +102,11 @@ def reviewed_copy(tmp_path: Path) -> Path:
     return spec
 
 
-@pytest.fixture
-def gate_runner(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest.Pytester:
-    """pytester for a nested, top-level pytest run, also from inside an xdist worker."""
-    for name in XDIST_WORKER_VARIABLES:
-        monkeypatch.delenv(name, raising=False)
-    return pytester
-
-
 def run_suite_gate(pytester: pytest.Pytester, mjcf: Path, spec: Path) -> pytest.RunResult:
-    """Run the suite's gate test on ``mjcf`` as a user would (in process: no interpreter start)."""
-    return pytester.runpytest_inprocess(
-        str(ROOT / "kinematics" / "checks" / "test_spec_gate.py"),
-        "-q",
-        "-p",
-        "no:cacheprovider",
-        "--rootdir",
-        str(ROOT),
+    """Run the suite's gate test on ``mjcf`` as a user would."""
+    return run_shipped_check(
+        pytester,
+        "test_spec_gate.py",
         "--mjcf",
         str(mjcf),
         "--ee",
@@ -129,11 +117,11 @@ def run_suite_gate(pytester: pytest.Pytester, mjcf: Path, spec: Path) -> pytest.
 
 
 def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
-    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
+    tmp_path: Path, reviewed_copy: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """End to end: `pytest --mjcf edited.xml` exits 1 and prints the reviewed and new offsets."""
     mjcf = write_copy(tmp_path / "edited.xml", shift_body("link3", (1e-4, 0, 0)))
-    result = run_suite_gate(gate_runner, mjcf, reviewed_copy)
+    result = run_suite_gate(nested_pytester, mjcf, reviewed_copy)
     assert result.ret == 1, result.stdout.str()
     result.stdout.fnmatch_lines(
         ["*body 'link3' translation: [[]0, 0, 0.26] -> [[]0.0001, 0, 0.26]*"]
@@ -141,22 +129,22 @@ def test_pytest_fails_on_an_edited_model_file_and_prints_old_and_new_values(
 
 
 def test_pytest_fails_on_a_model_file_without_its_tcp_site(
-    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
+    tmp_path: Path, reviewed_copy: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """End to end: removing the end-effector site fails pytest with an error naming it."""
     result = run_suite_gate(
-        gate_runner, write_copy(tmp_path / "no_site.xml", delete_site), reviewed_copy
+        nested_pytester, write_copy(tmp_path / "no_site.xml", delete_site), reviewed_copy
     )
     assert result.ret == 1, result.stdout.str()
     result.stdout.fnmatch_lines(["*unknown end effector 'end_effector'; sites: (none)*"])
 
 
 def test_pytest_passes_on_a_cosmetically_edited_model_file(
-    tmp_path: Path, reviewed_copy: Path, gate_runner: pytest.Pytester
+    tmp_path: Path, reviewed_copy: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """End to end: `pytest --mjcf recoloured.xml` passes the gate."""
     mjcf = write_copy(tmp_path / "recoloured.xml", COSMETIC_EDITS["geom colour"])
-    result = run_suite_gate(gate_runner, mjcf, reviewed_copy)
+    result = run_suite_gate(nested_pytester, mjcf, reviewed_copy)
     assert result.ret == 0, result.stdout.str()
 
 

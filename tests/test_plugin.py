@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.child_run import XDIST_WORKER_VARIABLES
 from kinematics.cli.main import main
 from kinematics.model.spec_file import read_spec_file, save_spec
 from tests.arms import OTHER_ARMS
@@ -22,12 +21,10 @@ GATE = "test_spec_gate.py::test_mjcf_kinematics_match_the_reviewed_spec"
 
 
 @pytest.fixture
-def repo(pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest.Pytester:
+def repo(nested_pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch) -> pytest.Pytester:
     """An empty host repository as the current folder; nested runs are top-level runs."""
-    for name in XDIST_WORKER_VARIABLES:
-        monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv("HYPOTHESIS_PROFILE", "dev")
-    return pytester
+    return nested_pytester
 
 
 def init(repo: pytest.Pytester, mjcf: Path, end_effector: str) -> Path:

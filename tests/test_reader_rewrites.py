@@ -27,7 +27,6 @@ from hypothesis import strategies as st
 
 from kinematics.arm import Arm
 from kinematics.checks.profiles import budget
-from kinematics.child_run import XDIST_WORKER_VARIABLES
 from kinematics.model.sampling import uniform_configs
 from kinematics.readers.chain import ArmFile, ReaderName
 from kinematics.readers.compare import compare
@@ -41,7 +40,7 @@ from kinematics.readers.pinocchio_reader import (
 )
 from kinematics.readers.reference import MujocoReference
 from kinematics.readers.run import NotRun, Unreadable, reading
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS, ROOT
+from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
 from tests.gate_rewrites import (
     REWRITE_KINDS,
     GateArm,
@@ -49,6 +48,7 @@ from tests.gate_rewrites import (
     rewrite,
     wrap_in_frame,
 )
+from tests.nested_runs import run_shipped_check
 
 READERS = [
     ReaderName.IKPY_MJCF,
@@ -211,30 +211,15 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
 
 @pytest.mark.skipif(not pinocchio_available(), reason=MISSING)
 def test_the_shipped_check_xfails_a_body_in_a_zero_frame_naming_it(
-    tmp_path: Path, pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """CX4 with link3 in a zero <frame>: both MJCF readers xfail naming body 'link3', no error."""
-    for variable in XDIST_WORKER_VARIABLES:
-        monkeypatch.delenv(variable, raising=False)
     spec = authored_spec(CX4_MJCF)
     wrap_in_frame("body", "link3").apply(spec)
     mjcf = tmp_path / "cx4_framed.xml"
     mjcf.write_text(spec.to_xml(), encoding="utf-8")
-    checks = ROOT / "kinematics" / "checks" / "test_readers.py"
-    result = pytester.runpytest_inprocess(
-        str(checks),
-        "-q",
-        "-rx",
-        "-p",
-        "no:cacheprovider",
-        "--rootdir",
-        str(ROOT),
-        "--mjcf",
-        str(mjcf),
-        "--ee",
-        CX4_EE,
-        "-k",
-        "mjcf",
+    result = run_shipped_check(
+        nested_pytester, "test_readers.py", "-rx", "--mjcf", str(mjcf), "--ee", CX4_EE, "-k", "mjcf"
     )
     outcomes = result.parseoutcomes()
     text = result.stdout.str()

@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.child_run import XDIST_WORKER_VARIABLES
 from kinematics.model.sampling import uniform_configs
 from kinematics.model.twin import UrdfTwin
 from kinematics.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
@@ -22,7 +21,8 @@ from kinematics.readers.pinocchio_reader import MISSING, PinocchioReading, pinoc
 from kinematics.readers.reference import MujocoReference
 from kinematics.readers.run import NotRun, reading
 from kinematics.transforms import rotation_angle
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS, ROOT
+from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
+from tests.nested_runs import run_shipped_check
 from tests.urdf_twins import (
     PANDA,
     PANDA_TWIN_FIELDS,
@@ -270,24 +270,12 @@ def test_a_fault_injected_into_the_urdf_twin_is_caught_and_named(
 
 
 def test_the_shipped_checks_read_the_twin_a_spec_names(
-    tmp_path: Path, pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """`pytest --spec` on a spec naming the Panda's twin runs and passes both URDF readers."""
-    for variable in XDIST_WORKER_VARIABLES:
-        monkeypatch.delenv(variable, raising=False)
     spec = twin_spec(tmp_path / "panda.kinematics.toml", PANDA_TWIN_FIELDS)
-    checks = ROOT / "kinematics" / "checks" / "test_readers.py"
-    result = pytester.runpytest_inprocess(
-        str(checks),
-        "-q",
-        "-p",
-        "no:cacheprovider",
-        "--rootdir",
-        str(ROOT),
-        "--spec",
-        str(spec),
-        "-k",
-        "urdf",
+    result = run_shipped_check(
+        nested_pytester, "test_readers.py", "--spec", str(spec), "-k", "urdf"
     )
     outcomes = result.parseoutcomes()
     ran = 4 if pinocchio_available() else 2
