@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from kinematics.model.task import TaskTarget, load_task
+
 ROOT = Path(__file__).resolve().parent.parent
 CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
 CX4_SPEC = ROOT / "models" / "cx4_a601c.kinematics.toml"
@@ -44,3 +46,11 @@ OTHER_ARMS = (
     MenagerieArm(THIRD_PARTY / "trossen_vx300s" / "vx300s.xml", "pinch"),
     ARX_L5,
 )
+
+# The CX4 and every Menagerie arm as (test id, MJCF, end effector): the gate's self-tests.
+GATE_ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTHER_ARMS))
+
+
+def cx4_pick() -> TaskTarget:
+    """The CX4 task table's PICK: its position and its gripper-down rotation."""
+    return load_task(CX4_TASK).target("pick")

@@ -17,10 +17,10 @@ import pytest
 from kinematics.arm import Arm
 from kinematics.cli.main import main
 from kinematics.fk.tolerance import FK_POSITION_M
-from kinematics.model.task import load_task
 from kinematics.status import ExitStatus
-from tests.arms import CX4_MJCF, CX4_SPEC, CX4_TASK
+from tests.arms import CX4_MJCF, CX4_SPEC, cx4_pick
 from tests.chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
+from tests.cli_runs import CX4, run_cli
 
 
 def test_spec_command_regenerates_the_committed_spec_byte_for_byte(tmp_path: Path) -> None:
@@ -40,16 +40,7 @@ def test_spec_command_prints_to_stdout_without_output_file(
     assert 'end_effector = "end_effector"' in capsys.readouterr().out
 
 
-def run_cli(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str]:
-    """Exit status and standard output of ``kinematics ARGS``, with stderr required empty."""
-    status = main(list(args))
-    out, err = capsys.readouterr()
-    assert err == ""
-    return status, out
-
-
-CX4 = (str(CX4_MJCF), "--ee", "end_effector")
-PICK = load_task(CX4_TASK).target("pick").position
+PICK = cx4_pick().position
 
 
 def test_fk_prints_the_chapter_zero_pose(capsys: pytest.CaptureFixture[str]) -> None:

@@ -45,7 +45,7 @@ from kinematics.model.extract import extract_spec
 from kinematics.model.spec_file import spec_from_toml, spec_to_toml
 from kinematics.model.types import KinematicSpec
 from kinematics.readers.limits import EQUIVALENT, authored_spec
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
+from tests.arms import CX4_EE, CX4_MJCF, GATE_ARMS
 from tests.gate_rewrites import (
     EDIT_KINDS,
     REWRITE_KINDS,
@@ -57,7 +57,6 @@ from tests.gate_rewrites import (
     rewrites,
 )
 
-ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTHER_ARMS))
 # The gate measures an edit's size to the canonical rounding of the reviewed spec (at most
 # 2e-12 for a rotation, less for the rest) plus round-off.
 SIZE_SLACK = 1e-11
@@ -90,7 +89,7 @@ class Bench:
         return self.spec_file.parent / MJCF_NAME
 
 
-@pytest.fixture(scope="session", params=ARMS, ids=[a[0] for a in ARMS])
+@pytest.fixture(scope="session", params=GATE_ARMS, ids=[a[0] for a in GATE_ARMS])
 def bench(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Bench:
     """Each arm, loaded once, with a folder of its own for the saved rewrites."""
     name, mjcf, end_effector = request.param

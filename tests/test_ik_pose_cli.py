@@ -5,8 +5,6 @@ Bad pose input (a refused arm, bad locks, a zero quaternion) is in tests/test_ba
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -15,11 +13,9 @@ from kinematics.arm import Arm
 from kinematics.cli.main import main
 from kinematics.fk.tolerance import FK_ROTATION_RAD
 from kinematics.ik import AnalyticSolver, Target
-from kinematics.model.task import load_task
 from kinematics.transforms import quat_to_matrix, rotation_angle
-from tests.arms import CX4_MJCF, CX4_TASK, OTHER_ARMS
-
-CX4 = (str(CX4_MJCF), "--ee", "end_effector")
+from tests.arms import OTHER_ARMS, cx4_pick
+from tests.cli_runs import CX4, run_json
 
 
 def numbers(values: object) -> list[str]:
@@ -29,19 +25,12 @@ def numbers(values: object) -> list[str]:
 
 # The task table's PICK, with the gripper pointing down (TOP_DOWN, given as a quaternion
 # w x y z); options go before the lone -- that lets PICK's negative coordinates through.
-PICK = load_task(CX4_TASK).target("pick").position
-TOP_DOWN = np.array(load_task(CX4_TASK).target("pick").rotation)
+PICK = cx4_pick().position
+TOP_DOWN = np.array(cx4_pick().rotation)
 DOWN = ("--quat", *numbers(Rotation.from_matrix(TOP_DOWN).as_quat(scalar_first=True)))
 AT_PICK = ("--", *numbers(PICK))
 # MuJoCo FK reaches an analytic solution to round-off; 1e-9 is the solver's tolerance.
 REACHED = 1e-9
-
-
-def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict[str, object]]:
-    status = main([args[0], "--json", *args[1:]])
-    out, err = capsys.readouterr()
-    assert err == ""
-    return status, json.loads(out)
 
 
 def test_a_pose_target_defaults_to_the_analytic_solver(

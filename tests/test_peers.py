@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 
 import mujoco
@@ -19,15 +20,14 @@ from kinematics.fk.tolerance import FK_POSITION_M
 from kinematics.ik import PeerName, Target, default_seed, make_solver
 from kinematics.ik.peers import peer_unavailable
 from kinematics.model.workspace import outer_sphere
-from tests.arms import CX4_SPEC, THIRD_PARTY
+from tests.arms import CX4_SPEC, OTHER_ARMS, MenagerieArm, cx4_pick
 
 PEERS = list(PeerName)
-PICK = np.array([-0.18, -0.30, 0.02])
-DOWN = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+PICK = np.array(cx4_pick().position)
+DOWN = np.array(cx4_pick().rotation)
 # Menagerie's UR5e: its root body is turned pi about z, which pinocchio 4.1's MJCF reader
 # drops; the Panda with its hand: two finger joints off the chain.
-UR5E = THIRD_PARTY / "universal_robots_ur5e" / "ur5e_kinematic.xml"
-PANDA = THIRD_PARTY / "franka_emika_panda" / "panda_kinematic.xml"
+UR5E, PANDA_HAND = OTHER_ARMS[0], OTHER_ARMS[2]
 # Importing a module set to None in sys.modules raises ImportError: "not installed".
 MODULES = {PeerName.PINOCCHIO: "pinocchio", PeerName.MINK: "mink"}
 
@@ -79,7 +79,7 @@ def test_peers_solve_fk_sampled_positions_of_arms_with_offset_roots_and_fingers(
 ) -> None:
     """A turned root body (UR5e) and joints off the chain (Panda fingers) are modelled right."""
     installed(name)
-    arm = _arm(data.draw(st.sampled_from(["ur5e", "panda"]), label="arm"))
+    arm = loaded(data.draw(st.sampled_from([UR5E, PANDA_HAND]), label="arm"))
     low, high = arm.spec.finite_bounds()
     share = data.draw(st.lists(st.floats(0.1, 0.9), min_size=low.size, max_size=low.size))
     q = low + (high - low) * np.array(share)
@@ -91,15 +91,10 @@ def test_peers_solve_fk_sampled_positions_of_arms_with_offset_roots_and_fingers(
     assert result.converged, result
 
 
-_ARMS: dict[str, Arm] = {}
-
-
-def _arm(which: str) -> Arm:
-    if which not in _ARMS:
-        _ARMS[which] = (
-            Arm.load(UR5E, "attachment_site") if which == "ur5e" else Arm.load(PANDA, "hand")
-        )
-    return _ARMS[which]
+@functools.cache
+def loaded(case: MenagerieArm) -> Arm:
+    """A Menagerie arm, loaded once (hypothesis draws the arms many times)."""
+    return Arm.load(case.mjcf, case.end_effector)
 
 
 def test_pinocchio_refuses_an_arm_without_an_mjcf_file() -> None:

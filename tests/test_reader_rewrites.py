@@ -40,7 +40,7 @@ from kinematics.readers.pinocchio_reader import (
 )
 from kinematics.readers.reference import MujocoReference
 from kinematics.readers.run import NotRun, Unreadable, reading
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
+from tests.arms import CX4_EE, CX4_MJCF, GATE_ARMS
 from tests.gate_rewrites import (
     REWRITE_KINDS,
     GateArm,
@@ -85,7 +85,6 @@ EXPECTED: dict[ReaderName, dict[str, frozenset[Fix]]] = {
         "out of default": frozenset({Fix.CLASS_REF}),
     },
 }
-ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTHER_ARMS))
 
 
 @dataclass(frozen=True)
@@ -144,7 +143,7 @@ class Bench:
 
 
 # Each rewrite kind alone on the CX4 in every profile, on every arm in the thorough one.
-KIND_ARMS = ARMS if budget(dev=0, ci=0, thorough=1) else ARMS[:1]
+KIND_ARMS = GATE_ARMS if budget(dev=0, ci=0, thorough=1) else GATE_ARMS[:1]
 
 
 @pytest.fixture(scope="session")
@@ -179,7 +178,7 @@ def test_each_rewrite_kind_is_read_or_misread_only_by_known_limitations(
     assert_known(bench, {kind}, bench.saved([step]))
 
 
-@pytest.mark.parametrize("bench", ARMS, ids=[a[0] for a in ARMS], indirect=True)
+@pytest.mark.parametrize("bench", GATE_ARMS, ids=[a[0] for a in GATE_ARMS], indirect=True)
 @settings(max_examples=budget(dev=1, ci=1, thorough=100))
 @given(data=st.data())
 def test_combined_rewrites_are_read_or_misread_only_by_known_limitations(
