@@ -539,12 +539,9 @@ class AnalyticSolver:
         step, near = self._turns(theta, start)
         distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
         first = int(distance.argmin())  # NaN sorts first: then the general case below
-        lower, upper = self._bounds
-        values = near[first].tolist()
         if (
             not least_squares[first]
-            and all(map(operator.le, lower, values))
-            and all(map(operator.le, values, upper))
+            and _within(near[first], self._bounds)
             and distance[first] < _TURN_SQUARED
         ):
             result = self._judge_inside(goal, near[first])
@@ -573,11 +570,13 @@ class AnalyticSolver:
         """
         if seed is None:
             return self._seed
-        if type(seed) is np.ndarray and seed.dtype == np.float64 and seed.shape == self._shape:
-            values = seed.tolist()
-            lower, upper = self._seed_bounds
-            if all(map(operator.le, lower, values)) and all(map(operator.le, values, upper)):
-                return seed
+        if (
+            type(seed) is np.ndarray
+            and seed.dtype == np.float64
+            and seed.shape == self._shape
+            and _within(seed, self._seed_bounds)
+        ):
+            return seed
         return checked_seed(self.arm.spec, seed)
 
     def _judge_inside(self, goal: Target, q: np.ndarray) -> IKResult:
@@ -625,12 +624,11 @@ class AnalyticSolver:
         by :func:`evaluate`. With no candidate at all (EAIK gave nothing) the seed is judged,
         not converged.
         """
-        lower, upper = self._bounds
         for i in order:
             q = near[i]
-            values = q.tolist()
-            inside = all(map(operator.le, lower, values)) and all(map(operator.le, values, upper))
-            result = self._judge_inside(goal, q) if inside else self._judge(goal, q)
+            result = (
+                self._judge_inside(goal, q) if _within(q, self._bounds) else self._judge(goal, q)
+            )
             if least_squares[i]:
                 result = _unconverged(result)
             if result.converged:
@@ -658,6 +656,16 @@ class AnalyticSolver:
 
     def _judge_many(self, goals: list[Target], q: np.ndarray) -> tuple[IKResult, ...]:
         return evaluate_many(self.arm, goals, q, **self._judging)
+
+
+def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
+    """Whether q (n,) lies inside (lower, upper) as plain floats; NaN and +-inf fail.
+
+    One pass over plain floats: for six joints cheaper than numpy's per-call overhead.
+    """
+    values = q.tolist()
+    lower, upper = bounds
+    return all(map(operator.le, lower, values)) and all(map(operator.le, values, upper))
 
 
 def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
