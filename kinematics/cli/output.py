@@ -29,8 +29,6 @@ def pose_fields(spec: KinematicSpec, q: np.ndarray, pose: np.ndarray) -> dict[st
         model, end_effector, joint_names, q, position_m (3,), rotation (3x3, rows) and
         quaternion_wxyz (4,).
     """
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(pose[:3, :3]).reshape(9))
     return {
         "model": spec.model,
         "end_effector": spec.end_effector,
@@ -38,7 +36,7 @@ def pose_fields(spec: KinematicSpec, q: np.ndarray, pose: np.ndarray) -> dict[st
         "q": [float(v) for v in q],
         "position_m": [float(v) for v in pose[:3, 3]],
         "rotation": [[float(v) for v in row] for row in pose[:3, :3]],
-        "quaternion_wxyz": [float(v) for v in quat],
+        "quaternion_wxyz": _quaternion(pose[:3, :3]),
     }
 
 
@@ -77,10 +75,15 @@ def _target_fields(target: Target) -> dict[str, Any]:
     """The target [m] (and its quaternion, for a pose) as JSON fields."""
     fields: dict[str, Any] = {"target_m": [float(v) for v in target.position]}
     if target.rotation is not None:
-        quat = np.empty(4)
-        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(target.rotation).reshape(9))
-        fields["target_quaternion_wxyz"] = [float(v) for v in quat]
+        fields["target_quaternion_wxyz"] = _quaternion(target.rotation)
     return fields
+
+
+def _quaternion(rotation: np.ndarray) -> list[float]:
+    """A (3, 3) rotation as its unit quaternion w x y z (MuJoCo's mju_mat2Quat)."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rotation).reshape(9))
+    return [float(v) for v in quat]
 
 
 def ik_fields(result: IKResult, target: Target) -> dict[str, Any]:

@@ -121,12 +121,7 @@ def _add_bench_parser(subcommands: argparse._SubParsersAction[_Parser]) -> None:
         metavar="PERCENT",
         help="largest allowed increase of a figure (default: %(default)g %%)",
     )
-    compare.add_argument(
-        "--output-dir",
-        # SUPPRESS: without the option here, `bench --output-dir DIR compare` keeps DIR.
-        default=argparse.SUPPRESS,
-        help="reports folder whose benchmarks/ holds the saved runs (default: reports)",
-    )
+    _add_saved_runs_dir(compare)
     compare.set_defaults(handler=commands.cmd_bench_compare)
     joints = sub.add_parser(
         "joints",
@@ -144,12 +139,18 @@ def _add_bench_parser(subcommands: argparse._SubParsersAction[_Parser]) -> None:
     joints.add_argument(
         "-o", "--output", help="also write the table to this Markdown file (default: print only)"
     )
-    joints.add_argument(
+    _add_saved_runs_dir(joints)
+    joints.set_defaults(handler=commands.cmd_bench_joints)
+
+
+def _add_saved_runs_dir(parser: argparse.ArgumentParser) -> None:
+    """``--output-dir`` of a bench subcommand that reads the saved runs."""
+    parser.add_argument(
         "--output-dir",
+        # SUPPRESS: without the option here, `bench --output-dir DIR compare` keeps DIR.
         default=argparse.SUPPRESS,
         help="reports folder whose benchmarks/ holds the saved runs (default: reports)",
     )
-    joints.set_defaults(handler=commands.cmd_bench_joints)
 
 
 def _add_spec_parser(subcommands: argparse._SubParsersAction[_Parser]) -> None:
