@@ -18,6 +18,7 @@ from kinematics.bench.schema import (
     REFERENCE_ROW,
     Group,
     group_title,
+    is_closed_form,
     is_pose_row,
     target_of,
 )
@@ -92,8 +93,7 @@ def report_order(rows: list[BenchRow]) -> list[BenchRow]:
 
     def key(row: BenchRow) -> tuple[bool, bool, bool]:
         base = row.series.removesuffix(POSE_SUFFIX)
-        closed_form = is_pose_row(row.row, row.series) and not row.row.endswith(POSE_SUFFIX)
-        return is_pose_row(row.row, row.series), closed_form, base in NUMERIC_PEERS
+        return is_pose_row(row.row, row.series), is_closed_form(row.series), base in NUMERIC_PEERS
 
     return sorted(rows, key=key)
 

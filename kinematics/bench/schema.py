@@ -73,9 +73,14 @@ CLOSED_FORM = (ANALYTIC_ROW, EAIK_ROW)
 BATCHED_SUFFIX = "-batched"
 
 
+def is_closed_form(series: str) -> bool:
+    """Whether a series is a closed-form one (analytic, the bare EAIK call; batched or not)."""
+    return series.removesuffix(BATCHED_SUFFIX) in CLOSED_FORM
+
+
 def is_pose_row(row: str, series: str) -> bool:
     """Whether a row solves pose targets: a ``-pose`` row, or a closed-form one."""
-    return row.endswith(POSE_SUFFIX) or series.removesuffix(BATCHED_SUFFIX) in CLOSED_FORM
+    return row.endswith(POSE_SUFFIX) or is_closed_form(series)
 
 
 GROUP_TITLES: dict[str, str] = {
