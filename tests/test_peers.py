@@ -107,6 +107,22 @@ def test_pinocchio_refuses_an_arm_without_an_mjcf_file() -> None:
         make_solver(PeerName.PINOCCHIO, arm)
 
 
+def test_pinocchio_s_parse_failure_is_a_typed_error_naming_the_file(
+    arm: Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """pinocchio's own parser raising (a feature it cannot read) is a PeerModelError."""
+    installed(PeerName.PINOCCHIO)
+    import pinocchio
+
+    def fails(path: str) -> None:
+        raise ValueError(f"cannot parse {path}")
+
+    monkeypatch.setattr(pinocchio, "buildModelFromMJCF", fails)
+    with pytest.raises(PeerModelError, match="pinocchio cannot build a model") as info:
+        make_solver(PeerName.PINOCCHIO, arm)
+    assert info.match(arm.mjcf.name)
+
+
 @pytest.mark.parametrize("name", PEERS)
 def test_peer_parameters_are_validated(arm: Arm, name: PeerName) -> None:
     """A non-positive tolerance or an unknown parameter is a SolverParameterError."""

@@ -91,7 +91,12 @@ class PinocchioSolver:
         self._pin = pin
         if not arm.mjcf.is_file():
             raise PeerModelError(name, arm.mjcf, "pinocchio reads the MJCF file; there is none")
-        full = pin.buildModelFromMJCF(str(arm.mjcf))
+        try:
+            full = pin.buildModelFromMJCF(str(arm.mjcf))
+        except (RuntimeError, ValueError) as exc:  # its parser's failures (as the reader's)
+            raise PeerModelError(
+                name, arm.mjcf, f"pinocchio cannot build a model ({exc})"
+            ) from None
         chain = set(arm.spec.joint_names)
         missing = [j for j in arm.spec.joint_names if not full.existJointName(j)]
         if missing:
