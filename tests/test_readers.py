@@ -15,7 +15,7 @@ import pytest
 from kinematics.model.sampling import uniform_configs
 from kinematics.model.twin import UrdfTwin
 from kinematics.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
-from kinematics.readers.compare import Quantity, ReaderReport, compare
+from kinematics.readers.compare import Quantity, ReaderReport, compare, describe_transform
 from kinematics.readers.ikpy_mjcf import IkpyMjcfReading
 from kinematics.readers.pinocchio_reader import MISSING, PinocchioReading, pinocchio_available
 from kinematics.readers.reference import MujocoReference
@@ -280,3 +280,15 @@ def test_the_shipped_checks_read_the_twin_a_spec_names(
     outcomes = result.parseoutcomes()
     ran = 4 if pinocchio_available() else 2
     assert outcomes.get("passed") == ran, result.stdout.str()
+
+
+def test_a_sheared_frame_is_described_as_no_rotation_not_given_angles() -> None:
+    """A matrix with det > 0 that is no rotation (a misread, non-unit axis) gets no rpy."""
+    axis = np.array([0.0, 1.1, 0.0])  # Rodrigues' formula with a non-unit axis: a shear
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    pose = np.eye(4)
+    pose[:3, :3] = np.eye(3) + math.sin(1.0) * k + (1 - math.cos(1.0)) * k @ k
+    assert np.linalg.det(pose[:3, :3]) > 0
+    text = describe_transform(pose)
+    assert "no rotation (det" in text
+    assert "rpy" not in text

@@ -483,9 +483,9 @@ def _walk_lines(seen: Poses, mj: Poses) -> tuple[float, float]:
 
 def describe_transform(pose: np.ndarray) -> str:
     """A transform as ``xyz [..] rpy [..] (turn A rad about [..])`` for people."""
+    if not is_rotation(pose[:3, :3]):  # a misread axis can shear it: no angles to give
+        return f"xyz {fmt_vec(pose[:3, 3])}, {_quat(pose)}"
     x, y, z, roll, pitch, yaw = xyz_rpy(pose)
-    if not np.isfinite(roll):
-        return f"xyz {fmt_vec((x, y, z))}, {_quat(pose)}"
     rotvec = Rotation.from_matrix(pose[:3, :3]).as_rotvec()
     angle = float(np.linalg.norm(rotvec))
     about = f" about {fmt_vec(rotvec / angle)}" if angle > 0 else ""
