@@ -80,6 +80,10 @@ def test_all_lists_every_solution_with_its_branch(
         assert set(entry) >= {"q", "converged", "error_m", "orientation_error_rad", "within_bounds"}
         assert entry["q"] == result.q.tolist()
         assert entry["converged"] == result.converged
+        if entry["converged"]:  # and, independently of the solver, MuJoCo FK reaches PICK
+            reached = arm.mujoco.forward(entry["q"])
+            assert np.linalg.norm(reached[:3, 3] - PICK) <= REACHED
+            assert rotation_angle(reached[:3, :3], TOP_DOWN) <= REACHED
 
 
 def test_all_prints_each_branch_in_text(capsys: pytest.CaptureFixture[str]) -> None:
@@ -115,3 +119,6 @@ def test_lock_solves_a_7_joint_arm_analytically(capsys: pytest.CaptureFixture[st
     )
     assert (status, fields["solver"], fields["converged"]) == (0, "analytic", True)
     assert fields["q"][6] == 0.3
+    reached = panda.mujoco.forward(fields["q"])
+    assert np.linalg.norm(reached[:3, 3] - pose[:3, 3]) <= REACHED
+    assert rotation_angle(reached[:3, :3], pose[:3, :3]) <= REACHED
