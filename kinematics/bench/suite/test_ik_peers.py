@@ -27,7 +27,7 @@ from kinematics.bench.suite.cases import (
     solve_rounds,
     task_pose,
 )
-from kinematics.fk.tolerance import FK_POSITION_M
+from kinematics.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from kinematics.ik import IKResult, PeerName, Target
 from kinematics.model.task import TaskTarget
 
@@ -39,13 +39,24 @@ PEER_FLOOR = 0.25
 
 
 def check_honest(arm: Arm, targets: Sequence[Target], results: Sequence[IKResult]) -> None:
-    """Solved answers are inside the limits; each reported error is the one the hand FK measures."""
+    """Solved answers are inside the limits; each reported error is the one the hand FK measures.
+
+    The position error always; for pose targets the orientation error too.
+    """
     assert all(r.within_bounds for r in results if r.converged)
-    reached = arm.hand.forward(np.array([r.q for r in results]))[:, :3, 3]
+    poses = arm.hand.forward(np.array([r.q for r in results]))
     wanted = np.array([t.position for t in targets])
-    true = np.linalg.norm(reached - wanted, axis=1)
+    true = np.linalg.norm(poses[:, :3, 3] - wanted, axis=1)
     reported = np.array([r.position_error for r in results])
     assert np.max(np.abs(reported - true)) <= FK_POSITION_M
+    if targets and targets[0].rotation is not None:  # a set is all poses or all positions
+        # Compared as chords ||R - R_goal||_F = 2 sqrt(2) sin(angle / 2): round-off in the
+        # matrices moves a chord by as much at every angle (the angle itself near pi by more).
+        goal = np.array([t.rotation for t in targets])
+        true_chord = np.linalg.norm(poses[:, :3, :3] - goal, axis=(1, 2))
+        angles = np.array([r.orientation_error for r in results], dtype=float)
+        reported_chord = 2 * np.sqrt(2) * np.sin(angles / 2)
+        assert np.max(np.abs(reported_chord - true_chord)) <= FK_ROTATION_RAD
 
 
 def row_name(solver: str, kind: Literal["position", "pose"]) -> str:
