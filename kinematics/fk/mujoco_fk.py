@@ -66,22 +66,19 @@ class MujocoArm:
             model, f"{spec.end_effector_kind}:{spec.end_effector}"
         )
         self._is_site = kind is FrameKind.SITE
-        self._data = mujoco.MjData(model)
-        self._jac = np.zeros((6, model.nv))  # rows 0-2 jacp, 3-5 jacr, filled in place
+        # This arm's own evaluator: every public method sets q on it and reads it back.
+        self._lin = self.linearisation()
 
     def _kinematics(self, q: np.ndarray) -> None:
-        self._data.qpos[self._qpos] = q
-        mujoco.mj_kinematics(self.model, self._data)
+        self._lin.kinematics(q)
 
     def _pose(self, out: np.ndarray | None = None) -> np.ndarray:
         """The end-effector pose of the last ``_kinematics``, into ``out`` (4, 4) if given."""
-        d = self._data
-        pos, mat = (d.site_xpos, d.site_xmat) if self._is_site else (d.xpos, d.xmat)
         if out is None:
             out = np.zeros((4, 4))
             out[3, 3] = 1.0
-        out[:3, :3] = mat[self._ee].reshape(3, 3)
-        out[:3, 3] = pos[self._ee]
+        out[:3, :3] = self._lin.rotation.reshape(3, 3)
+        out[:3, 3] = self._lin.position
         return out
 
     def forward(self, q: npt.ArrayLike) -> np.ndarray:
@@ -107,7 +104,7 @@ class MujocoArm:
     def position(self, q: npt.ArrayLike) -> np.ndarray:
         """(3,) end-effector position [m] for one configuration q (n,)."""
         self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
-        return (self._data.site_xpos if self._is_site else self._data.xpos)[self._ee].copy()
+        return self._lin.position.copy()
 
     def jacobian(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Pose and geometric Jacobian at the end effector (``mj_jacSite`` / ``mj_jacBody``).
@@ -120,10 +117,8 @@ class MujocoArm:
             rows 3-5 angular velocity [rad/unit], both in the world frame.
         """
         self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
-        mujoco.mj_comPos(self.model, self._data)
-        jac = mujoco.mj_jacSite if self._is_site else mujoco.mj_jacBody
-        jac(self.model, self._data, self._jac[:3], self._jac[3:], self._ee)
-        return self._pose(), self._jac[:, self._dofs].copy()
+        self._lin.jacobian_at_pose(angular=True)
+        return self._pose(), self._lin.jacobian.copy()
 
     def linearisation(self) -> Linearisation:
         """A new in-place evaluator of this end effector's pose and Jacobian (own ``MjData``)."""
@@ -140,7 +135,8 @@ class MujocoArm:
         """
         self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
         ids = self._joint_ids
-        return self._data.xanchor[ids].copy(), self._data.xaxis[ids].copy()
+        data = self._lin.data
+        return data.xanchor[ids].copy(), data.xaxis[ids].copy()
 
 
 class Linearisation:
@@ -183,6 +179,11 @@ class Linearisation:
         self._dofs = np.arange(model.nv)[dofs]
         out = self.jacobian if self._full is None else self._full
         self._linear, self._angular = out[:3], out[3:]  # MuJoCo's jacp and jacr blocks
+
+    @property
+    def data(self) -> mujoco.MjData:
+        """The evaluator's own ``MjData``, at the configuration of the last :meth:`kinematics`."""
+        return self._data
 
     def kinematics(self, q: np.ndarray) -> None:
         """Set the chain to q (n,) [rad or m], already validated by the caller; update the pose."""
