@@ -243,14 +243,18 @@ class AnalyticSolver:
 
     def eaik_pose(self, target: Target) -> np.ndarray:
         """(4, 4) the pose EAIK is given for a target: the target in the world frame [m]."""
-        if target.rotation is None:
-            raise TargetError(
-                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
-            )
+        self._require_pose(target)
         pose = np.eye(4)
         pose[:3, :3] = target.rotation
         pose[:3, 3] = target.position
         return pose
+
+    def _require_pose(self, target: Target) -> None:
+        """Raise TargetError unless the target has an orientation."""
+        if target.rotation is None:
+            raise TargetError(
+                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
+            )
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
@@ -320,11 +324,9 @@ class AnalyticSolver:
         """
         goal = Target.parse(target)
         start = self._start(seed)
-        rotation = goal.rotation
-        if rotation is None:
-            self.eaik_pose(goal)  # raises TargetError
+        self._require_pose(goal)
         pose = self._pose  # EAIK copies it: the buffer is reused (eaik_pose's values)
-        pose[:3, :3] = rotation
+        pose[:3, :3] = goal.rotation
         pose[:3, 3] = goal.position
         solution = self.robot.calculate_IK(pose)
         theta, least_squares = self._signed(solution.Q), solution.is_LS
@@ -350,8 +352,8 @@ class AnalyticSolver:
         if not goals:
             return ()
         start = self._start(seed)
-        if any(goal.rotation is None for goal in goals):
-            self.eaik_pose(next(g for g in goals if g.rotation is None))  # raises TargetError
+        for goal in goals:
+            self._require_pose(goal)
         poses = np.zeros((len(goals), 4, 4))
         poses[:, :3, :3] = [goal.rotation for goal in goals]
         poses[:, :3, 3] = [goal.position for goal in goals]
