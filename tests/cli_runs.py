@@ -5,6 +5,8 @@ The command's output is read with pytest's ``capsys``; stderr must stay empty on
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 from typing import Any
 
@@ -29,3 +31,14 @@ def run_json(capsys: pytest.CaptureFixture[str], command: str, *args: str) -> tu
     """Exit status and the parsed ``--json`` output of ``kinematics COMMAND --json ARGS``."""
     status, out = run_cli(capsys, command, "--json", *args)
     return status, json.loads(out)
+
+
+def run_captured(args: list[str]) -> tuple[int, str]:
+    """Exit status and standard output of ``kinematics ARGS``, captured without ``capsys``.
+
+    For hypothesis tests, where a function-scoped ``capsys`` would be shared by every example.
+    """
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = main(args)
+    return status, out.getvalue()

@@ -115,3 +115,15 @@ def edited_spec(edit: Edit) -> KinematicSpec:
 def write_copy(path: Path, edit: Edit | None = None) -> Path:
     path.write_text(edited(edit).to_xml(), encoding="utf-8")
     return path
+
+
+def edit_in_place(mjcf: Path, edit: Edit) -> None:
+    """Apply an edit to an MJCF file through MjSpec and save it over itself at full precision.
+
+    ``savecompiled = False``: MuJoCo writes the authored form with every float exact (its
+    default writes 6 significant digits, itself a kinematic change).
+    """
+    spec = mujoco.MjSpec.from_file(str(mjcf))
+    spec.compiler.savecompiled = False
+    edit(spec)
+    mjcf.write_text(spec.to_xml(), encoding="utf-8")

@@ -22,8 +22,6 @@ Examples per arm: ci 11 rewrites and 12 edits (a few seconds of the default suit
 
 from __future__ import annotations
 
-import contextlib
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +35,6 @@ from kinematics.arm import Arm
 from kinematics.checks.profiles import budget
 from kinematics.checks.strategies import joint_configs
 from kinematics.checks.tolerances import assert_poses_agree
-from kinematics.cli.main import main
 from kinematics.fk.hand import HandFK
 from kinematics.fk.mujoco_fk import MujocoArm
 from kinematics.model.diff import diff_specs, format_diff
@@ -46,6 +43,7 @@ from kinematics.model.spec_file import spec_from_toml, spec_to_toml
 from kinematics.model.types import KinematicSpec
 from kinematics.readers.limits import EQUIVALENT, authored_spec
 from tests.arms import CX4_EE, CX4_MJCF, GATE_ARMS
+from tests.cli_runs import run_captured
 from tests.gate_rewrites import (
     EDIT_KINDS,
     REWRITE_KINDS,
@@ -119,10 +117,7 @@ def saved_model(bench: Bench, steps: list[Step]) -> mujoco.MjModel:
 
 def spec_check(bench: Bench) -> tuple[int, str]:
     """Exit status and output of ``kinematics spec --check`` on the arm's spec file."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        status = main(["spec", "--check", str(bench.spec_file)])
-    return status, out.getvalue()
+    return run_captured(["spec", "--check", str(bench.spec_file)])
 
 
 def assert_equivalent(bench: Bench, steps: list[Step], q: np.ndarray) -> None:

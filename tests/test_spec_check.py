@@ -9,12 +9,11 @@ import re
 import shutil
 from pathlib import Path
 
-import mujoco
-import numpy as np
 import pytest
 
 from kinematics.cli.main import main
 from tests.arms import CX4_MJCF, CX4_SPEC, ROOT
+from tests.model_edits import edit_in_place, shift_body
 
 
 @pytest.fixture
@@ -29,14 +28,6 @@ def repo(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     )
     monkeypatch.chdir(tmp_path)
     return tmp_path
-
-
-def save_edited(mjcf: Path, body: str, dz: float) -> None:
-    """Move a body by dz [m] through MjSpec and save the model at full precision."""
-    spec = mujoco.MjSpec.from_file(str(mjcf))
-    spec.compiler.savecompiled = False
-    spec.body(body).pos = spec.body(body).pos + np.array([0.0, 0.0, dz])
-    mjcf.write_text(spec.to_xml(), encoding="utf-8")
 
 
 def test_check_passes_when_the_mjcf_has_the_spec_kinematics(
@@ -56,7 +47,7 @@ def test_check_fails_on_a_kinematic_edit_printing_what_changed(
     repo: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A 0.1 mm move of link3: exit 1 and the diff, reviewed -> MJCF, with the cure."""
-    save_edited(repo / "models" / CX4_MJCF.name, "link3", 1e-4)
+    edit_in_place(repo / "models" / CX4_MJCF.name, shift_body("link3", (0.0, 0.0, 1e-4)))
     assert main(["spec", "--check", f"models/{CX4_SPEC.name}"]) == 1
     out = capsys.readouterr().out
     assert "(1 change(s), reviewed -> MJCF)" in out

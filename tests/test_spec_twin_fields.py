@@ -15,18 +15,18 @@ import random
 import shutil
 from pathlib import Path
 
-import mujoco
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from kinematics.checks.profiles import check_settings
-from kinematics.cli.main import main
 from kinematics.model.diff import diff_specs
 from kinematics.model.extract import extract_spec, load_model
 from kinematics.model.spec_file import kept_twin, read_spec_file, spec_from_toml, spec_to_toml
 from kinematics.model.twin import Origin, TwinFields, UrdfTwin
 from tests.arms import CX4_EE, CX4_MJCF
+from tests.cli_runs import run_captured
+from tests.model_edits import edit_in_place, shift_body
 
 TWIN_TEXT = (
     "urdf_tool = [0, -0.0, 0.0, 0, 0, 1]\n"
@@ -60,14 +60,6 @@ def same_twin(a: UrdfTwin | None, b: UrdfTwin | None) -> bool:
     )
 
 
-def run(args: list[str]) -> tuple[int, str]:
-    """Exit status and standard output of the ``kinematics`` command."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        status = main(args)
-    return status, out.getvalue()
-
-
 def add_by_hand(spec_file: Path, fields: str) -> None:
     """What a user does once: top-level fields added after the spec's header keys."""
     text = spec_file.read_text(encoding="utf-8")
@@ -86,22 +78,18 @@ def repo(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 
 def edit_kinematics(mjcf: Path) -> None:
     """An intended kinematic change: link2 moved 1 mm along z (through MjSpec)."""
-    spec = mujoco.MjSpec.from_file(str(mjcf))
-    spec.compiler.savecompiled = False
-    body = spec.body("link2")
-    body.pos = [body.pos[0], body.pos[1], body.pos[2] + 0.001]
-    mjcf.write_text(spec.to_xml(), encoding="utf-8")
+    edit_in_place(mjcf, shift_body("link2", (0.0, 0.0, 0.001)))
 
 
 def test_init_force_after_a_kinematic_change_keeps_the_twin_in_canonical_form(repo: Path) -> None:
     """init, the twin added by hand, an edit, init --force: new kinematics, the same twin."""
     mjcf = Path("models/cx4.xml")
-    assert run(["init", str(mjcf), "--ee", CX4_EE])[0] == 0
+    assert run_captured(["init", str(mjcf), "--ee", CX4_EE])[0] == 0
     spec_file = repo / "models" / "cx4.kinematics.toml"
     add_by_hand(spec_file, TWIN_TEXT)
     before = read_spec_file(spec_file)
     edit_kinematics(repo / mjcf)
-    status, out = run(["init", str(mjcf), "--ee", CX4_EE, "--force"])
+    status, out = run_captured(["init", str(mjcf), "--ee", CX4_EE, "--force"])
     assert status == 0
     assert "kept its URDF twin (urdf = 'urdf/cx4.urdf')" in out
     after = read_spec_file(spec_file)
@@ -116,24 +104,24 @@ def test_init_force_after_a_kinematic_change_keeps_the_twin_in_canonical_form(re
 def test_spec_output_over_an_existing_spec_keeps_its_twin(repo: Path) -> None:
     """spec -o onto a spec with twin fields rewrites the kinematics and keeps the fields."""
     spec_file = repo / "cx4.kinematics.toml"
-    assert run(["spec", "models/cx4.xml", "--ee", CX4_EE, "-o", str(spec_file)])[0] == 0
+    assert run_captured(["spec", "models/cx4.xml", "--ee", CX4_EE, "-o", str(spec_file)])[0] == 0
     add_by_hand(spec_file, TWIN_TEXT)
     twin = read_spec_file(spec_file).urdf
     edit_kinematics(repo / "models" / "cx4.xml")
-    assert run(["spec", "models/cx4.xml", "--ee", CX4_EE, "-o", str(spec_file)])[0] == 0
+    assert run_captured(["spec", "models/cx4.xml", "--ee", CX4_EE, "-o", str(spec_file)])[0] == 0
     assert same_twin(read_spec_file(spec_file).urdf, twin)
     assert CANONICAL in spec_file.read_text(encoding="utf-8")
 
 
 def test_regenerating_a_spec_with_malformed_twin_fields_refuses_to_drop_them(repo: Path) -> None:
     """A urdf without urdf_tip: init --force exits 2 naming the field, the file untouched."""
-    assert run(["init", "models/cx4.xml", "--ee", CX4_EE])[0] == 0
+    assert run_captured(["init", "models/cx4.xml", "--ee", CX4_EE])[0] == 0
     spec_file = repo / "models" / "cx4.kinematics.toml"
     add_by_hand(spec_file, 'urdf = "cx4.urdf"\n')
     text = spec_file.read_text(encoding="utf-8")
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
-        status, _ = run(["init", "models/cx4.xml", "--ee", CX4_EE, "--force"])
+        status, _ = run_captured(["init", "models/cx4.xml", "--ee", CX4_EE, "--force"])
     assert status == 2
     assert "urdf_tip" in err.getvalue()
     assert spec_file.read_text(encoding="utf-8") == text
@@ -141,14 +129,14 @@ def test_regenerating_a_spec_with_malformed_twin_fields_refuses_to_drop_them(rep
 
 def test_the_gate_and_spec_check_ignore_the_twin_fields(repo: Path) -> None:
     """A spec with twin fields: spec --check exits 0 on its MJCF, 1 naming a kinematic edit."""
-    assert run(["init", "models/cx4.xml", "--ee", CX4_EE])[0] == 0
+    assert run_captured(["init", "models/cx4.xml", "--ee", CX4_EE])[0] == 0
     spec_file = repo / "models" / "cx4.kinematics.toml"
     add_by_hand(spec_file, TWIN_TEXT)
     reviewed = read_spec_file(spec_file)
     assert reviewed.spec == spec_from_toml(spec_to_toml(reviewed.spec))  # twin is not kinematics
-    assert run(["spec", "--check", str(spec_file)])[0] == 0
+    assert run_captured(["spec", "--check", str(spec_file)])[0] == 0
     edit_kinematics(repo / "models" / "cx4.xml")
-    status, out = run(["spec", "--check", str(spec_file)])
+    status, out = run_captured(["spec", "--check", str(spec_file)])
     assert status == 1
     assert "body 'link2' translation" in out
 
