@@ -35,6 +35,7 @@ from scipy.spatial.transform import Rotation
 from kinematics.checks.strategies import unit_vectors
 from kinematics.model.diff import EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD
 from kinematics.model.types import FrameKind, KinematicSpec
+from kinematics.readers.limits import eulerseq
 from kinematics.transforms import quat_angle
 
 EDIT_MIN = max(EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD)
@@ -92,12 +93,6 @@ class GateArm:
 def angle_unit(spec: mujoco.MjSpec) -> float:
     """Model angle units per radian: 180/pi under angle="degree", else 1."""
     return 180 / math.pi if spec.compiler.degree else 1.0
-
-
-def eulerseq(spec: mujoco.MjSpec) -> str:
-    """The model's Euler sequence, e.g. ``xyz``."""
-    seq = spec.compiler.eulerseq
-    return "".join(seq[i] for i in range(len(seq)))
 
 
 def element(spec: mujoco.MjSpec, kind: str, name: str) -> Oriented:
