@@ -203,7 +203,7 @@ def kept_twin(existing: str | Path) -> TwinFields | None:
             f"cannot read the fields to keep from it ({exc}); fix it, or delete it to start anew",
         ) from None
     fields = read_twin_fields(doc, str(old), old.parent)
-    return None if fields is None else fields.rebased(old.parent, old.parent)
+    return None if fields is None else fields.normalised()
 
 
 def read_spec_file(path: str | Path) -> SpecFile:

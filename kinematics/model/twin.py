@@ -70,17 +70,15 @@ class TwinFields:
     urdf: str
     twin: UrdfTwin
 
-    def rebased(self, old_folder: Path, new_folder: Path) -> TwinFields:
-        """The fields as a spec file in ``new_folder`` names the same URDF.
+    def normalised(self) -> TwinFields:
+        """The fields with a relative ``urdf`` normalised and ``/``-separated.
 
-        A relative ``urdf`` is re-expressed relative to the new folder (``/``-separated,
-        normalised: ``./a/../b.urdf`` is ``b.urdf``); an absolute one is kept.
+        ``./a/../b.urdf`` is ``b.urdf`` (lexically, as the spec file's folder resolves it); an
+        absolute one is kept.
         """
         if PurePosixPath(self.urdf).is_absolute() or Path(self.urdf).is_absolute():
             return self
-        target = os.path.abspath(old_folder / self.urdf)
-        text = Path(os.path.relpath(target, os.path.abspath(new_folder))).as_posix()
-        return TwinFields(text, self.twin)
+        return TwinFields(Path(os.path.normpath(self.urdf)).as_posix(), self.twin)
 
     def toml_lines(self, joint_order: Sequence[str]) -> list[str]:
         """The fields' canonical TOML lines (``urdf_joints`` in ``joint_order``, then sorted)."""
