@@ -108,6 +108,37 @@ def read_pyproject(path: Path) -> tuple[ArmCase, ...]:
     return tuple(ArmCase(name, spec) for name, spec in zip(names, paths, strict=True))
 
 
+def options_arm(
+    spec: Path | None, mjcf: Path | None, end_effector: str | None, root: Path
+) -> ArmCase | None:
+    """The arm ``--spec`` / ``--mjcf`` / ``--ee`` name (pytest's or ``kinematics bench``'s).
+
+    Args:
+        spec: the spec file given, or None.
+        mjcf: the MJCF file given, or None.
+        end_effector: the end effector given, or None.
+        root: the folder arm names are made relative to (the working directory).
+
+    Returns:
+        The arm, or None when no option names one.
+
+    Raises:
+        ConfigError: ``--mjcf`` without ``--ee`` (and no spec), or ``--ee`` alone.
+    """
+    if spec is None and (mjcf is None) != (end_effector is None):
+        raise ConfigError(
+            mjcf or ".",
+            "arguments",
+            "--mjcf needs --ee NAME and --ee needs --mjcf (or --spec, which names both)",
+        )
+    if spec is not None:
+        return ArmCase(arm_names([spec], root)[0], spec, mjcf, end_effector)
+    if mjcf is not None:
+        # No spec: nothing is gated; the checks that need one say so.
+        return ArmCase(mjcf.stem, None, mjcf, end_effector)
+    return None
+
+
 def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
     """Short names of arms by their spec files: the stem, or the relative path where stems clash.
 

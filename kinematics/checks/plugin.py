@@ -25,8 +25,8 @@ import pytest
 from hypothesis import settings
 
 from kinematics.checks.profiles import PROFILE_VARIABLE, active_profile, register_profiles
-from kinematics.config import PYPROJECT, ArmCase, arm_names, read_pyproject
-from kinematics.errors import KinematicsError
+from kinematics.config import PYPROJECT, ArmCase, options_arm, read_pyproject
+from kinematics.errors import ConfigError, KinematicsError
 
 CHECKS_DIR = Path(__file__).resolve().parent
 MARKER = "kinematics"
@@ -63,14 +63,10 @@ def command_line_arm(config: pytest.Config) -> ArmCase | None:
         pytest.UsageError: ``--mjcf`` without ``--ee`` or ``--spec``, or ``--ee`` alone.
     """
     spec, mjcf, ee = (config.getoption(name) for name in ("--spec", "--mjcf", "--ee"))
-    if spec is None and mjcf is None:
-        if ee is not None:
-            raise pytest.UsageError("--ee needs --mjcf or --spec")
-        return None
-    if spec is None and ee is None:
-        raise pytest.UsageError("--mjcf needs --ee NAME (or --spec, which names it)")
-    name = arm_names([spec], Path.cwd())[0] if spec is not None else Path(mjcf).stem
-    return ArmCase(name, spec, mjcf, ee)
+    try:
+        return options_arm(spec, mjcf, ee, Path.cwd())
+    except ConfigError as exc:
+        raise pytest.UsageError(exc.problem) from None
 
 
 def configured_arms(config: pytest.Config) -> tuple[ArmCase, ...]:

@@ -34,7 +34,7 @@ from kinematics.cli.output import (
     pose_fields,
     pose_text,
 )
-from kinematics.config import PYPROJECT, ArmCase, add_spec_to_pyproject, arm_names, resolve
+from kinematics.config import PYPROJECT, add_spec_to_pyproject, options_arm, resolve
 from kinematics.errors import (
     ConfigError,
     ExistingSpecError,
@@ -241,21 +241,14 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     """``kinematics bench``: run the benchmark suite on each arm named and write its reports."""
     timing = Timing.for_mode(Mode.QUICK if args.quick else Mode.FULL)
-    if args.spec is not None:
-        spec = Path(args.spec)
-        mjcf = None if args.mjcf is None else Path(args.mjcf)
-        cases = [ArmCase(arm_names([spec], Path.cwd())[0], spec, mjcf, args.ee)]
-    elif args.mjcf is not None and args.ee is not None:
-        # No spec: nothing is gated, the benchmarks only need the chain (no task table).
-        cases = [ArmCase(Path(args.mjcf).stem, None, Path(args.mjcf), args.ee)]
-    elif args.mjcf is not None or args.ee is not None:
-        raise ConfigError(
-            Path(args.mjcf or "."),
-            "arguments",
-            "--mjcf needs --ee NAME and --ee needs --mjcf (or --spec, which names both)",
-        )
-    else:
-        cases = list(configured_arms(Path(PYPROJECT)))
+    named = options_arm(
+        None if args.spec is None else Path(args.spec),
+        None if args.mjcf is None else Path(args.mjcf),
+        args.ee,
+        Path.cwd(),
+    )
+    # With no spec nothing is gated: the benchmarks only need the chain (no task table).
+    cases = [named] if named is not None else list(configured_arms(Path(PYPROJECT)))
     for case in cases:
         options = ArmOptions(case.spec, case.mjcf, case.end_effector)
         outcome = run_benchmarks(
