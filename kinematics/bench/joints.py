@@ -49,8 +49,9 @@ def arm_column(run: BenchRun) -> ArmColumn | None:
 
 def render_joints(runs: Sequence[BenchRun]) -> str:
     """The table as Markdown: a column per run (fewest joints first), a line per solver."""
-    columns = sorted((c for c in map(arm_column, runs) if c is not None), key=lambda c: c.joints)
-    skipped = [r.source for r in runs if arm_column(r) is None]
+    found = [(run, arm_column(run)) for run in runs]
+    columns = sorted((c for _, c in found if c is not None), key=lambda c: c.joints)
+    skipped = [run.source for run, c in found if c is None]
     solvers = list(dict.fromkeys(name for c in columns for name in c.rows))
     header = ["solver"] + [f"{c.joints} joints: {c.run.source} (`{c.group}`)" for c in columns]
     table = [[name] + [_cell(c, name) for c in columns] for name in solvers]
