@@ -40,12 +40,16 @@ from kinematics.readers.pinocchio_reader import (
 )
 from kinematics.readers.reference import MujocoReference
 from kinematics.readers.run import NotRun, Unreadable, reading
-from tests.arms import CX4_EE, CX4_MJCF, GATE_ARMS
+from tests.arms import ARX_L5, CX4_EE, CX4_MJCF, GATE_ARMS
 from tests.gate_rewrites import (
     REWRITE_KINDS,
+    FormDraws,
     GateArm,
     Step,
+    out_of_default,
     rewrite,
+    rewrite_rotation,
+    toggle_degrees,
     wrap_in_frame,
 )
 from tests.nested_runs import run_shipped_check
@@ -60,13 +64,15 @@ SAMPLES = 16
 # - ikpy: an upper-case eulerseq letter (QUAT), an axis of another length (UNIT_AXIS), a
 #   range in degrees or an attribute from a class it does not look in (EXPLICIT_JOINT), a
 #   body in a <frame> (UNFRAME), a rotation it stores as roll-pitch-yaw near gimbal lock
-#   (AS_READ: a rewritten rotation can land within 1.5e-5 rad of it);
+#   (AS_READ: a rewritten rotation can land within 1.5e-5 rad of it), a zaxis it converts
+#   by arccos or snaps to +-z (QUAT: the ARX L5's link3, 7.3e-6 rad short of a half turn);
 # - pinocchio: an axisangle axis of another length (UNIT_AXISANGLE), an upper-case eulerseq
-#   letter (QUAT), any element in a <frame> (UNFRAME), a class ref (CLASS_REF).
+#   letter or a zaxis near -z (QUAT), any element in a <frame> (UNFRAME), a class ref
+#   (CLASS_REF).
 EXPECTED: dict[ReaderName, dict[str, frozenset[Fix]]] = {
     ReaderName.IKPY_MJCF: {
         "quaternion negation": frozenset({Fix.AS_READ}),
-        "rotation form": frozenset({Fix.AS_READ}),
+        "rotation form": frozenset({Fix.QUAT, Fix.AS_READ}),
         "euler sequence": frozenset({Fix.QUAT, Fix.AS_READ}),
         "axis scaling": frozenset({Fix.UNIT_AXIS}),
         "degrees": frozenset({Fix.EXPLICIT_JOINT}),
@@ -76,7 +82,7 @@ EXPECTED: dict[ReaderName, dict[str, frozenset[Fix]]] = {
     },
     ReaderName.PINOCCHIO_MJCF: {
         "quaternion negation": frozenset(),
-        "rotation form": frozenset({Fix.UNIT_AXISANGLE}),
+        "rotation form": frozenset({Fix.UNIT_AXISANGLE, Fix.QUAT}),
         "euler sequence": frozenset({Fix.QUAT}),
         "axis scaling": frozenset(),
         "degrees": frozenset(),
@@ -206,6 +212,65 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
     assert why.after.worst_position <= 1e-12
     if pinocchio_available():
         assert outcome(ReaderName.PINOCCHIO_MJCF, arm).explanation is None
+
+
+def saved_with(tmp_path: Path, mjcf: Path, end_effector: str, steps: list[Step]) -> ArmFile:
+    """The arm's file with the steps applied, as MuJoCo's writer saves it, loaded."""
+    spec = authored_spec(mjcf)
+    for step in steps:
+        step.apply(spec)
+    path = tmp_path / "arm.xml"
+    path.write_text(spec.to_xml(), encoding="utf-8")
+    return ArmFile.load(path, end_effector)
+
+
+def test_a_zaxis_7e_6_rad_short_of_a_half_turn_is_a_proven_misread_of_both_readers(
+    tmp_path: Path,
+) -> None:
+    """The ARX L5's link3 written as a zaxis: ikpy snaps it to 180 degrees, pinocchio loses it.
+
+    Its turn is pi - 7.3e-6 rad about x: the zaxis (0, -7.3e-6, -1) has 1 + cos = 2.7e-11,
+    within ikpy's 1e-10 snap to exactly 180 degrees and where pinocchio's conversion is no
+    rotation to 1e-12. Written as a quaternion, both read it right.
+    """
+    arm = saved_with(
+        tmp_path,
+        ARX_L5.mjcf,
+        ARX_L5.end_effector,
+        [rewrite_rotation("body", "link3", False, "zaxis", FormDraws(1.0, False, 0, 0.0))],
+    )
+    readers = [ReaderName.IKPY_MJCF, *([ReaderName.PINOCCHIO_MJCF] * pinocchio_available())]
+    for name in readers:
+        why = outcome(name, arm).explanation
+        assert why is not None, name
+        link3 = [f for f in why.limitations if f.element == "body 'link3'"]
+        assert [f.fix for f in link3] == [Fix.QUAT], why.text()
+        assert why.after.agrees, why.text()
+
+
+@pytest.mark.skipif(not pinocchio_available(), reason=MISSING)
+def test_pinocchio_converts_a_class_ref_by_the_class_s_joint_type(tmp_path: Path) -> None:
+    """UR5e in degrees, class size3 with ref 0.25 and type slide: ranges shifted by 0.25 rad.
+
+    The joints write their own type (hinge) and ref (0); pinocchio subtracts the class's ref
+    from the range, converted from degrees by the class's type (slide: not at all).
+    """
+    ur5e = GATE_ARMS[1]
+    arm = saved_with(
+        tmp_path,
+        ur5e[1],
+        ur5e[2],
+        [
+            toggle_degrees(),
+            out_of_default("shoulder_pan_joint", "ref"),
+            out_of_default("shoulder_pan_joint", "type"),
+        ],
+    )
+    why = outcome(ReaderName.PINOCCHIO_MJCF, arm).explanation
+    assert why is not None
+    (only,) = why.limitations
+    assert (only.element, only.fix) == ("class 'size3'", Fix.CLASS_REF)
+    assert "ref 0.25 (not converted from degrees: the class's joint type is slide)" in only.reads
 
 
 @pytest.mark.skipif(not pinocchio_available(), reason=MISSING)

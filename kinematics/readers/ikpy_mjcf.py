@@ -19,6 +19,9 @@ Known gaps of that reader, which this oracle exists to expose (ikpy 4.2; each fo
   and reads ``type`` only from the joint;
 - a joint axis is used as written, not normalised: its rotations are not rotations;
 - every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
+- a ``zaxis`` within 1e-10 of -z (in the dot product) is read as exactly 180 degrees about x,
+  and one within 1e-10 of +z as no rotation (MJCF: the minimal rotation onto it, exactly); the
+  angle between is ``arccos`` of the dot product, which loses precision near either;
 - a body inside a ``<frame>`` is not followed: the chain ends at the frame's body.
 
 Sites are not read: the tip is the end effector's body.
@@ -44,6 +47,7 @@ from kinematics.readers.ikpy_links import LinkPoses
 from kinematics.readers.limits import (
     EULER_RULE,
     FRAME_RULE,
+    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -230,6 +234,24 @@ def _rotation(arm: ArmModel, spec: mujoco.MjSpec, frame: Frame, link: Any) -> li
                 Fix.QUAT,
             )
         )
+    elif body.alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
+        from ikpy.mjcf.utils import zaxis_to_rotation_matrix
+
+        # ikpy's own conversion of the axis MuJoCo parsed from the file.
+        meant = np.asarray(zaxis_to_rotation_matrix(np.asarray(body.alt.zaxis)), dtype=float)
+        turn = float(rotation_angle(meant, mj))
+        if turn > TOLERANCE.rotation:
+            out.append(
+                Limitation(
+                    "body",
+                    frame.name,
+                    ZAXIS_RULE,
+                    "ikpy turns z onto the zaxis by arccos of their dot product, and takes one "
+                    "within 1e-10 of -z as exactly 180 degrees about x (of +z as no turn), "
+                    f"reading a rotation {turn:.6g} rad away from MuJoCo's",
+                    Fix.QUAT,
+                )
+            )
     if rotation_angle(meant, ikpy) <= TOLERANCE.rotation:
         return out
     stored = np.asarray(rpy_matrix(*rotation_matrix_to_rpy(meant)), dtype=float)

@@ -405,3 +405,4 @@ EULER_RULE = (
     "MJCF's eulerseq {seq!r} turns about the moving axes for a lower-case letter and about "
     "the fixed axes for an upper-case one"
 )
+ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"

@@ -15,8 +15,11 @@ proven by :mod:`kinematics.readers.limits`):
 - the children of a ``<frame>`` are dropped (the parse then fails, or lacks those bodies);
 - every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
 - an ``axisangle`` axis is used as written, not normalised: the matrix is no rotation;
+- a ``zaxis`` near -z (a half turn) is converted with a loss of precision: its matrix is no
+  rotation (det 0.99999 for an axis 7.3e-6 rad from -z);
 - a joint's range is shifted by its default class's ``ref`` (MJCF: a range bounds qpos
-  itself, and the joint's own ``ref`` overrides its class's).
+  itself, and the joint's own ``ref`` overrides its class's), converted from degrees by the
+  class's joint type, not the joint's.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from kinematics.readers.compare import ReaderReport
 from kinematics.readers.limits import (
     EULER_RULE,
     FRAME_RULE,
+    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -67,6 +71,9 @@ MJCF_TOLERANCE = Tolerance(
     "the round-off of composing rigid transforms (kinematics.fk.tolerance: <= 6e-14 on "
     "these arms); ranges are the same decimal text parsed twice",
 )
+# A zaxis with 1 + cos(angle to z) below this: pinocchio's conversion loses precision as
+# eps / (1 + cos), beyond 1e-12 (the ARX L5's link3 written as a zaxis: 2.7e-11, 1e-5 off).
+_ZAXIS_HALF_TURN = 1e-4
 # pinocchio writes "no limit" as the largest double.
 _UNLIMITED = 1e300
 
@@ -336,6 +343,20 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
                     Fix.QUAT,
                 )
             ]
+    if alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
+        axis = np.asarray(alt.zaxis, dtype=float)
+        gap = 1.0 + float(axis[2] / np.linalg.norm(axis))  # 1 + cos of the angle to z
+        if gap < _ZAXIS_HALF_TURN:
+            return [
+                Limitation(
+                    kind,
+                    name,
+                    ZAXIS_RULE,
+                    f"pinocchio's conversion of a zaxis this near -z (1 + cos = {gap:.3g}) "
+                    "loses precision: the matrix it builds is no rotation to 1e-12",
+                    Fix.QUAT,
+                )
+            ]
     if alt.type == mujoco.mjtOrientation.mjORIENTATION_AXISANGLE:
         values = np.asarray(alt.axisangle, dtype=float)
         length = float(np.linalg.norm(values[:3]))
@@ -361,13 +382,28 @@ def _class_ref_limitations(spec: Any, arm: ArmModel, model: Any) -> list[Limitat
         cls = spec.joint(joint.name).classname
         # In the model's angle unit for a hinge, as the range MuJoCo compiled from it.
         unit = np.pi / 180 if spec.compiler.degree and joint.type is JointType.HINGE else 1.0
-        ref = float(cls.joint.ref) * unit
-        if joint.range is None or ref == 0 or not model.existJointName(joint.name):
+        written = float(cls.joint.ref)
+        if joint.range is None or written == 0 or not model.existJointName(joint.name):
             continue
         idx = model.joints[model.getJointId(joint.name)].idx_q
         read = (float(model.lowerPositionLimit[idx]), float(model.upperPositionLimit[idx]))
-        shifted = (joint.range[0] - ref, joint.range[1] - ref)
-        if not np.allclose(read, shifted, rtol=0, atol=MJCF_TOLERANCE.range) or cls.name in classes:
+        # The ref in radians, or as written: pinocchio converts a class's ref from degrees by
+        # the class's own joint type, so not at all when the class says slide and the joint
+        # hinge (measured on the UR5e with its angles in degrees).
+        ref = next(
+            (
+                r
+                for r in (written * unit, written)
+                if np.allclose(
+                    read,
+                    (joint.range[0] - r, joint.range[1] - r),
+                    rtol=0,
+                    atol=MJCF_TOLERANCE.range,
+                )
+            ),
+            None,
+        )
+        if ref is None or cls.name in classes:
             continue
         classes.add(cls.name)
         out.append(
@@ -376,8 +412,15 @@ def _class_ref_limitations(spec: Any, arm: ArmModel, model: Any) -> list[Limitat
                 cls.name,
                 "MJCF bounds qpos itself by range, and ref (the joint's own overriding its "
                 "class's) is only the qpos of the model's reference configuration",
-                f"pinocchio subtracts the class's ref {ref:g} from the range of joint "
-                f"{joint.name!r}: MuJoCo {list(joint.range)}, pinocchio {list(read)}",
+                f"pinocchio subtracts the class's ref {ref:g}"
+                + (
+                    " (not converted from degrees: the class's joint type is "
+                    f"{'slide' if cls.joint.type == mujoco.mjtJoint.mjJNT_SLIDE else 'hinge'})"
+                    if ref != written * unit
+                    else ""
+                )
+                + f" from the range of joint {joint.name!r}: MuJoCo {list(joint.range)}, "
+                f"pinocchio {list(read)}",
                 Fix.CLASS_REF,
             )
         )
