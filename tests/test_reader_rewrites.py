@@ -49,6 +49,7 @@ from tests.gate_rewrites import (
     out_of_default,
     rewrite,
     rewrite_rotation,
+    scale_axis,
     toggle_degrees,
     wrap_in_frame,
 )
@@ -246,6 +247,44 @@ def test_a_zaxis_7e_6_rad_short_of_a_half_turn_is_a_proven_misread_of_both_reade
         link3 = [f for f in why.limitations if f.element == "body 'link3'"]
         assert [f.fix for f in link3] == [Fix.QUAT], why.text()
         assert why.after.agrees, why.text()
+
+
+def test_three_nested_frames_are_unframed_one_round_each(tmp_path: Path) -> None:
+    """Lite 6, joint3's axis 10 long, link1-3 each in a <frame> in the last: ikpy, explained.
+
+    ikpy stops at the first framed body, so each round of the proof reaches one more body and
+    then its joint: five rounds here (the proof used to stop after four).
+    """
+    case = GATE_ARMS[5]
+    arm = saved_with(
+        tmp_path,
+        case[1],
+        case[2],
+        [
+            scale_axis("joint3", 10.0),
+            *(wrap_in_frame("body", body) for body in ("link1", "link2", "link3")),
+        ],
+    )
+    why = outcome(ReaderName.IKPY_MJCF, arm).explanation
+    assert why is not None
+    unframed = {f.element for f in why.limitations if f.fix is Fix.UNFRAME}
+    assert unframed == {"body 'link1'", "body 'link2'", "body 'link3'"}, why.text()
+    assert why.after.agrees
+
+
+@pytest.mark.skipif(not pinocchio_available(), reason=MISSING)
+def test_an_axisangle_axis_3e_13_off_unit_length_is_a_proven_pinocchio_misread(
+    tmp_path: Path,
+) -> None:
+    """Panda link2 as an axisangle whose axis is 1 + 3.4e-13 long: 1.2e-12 rad off, explained."""
+    case = GATE_ARMS[3]
+    draws = FormDraws(1.0000000000003393, False, 0, 0.0)
+    arm = saved_with(
+        tmp_path, case[1], case[2], [rewrite_rotation("body", "link2", False, "axisangle", draws)]
+    )
+    why = outcome(ReaderName.PINOCCHIO_MJCF, arm).explanation
+    assert why is not None
+    assert {(f.element, f.fix) for f in why.limitations} == {("body 'link2'", Fix.UNIT_AXISANGLE)}
 
 
 @pytest.mark.skipif(not pinocchio_available(), reason=MISSING)

@@ -41,9 +41,6 @@ from kinematics.readers.reference import MujocoReference
 
 # A rewrite may move no compiled value by more than round-off (the suite's FK tolerance).
 EQUIVALENT = Tolerances(translation=FK_POSITION_M, rotation=FK_ROTATION_RAD, range=FK_POSITION_M)
-# Rounds of "rewrite, read again, look again": a rewrite can expose elements the reader could
-# not reach before (past a <frame>); the generated rewrites need two.
-ROUNDS = 4
 _QUAT = mujoco.mjtOrientation.mjORIENTATION_QUAT
 _HINGE = mujoco.mjtJoint.mjJNT_HINGE
 _SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
@@ -163,8 +160,13 @@ def explain_by_rewriting(
         make the reader agree (the disagreement is then unexplained).
     """
     found = detect(arm)
+    # Rounds of "rewrite, read again, look again": a rewrite can expose elements the reader
+    # could not reach before (ikpy stops at a body in a <frame>: each round unframes one of
+    # nested frames). A round that does not end adds a limitation of another element, so one
+    # round per element of the chain is enough.
+    rounds = len(arm.spec.frames) + arm.spec.n_joints + 1
     with tempfile.TemporaryDirectory(prefix="kinematics-readers-") as folder:
-        for _ in range(ROUNDS):
+        for _ in range(rounds):
             if not found:
                 return None
             candidate = rewritten(arm, found, Path(folder))

@@ -74,6 +74,8 @@ MJCF_TOLERANCE = Tolerance(
 # A zaxis with 1 + cos(angle to z) below this: pinocchio's conversion loses precision as
 # eps / (1 + cos), beyond 1e-12 (the ARX L5's link3 written as a zaxis: 2.7e-11, 1e-5 off).
 _ZAXIS_HALF_TURN = 1e-4
+# An axis length this close to 1 is round-off of a unit axis, not a length written.
+_UNIT_ROUND_OFF = 4 * float(np.finfo(float).eps)
 # pinocchio writes "no limit" as the largest double.
 _UNLIMITED = 1e300
 
@@ -361,7 +363,9 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
         values = np.asarray(alt.axisangle, dtype=float)
         length = float(np.linalg.norm(values[:3]))
         half_turns = values[3] * (np.pi / 180 if spec.compiler.degree else 1.0) / (2 * np.pi)
-        if abs(length - 1.0) > 1e-12 and abs(half_turns - round(half_turns)) > 1e-12:
+        # Any length off unit beyond round-off: 3.4e-13 already turns a Panda body 1.2e-12 rad
+        # in the world frame, past the tolerance (whether it matters, the proof decides).
+        if abs(length - 1.0) > _UNIT_ROUND_OFF and abs(half_turns - round(half_turns)) > 1e-12:
             return [
                 Limitation(
                     kind,
