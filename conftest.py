@@ -3,11 +3,12 @@
 The arm checks come from the package's plugin, which finds the CX4-A601C in ``pyproject.toml``
 (``[tool.kinematics] specs``) exactly as a user's repository would configure an arm. Here this
 project's own tests also load the hypothesis profile ``HYPOTHESIS_PROFILE`` names (``ci`` by
-default); the shipped checks take theirs from ``kinematics.checks.profiles`` regardless.
+default); the shipped checks take theirs from
+``arm_kinematics_gate.checks.profiles`` regardless.
 
 When another repository runs the checks from this checkout (an editable install, or this
 project's own pytester tests), pytest loads this file too, as an ancestor of
-``kinematics/checks``: it then does nothing.
+``kinematics/arm_kinematics_gate/checks``: it then does nothing.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-from kinematics.checks.profiles import active_profile, register_profiles
+from arm_kinematics_gate.checks.profiles import active_profile, register_profiles
 
 ROOT = Path(__file__).resolve().parent
 

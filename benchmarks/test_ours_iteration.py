@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
-from kinematics.arm import Arm
-from kinematics.bench.suite.cases import bench_solver
-from kinematics.ik import OurSolver, PeerName, Target, default_seed, make_solver
-from kinematics.model.task import load_task
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.bench.suite.cases import bench_solver
+from arm_kinematics_gate.ik import OurSolver, PeerName, Target, default_seed, make_solver
+from arm_kinematics_gate.model.task import load_task
 from tests.arms import CX4_EE, CX4_MJCF, CX4_TASK
 
 

@@ -22,7 +22,7 @@ jobs:
         with:
           python-version: "3.11"
       # Install the gate: from an index, or a wheel you keep (pip install wheels/arm_kinematics_gate-*.whl),
-      # or a tag of its repository (pip install "arm-kinematics-gate @ git+https://...@v0.1.0").
+      # or a tag of its repository (pip install "arm-kinematics-gate @ git+https://...@v0.2.0").
       - run: pip install arm-kinematics-gate
       # The gate itself: exit 1 when the kinematics changed or a check failed.
       - run: pytest

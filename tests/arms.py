@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from kinematics.model.task import TaskTarget, load_task
+from arm_kinematics_gate.model.task import TaskTarget, load_task
 
 ROOT = Path(__file__).resolve().parent.parent
 CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"

@@ -9,8 +9,8 @@ from typing import Any
 
 from pytest_benchmark.utils import get_machine_id
 
-from kinematics.bench.machine import MACHINE_KEY
-from kinematics.bench.results import RUN_KEY, SKIPPED_KEY
+from arm_kinematics_gate.bench.machine import MACHINE_KEY
+from arm_kinematics_gate.bench.results import RUN_KEY, SKIPPED_KEY
 
 # key "group/row" -> (median seconds per benchmarked call, units per call, solved or None)
 Rows = dict[str, tuple[float, int, int | None]]

@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from kinematics.cli.main import main
+from arm_kinematics_gate.cli.main import main
 from tests.arms import CX4_EE, CX4_MJCF
 
 # The CX4's MJCF and end effector, as the command takes them.

@@ -1,8 +1,8 @@
 """Fixtures of this project's own tests: the CX4 and Menagerie arms, one end-to-end verify run.
 
-The arm checks themselves are the package's (``kinematics/checks``), run by its pytest plugin on
-the arms ``pyproject.toml`` configures; the tests here check this program, always on these arms.
-``--slow`` adds the slow end-to-end sweeps.
+The arm checks themselves are the package's (:mod:`arm_kinematics_gate.checks`), run by its pytest
+plugin on the arms ``pyproject.toml`` configures; the tests here check this program, always on these
+arms. ``--slow`` adds the slow end-to-end sweeps.
 """
 
 from __future__ import annotations
@@ -10,16 +10,18 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.child_run import XDIST_WORKER_VARIABLES
-from kinematics.model.spec_file import load_spec, save_spec
-from kinematics.model.types import KinematicSpec
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.child_run import XDIST_WORKER_VARIABLES
+from arm_kinematics_gate.model.spec_file import load_spec, save_spec
+from arm_kinematics_gate.model.types import KinematicSpec
 from tests.arms import CX4_EE, CX4_MJCF, CX4_SPEC, CX4_TASK, OTHER_ARMS, MenagerieArm
 from tests.model_edits import shift_body, write_copy
 from tests.network_guard import guarded_env, guarded_processes
+from tests.user_repos import build_wheel
 from tests.verify_runs import E2E_ARGS, CommandRun
 
 
@@ -69,6 +71,12 @@ def other_arm(request: pytest.FixtureRequest) -> Arm:
 
 
 @pytest.fixture(scope="session")
+def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """This project's wheel, built once from a copy of the checkout."""
+    return build_wheel(tmp_path_factory.mktemp("wheel"))
+
+
+@pytest.fixture(scope="session")
 def altered_verify(tmp_path_factory: pytest.TempPathFactory) -> CommandRun:
     """`kinematics verify` on a CX4 copy with link3 moved 0.1 mm, run once in a fresh interpreter.
 
@@ -85,7 +93,15 @@ def altered_verify(tmp_path_factory: pytest.TempPathFactory) -> CommandRun:
     out = work / "reports"
     env = guarded_env(guard)
     env["HYPOTHESIS_STORAGE_DIRECTORY"] = str(work / "hypothesis")
-    command = [sys.executable, "-m", "kinematics", "verify", str(altered), "--ee", "end_effector"]
+    command = [
+        sys.executable,
+        "-m",
+        "arm_kinematics_gate",
+        "verify",
+        str(altered),
+        "--ee",
+        "end_effector",
+    ]
     command += ["--spec", str(spec), *E2E_ARGS, "--output-dir", str(out)]
     result = subprocess.run(
         command,

@@ -7,14 +7,14 @@ whatever form the model is written in: an orientation is read back through MuJoC
 a range or reference is shifted in the model's own angle unit, a default class is derived from
 the element's own class. No XML text is written or read here: MuJoCo's XML writer saves the
 edited spec itself (``spec.to_xml()`` of a spec from
-:func:`kinematics.readers.limits.authored_spec`), with ``<compiler savecompiled="false"
+:func:`arm_kinematics_gate.readers.limits.authored_spec`), with ``<compiler savecompiled="false"
 savecanonical="false">``, which keeps the authored representation (frames, default classes,
 units, ``euler``/``xyaxes``/...) and writes every float as its shortest exact text, so the
 file reloads into the same spec. (Its default, savecompiled="true", writes 6 significant
 digits: it would itself move the CX4's ranges by 3e-6 rad.)
 
 Thresholds of the generated kinematic edits: :data:`EDIT_MIN` (1e-6 m or rad), stated and
-derived beside the gate's tolerances in :mod:`kinematics.model.diff`.
+derived beside the gate's tolerances in :mod:`arm_kinematics_gate.model.diff`.
 """
 
 from __future__ import annotations
@@ -32,11 +32,11 @@ import numpy as np
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from kinematics.checks.strategies import unit_vectors
-from kinematics.model.diff import EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD
-from kinematics.model.types import FrameKind, KinematicSpec
-from kinematics.readers.limits import eulerseq
-from kinematics.transforms import quat_angle
+from arm_kinematics_gate.checks.strategies import unit_vectors
+from arm_kinematics_gate.model.diff import EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD
+from arm_kinematics_gate.model.types import FrameKind, KinematicSpec
+from arm_kinematics_gate.readers.limits import eulerseq
+from arm_kinematics_gate.transforms import quat_angle
 
 EDIT_MIN = max(EDIT_THRESHOLD_M, EDIT_THRESHOLD_RAD)
 # Largest generated edit: a tenth of a metre or radian (any larger is no subtler).
@@ -444,7 +444,7 @@ class Edit:
 
     Attributes:
         change: the edit.
-        where: the element the gate must name (as :func:`kinematics.model.diff.diff_specs`
+        where: the element the gate must name (as :func:`arm_kinematics_gate.model.diff.diff_specs`
             does, e.g. ``joint 'j2' (body 'link2')``).
         quantity: the quantity it must name (``translation``, ``rotation``, ``axis``,
             ``anchor``, ``range``, ``reference``, ``type``).

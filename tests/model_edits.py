@@ -15,8 +15,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from kinematics.model.extract import extract_spec
-from kinematics.model.types import KinematicSpec
+from arm_kinematics_gate.model.extract import extract_spec
+from arm_kinematics_gate.model.types import KinematicSpec
 from tests.arms import CX4_MJCF
 from tests.gate_rewrites import angle_unit, axis_quat, quat_mul, rotation_of, set_quat
 

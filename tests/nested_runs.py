@@ -11,7 +11,7 @@ import pytest
 
 from tests.arms import ROOT
 
-CHECKS = ROOT / "kinematics" / "checks"
+CHECKS = ROOT / "kinematics" / "arm_kinematics_gate" / "checks"
 
 
 def run_shipped_check(pytester: pytest.Pytester, module: str, *args: str) -> pytest.RunResult:

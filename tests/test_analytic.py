@@ -1,7 +1,7 @@
 """The analytic solver: EAIK's decomposition of the spec, every branch, turns, locks, refusals.
 
 Its completeness, exactness and oracle checks on the configured arm are shipped checks
-(kinematics/checks/test_analytic.py); these are the solver's own properties on the CX4, the
+(arm_kinematics_gate.checks.test_analytic); these are the solver's own properties on the CX4, the
 Menagerie arms and tiny inline arms.
 """
 
@@ -14,24 +14,24 @@ import mujoco
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.checks.tolerances import assert_poses_agree
-from kinematics.errors import (
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.tolerances import assert_poses_agree
+from arm_kinematics_gate.errors import (
     JointVectorError,
     NoDecompositionError,
     SolverParameterError,
     TargetError,
 )
-from kinematics.ik import AnalyticSolver, SolverName, Target, evaluate, make_solver
-from kinematics.ik.analytic import (
+from arm_kinematics_gate.ik import AnalyticSolver, SolverName, Target, evaluate, make_solver
+from arm_kinematics_gate.ik.analytic import (
     DUPLICATE_RAD,
     TWO_PI,
     branch_distance,
     configuration_distance,
 )
-from kinematics.ik.decomposition import lockable_joints
-from kinematics.model.sampling import uniform_configs
-from kinematics.model.task import load_task
+from arm_kinematics_gate.ik.decomposition import lockable_joints
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.model.task import load_task
 from tests.arms import ARX_L5, CX4_TASK, OTHER_ARMS, MenagerieArm
 from tests.model_edits import edited, shift_body
 

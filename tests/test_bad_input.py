@@ -1,7 +1,7 @@
 """Every bad input is a typed error, shown as one clear line with exit status 2, no traceback.
 
-Each case runs ``kinematics.cli.main`` in this process: an exception other than the ones the
-CLI turns into a line would fail the test with its traceback. A few cases also run the real
+Each case runs ``arm_kinematics_gate.cli.main`` in this process: an exception other than the ones
+the CLI turns into a line would fail the test with its traceback. A few cases also run the real
 command in a fresh interpreter, where a traceback would show on stderr.
 """
 
@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.cli.main import main
-from kinematics.errors import SolverParameterError, TargetError, UnknownSolverError
-from kinematics.ik import Target, make_solver
-from kinematics.model.spec_file import save_spec
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import SolverParameterError, TargetError, UnknownSolverError
+from arm_kinematics_gate.ik import Target, make_solver
+from arm_kinematics_gate.model.spec_file import save_spec
 from tests.arms import ARX_L5, CX4_MJCF, CX4_SPEC, OTHER_ARMS, ROOT
 from tests.model_edits import shift_body, write_copy
 
@@ -400,7 +400,7 @@ def test_the_installed_command_prints_no_traceback() -> None:
     """In a fresh interpreter too, bad input gives one stderr line and exit 2."""
     message = "kinematics: error: unknown end effector 'nope'; sites: 'end_effector'"
     result = subprocess.run(
-        [sys.executable, "-m", "kinematics", "verify", CX4, "--ee", "nope"],
+        [sys.executable, "-m", "arm_kinematics_gate", "verify", CX4, "--ee", "nope"],
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.bench.compare import check_threshold, compare_runs
-from kinematics.bench.results import load_run
-from kinematics.bench.storage import resolve_run
-from kinematics.cli.main import main
-from kinematics.errors import BenchmarkOptionError, BenchmarkRunError
+from arm_kinematics_gate.bench.compare import check_threshold, compare_runs
+from arm_kinematics_gate.bench.results import load_run
+from arm_kinematics_gate.bench.storage import resolve_run
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import BenchmarkOptionError, BenchmarkRunError
 from tests.bench_runs import MACHINE, TYPICAL, WITH_PEERS, save, slowed, synthetic_run
 
 

@@ -8,9 +8,9 @@ from typing import Any
 
 import pytest
 
-from kinematics.bench.joints import render_joints
-from kinematics.bench.results import parse_run
-from kinematics.cli.main import main
+from arm_kinematics_gate.bench.joints import render_joints
+from arm_kinematics_gate.bench.results import parse_run
+from arm_kinematics_gate.cli.main import main
 from tests.bench_runs import TYPICAL, WITH_PEERS, slowed, synthetic_run
 
 

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.bench.chart import chart_png
-from kinematics.bench.markdown import Floor, Verdict, floors, render_bench_report
-from kinematics.bench.results import load_run, parse_run
-from kinematics.bench.schema import fk_extra_info, ik_extra_info
-from kinematics.errors import BenchmarkFileError
-from kinematics.ik import IKResult, SolverName
+from arm_kinematics_gate.bench.chart import chart_png
+from arm_kinematics_gate.bench.markdown import Floor, Verdict, floors, render_bench_report
+from arm_kinematics_gate.bench.results import load_run, parse_run
+from arm_kinematics_gate.bench.schema import fk_extra_info, ik_extra_info
+from arm_kinematics_gate.errors import BenchmarkFileError
+from arm_kinematics_gate.ik import IKResult, SolverName
 from tests.bench_runs import TYPICAL, WITH_ANALYTIC, WITH_PEERS, slowed, synthetic_run
 
 MISSING_PIN = "solver 'pinocchio' needs 'pin', which is not installed: pip install '...[peers]'"

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.bench.compare import compare_runs
-from kinematics.bench.results import load_run
-from kinematics.bench.runner import SUITE, Mode, Timing, pytest_command, run_benchmarks
-from kinematics.child_run import ArmOptions
-from kinematics.cli.main import main
-from kinematics.errors import BenchmarkOptionError
+from arm_kinematics_gate.bench.compare import compare_runs
+from arm_kinematics_gate.bench.results import load_run
+from arm_kinematics_gate.bench.runner import SUITE, Mode, Timing, pytest_command, run_benchmarks
+from arm_kinematics_gate.child_run import ArmOptions
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import BenchmarkOptionError
 from tests.arms import CX4_SPEC, OTHER_ARMS
 from tests.bench_runs import MACHINE, TYPICAL, save, slowed, synthetic_run
 

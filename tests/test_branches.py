@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.checks.tolerances import assert_poses_agree
-from kinematics.ik import AnalyticSolver, IKResult, Target
-from kinematics.model.task import load_task
-from kinematics.trajectory import cures
-from kinematics.trajectory.branches import StepKind, hold_branch, label_branches
-from kinematics.trajectory.path import joint_jumps
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.tolerances import assert_poses_agree
+from arm_kinematics_gate.ik import AnalyticSolver, IKResult, Target
+from arm_kinematics_gate.model.task import load_task
+from arm_kinematics_gate.trajectory import cures
+from arm_kinematics_gate.trajectory.branches import StepKind, hold_branch, label_branches
+from arm_kinematics_gate.trajectory.path import joint_jumps
 from tests.arms import CX4_TASK
 from tests.chapter_figures import JUMP_PATH_POINTS
 

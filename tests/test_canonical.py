@@ -9,16 +9,16 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinematics.model.canonical import (
+from arm_kinematics_gate.model.canonical import (
     DECIMALS,
     canonical_axis,
     canonical_quat,
     fix_sign,
     rounded,
 )
-from kinematics.model.extract import extract_spec
-from kinematics.model.spec_file import spec_from_toml, spec_to_toml
-from kinematics.transforms import quat_angle
+from arm_kinematics_gate.model.extract import extract_spec
+from arm_kinematics_gate.model.spec_file import spec_from_toml, spec_to_toml
+from arm_kinematics_gate.transforms import quat_angle
 
 components = st.floats(-1, 1, allow_nan=False)
 quaternions = st.tuples(components, components, components, components).filter(

@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from kinematics.arm import Arm
-from kinematics.fk.ikpy_fk import IkpyArm
-from kinematics.fk.tolerance import CHORD_M, FK_POSITION_M, FK_ROTATION_RAD
-from kinematics.transforms import quat_angle, vector_angle
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.fk.ikpy_fk import IkpyArm
+from arm_kinematics_gate.fk.tolerance import CHORD_M, FK_POSITION_M, FK_ROTATION_RAD
+from arm_kinematics_gate.transforms import quat_angle, vector_angle
 from tests.chapter_figures import (
     CHAPTER_TABLE,
     FIRST_POSE_DEG,

@@ -14,10 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.cli.main import main
-from kinematics.fk.tolerance import FK_POSITION_M
-from kinematics.status import ExitStatus
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
+from arm_kinematics_gate.status import ExitStatus
 from tests.arms import CX4_MJCF, CX4_SPEC, cx4_pick
 from tests.chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
 from tests.cli_runs import CX4, run_cli
@@ -129,7 +129,15 @@ def test_help_is_available_for_every_command(
 
 def test_output_cut_short_by_its_reader_ends_quietly() -> None:
     """`kinematics spec ... | head` with head gone: no traceback, SIGPIPE's status 141."""
-    command = [sys.executable, "-m", "kinematics", "spec", str(CX4_MJCF), "--ee", "end_effector"]
+    command = [
+        sys.executable,
+        "-m",
+        "arm_kinematics_gate",
+        "spec",
+        str(CX4_MJCF),
+        "--ee",
+        "end_effector",
+    ]
     child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert child.stdout is not None
     child.stdout.close()  # the reader goes away before the command writes

@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.config import ArmCase, add_spec_to_pyproject, read_pyproject, resolve
-from kinematics.errors import ConfigError
+from arm_kinematics_gate.config import ArmCase, add_spec_to_pyproject, read_pyproject, resolve
+from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.table import has_arm_table
 from tests.arms import CX4_MJCF, CX4_SPEC
 
 HOST = """# The host project's own configuration: every byte of it must survive.
@@ -48,9 +49,34 @@ def test_no_file_or_no_table_means_no_arm(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
+    ("text", "has_table"),
+    [
+        (None, False),
+        (HOST.encode(), False),
+        (b'[tool.kinematics]\nspecs = ["a.toml"]\n', True),
+        (b"[tool]\nkinematics = 1\n", True),
+        (b'tool = "x"\n', True),
+        (b"[tool.kinematics\n", True),
+        (b"\xff", True),
+    ],
+)
+def test_the_plugins_shortcut_never_hides_an_arm_or_an_error(
+    tmp_path: Path, text: bytes | None, has_table: bool
+) -> None:
+    """has_arm_table is False only where reading the file gives no arm and no error."""
+    path = tmp_path / "pyproject.toml"
+    if text is not None:
+        path.write_bytes(text)
+    assert has_arm_table(path) is has_table
+    if not has_table:
+        assert read_pyproject(path) == ()
+
+
+@pytest.mark.parametrize(
     ("text", "message"),
     [
         ("[tool.kinematics\n", "not valid TOML"),
+        ('tool = "x"\n', "must be a table"),
         ('[tool.kinematics]\nspecs = "a.toml"\n', "must be a list of spec file paths"),
         ("[tool.kinematics]\nspecs = [1]\n", "must be a list of spec file paths"),
         ('[tool.kinematics]\nspec = ["a.toml"]\n', "unknown key(s) 'spec'; valid: specs"),

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from kinematics.errors import ParameterError, SpecMismatchError
-from kinematics.model.diff import Tolerances, check_same_arm, diff_specs, format_diff
-from kinematics.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
+from arm_kinematics_gate.errors import ParameterError, SpecMismatchError
+from arm_kinematics_gate.model.diff import Tolerances, check_same_arm, diff_specs, format_diff
+from arm_kinematics_gate.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
 
 
 def chain(*frames: Frame) -> KinematicSpec:

@@ -8,16 +8,16 @@ import mujoco
 import numpy as np
 import pytest
 
-from kinematics.errors import (
+from arm_kinematics_gate.errors import (
     AmbiguousEndEffectorError,
     UnknownEndEffectorError,
     UnsupportedChainError,
 )
-from kinematics.fk.hand import HandFK
-from kinematics.fk.mujoco_fk import MujocoArm
-from kinematics.model.extract import extract_spec, model_name
-from kinematics.model.types import FrameKind, JointType
-from kinematics.transforms import quat_angle
+from arm_kinematics_gate.fk.hand import HandFK
+from arm_kinematics_gate.fk.mujoco_fk import MujocoArm
+from arm_kinematics_gate.model.extract import extract_spec, model_name
+from arm_kinematics_gate.model.types import FrameKind, JointType
+from arm_kinematics_gate.transforms import quat_angle
 
 
 def compile_mjcf(body: str, *, head: str = '<compiler angle="radian"/>') -> mujoco.MjModel:

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.errors import OutputError
-from kinematics.files import ensure_dir, write_atomic
+from arm_kinematics_gate.errors import OutputError
+from arm_kinematics_gate.files import ensure_dir, write_atomic
 
 
 def test_text_and_bytes_are_written_whole(tmp_path: Path) -> None:

@@ -6,10 +6,10 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinematics.arm import Arm
-from kinematics.checks.strategies import joint_configs
-from kinematics.checks.tolerances import assert_poses_agree, assert_three_fks_agree
-from kinematics.model.sampling import uniform_configs
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.strategies import joint_configs
+from arm_kinematics_gate.checks.tolerances import assert_poses_agree, assert_three_fks_agree
+from arm_kinematics_gate.model.sampling import uniform_configs
 
 BATCH = 10_000
 

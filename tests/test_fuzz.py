@@ -26,14 +26,14 @@ import pytest
 from hypothesis import event, given
 from hypothesis import strategies as st
 
-import kinematics.verify.run
-from kinematics.cli.main import main
-from kinematics.errors import SpecFormatError
-from kinematics.model.canonical import canonical_spec
-from kinematics.model.spec_file import load_spec, spec_from_toml, spec_to_toml
-from kinematics.model.types import KinematicSpec
-from kinematics.verify.junit import Check, Outcome, SuiteResult
-from kinematics.verify.suite import SuiteRun
+import arm_kinematics_gate.verify.run
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import SpecFormatError
+from arm_kinematics_gate.model.canonical import canonical_spec
+from arm_kinematics_gate.model.spec_file import load_spec, spec_from_toml, spec_to_toml
+from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.verify.junit import Check, Outcome, SuiteResult
+from arm_kinematics_gate.verify.suite import SuiteRun
 from tests.arms import CX4_MJCF, CX4_SPEC, OTHER_ARMS
 
 # Far above the slowest legitimate example (an unreachable IK target: 50 restarts, ~1 s).
@@ -265,7 +265,7 @@ def test_cli_survives_arbitrary_arguments(argv: list[str]) -> None:
             contextlib.chdir(tmp),
             contextlib.redirect_stdout(out),
             contextlib.redirect_stderr(err),
-            mock.patch.object(kinematics.verify.run, "run_suite", no_suite),
+            mock.patch.object(arm_kinematics_gate.verify.run, "run_suite", no_suite),
         ):
             try:
                 status: object = main(argv)

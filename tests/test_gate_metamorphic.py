@@ -10,11 +10,11 @@ On the CX4 and every Menagerie arm, hypothesis generates (tests/gate_rewrites.py
   the rewritten file has the same canonical text, no compiled value moves by more than
   round-off (1e-12), ``kinematics spec --check`` exits 0, and the three FKs still agree with
   the original's to round-off;
-- kinematic edits of at least 1e-6 m or rad (EDIT_THRESHOLD_M / _RAD in kinematics.model.diff,
-  derived there from the gate's 1e-9 tolerance and MuJoCo's writer precision), made on top of
-  a few random rewrites: the gate fails naming exactly the edited element and the quantity,
-  and measures the edit's size; ``kinematics spec --check`` exits 1 printing it (on fewer
-  cases: its report also computes the TCP effect).
+- kinematic edits of at least 1e-6 m or rad (EDIT_THRESHOLD_M / _RAD in
+  arm_kinematics_gate.model.diff, derived there from the gate's 1e-9 tolerance and MuJoCo's writer
+  precision), made on top of a few random rewrites: the gate fails naming exactly the edited element
+  and the quantity, and measures the edit's size; ``kinematics spec --check`` exits 1 printing it
+  (on fewer cases: its report also computes the TCP effect).
 
 Examples per arm: ci 11 rewrites and 12 edits (a few seconds of the default suite), thorough
 600 rewrites and 600 edits (550 through the diff, 50 more through spec --check).
@@ -31,17 +31,17 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
-from kinematics.arm import Arm
-from kinematics.checks.profiles import budget
-from kinematics.checks.strategies import joint_configs
-from kinematics.checks.tolerances import assert_poses_agree
-from kinematics.fk.hand import HandFK
-from kinematics.fk.mujoco_fk import MujocoArm
-from kinematics.model.diff import diff_specs, format_diff
-from kinematics.model.extract import extract_spec
-from kinematics.model.spec_file import spec_from_toml, spec_to_toml
-from kinematics.model.types import KinematicSpec
-from kinematics.readers.limits import EQUIVALENT, authored_spec
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.profiles import budget
+from arm_kinematics_gate.checks.strategies import joint_configs
+from arm_kinematics_gate.checks.tolerances import assert_poses_agree
+from arm_kinematics_gate.fk.hand import HandFK
+from arm_kinematics_gate.fk.mujoco_fk import MujocoArm
+from arm_kinematics_gate.model.diff import diff_specs, format_diff
+from arm_kinematics_gate.model.extract import extract_spec
+from arm_kinematics_gate.model.spec_file import spec_from_toml, spec_to_toml
+from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.readers.limits import EQUIVALENT, authored_spec
 from tests.arms import CX4_EE, CX4_MJCF, GATE_ARMS
 from tests.cli_runs import run_captured
 from tests.gate_rewrites import (

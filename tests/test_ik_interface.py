@@ -6,16 +6,16 @@ import mujoco
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.checks.solvers import POSE_SOLVERS
-from kinematics.errors import (
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.solvers import POSE_SOLVERS
+from arm_kinematics_gate.errors import (
     JointVectorError,
     SolverParameterError,
     TargetError,
 )
-from kinematics.ik import SolverName, Target, default_seed, evaluate, make_solver
-from kinematics.ik.result import evaluate_many
-from kinematics.model.sampling import uniform_configs
+from arm_kinematics_gate.ik import SolverName, Target, default_seed, evaluate, make_solver
+from arm_kinematics_gate.ik.result import evaluate_many
+from arm_kinematics_gate.model.sampling import uniform_configs
 
 
 def test_every_named_solver_is_built_and_names_itself(arm: Arm) -> None:

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from kinematics.arm import Arm
-from kinematics.cli.main import main
-from kinematics.fk.tolerance import FK_ROTATION_RAD
-from kinematics.ik import AnalyticSolver, Target
-from kinematics.transforms import quat_to_matrix, rotation_angle
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.fk.tolerance import FK_ROTATION_RAD
+from arm_kinematics_gate.ik import AnalyticSolver, Target
+from arm_kinematics_gate.transforms import quat_to_matrix, rotation_angle
 from tests.arms import OTHER_ARMS, cx4_pick
 from tests.cli_runs import CX4, run_json
 

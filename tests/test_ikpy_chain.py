@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.errors import JointVectorError
-from kinematics.fk.ikpy_fk import TOOL_LINK, IkpyArm
-from kinematics.fk.ikpy_import import import_ikpy
-from kinematics.model.sampling import uniform_configs
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import JointVectorError
+from arm_kinematics_gate.fk.ikpy_fk import TOOL_LINK, IkpyArm
+from arm_kinematics_gate.fk.ikpy_import import import_ikpy
+from arm_kinematics_gate.model.sampling import uniform_configs
 
 
 def test_chain_is_origin_then_one_link_per_joint_then_the_fixed_tool(arm: Arm) -> None:

@@ -8,12 +8,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.errors import JointVectorError, SpecMismatchError
-from kinematics.fk.mujoco_fk import MujocoArm
-from kinematics.fk.tolerance import FK_POSITION_M
-from kinematics.model.sampling import uniform_configs
-from kinematics.model.types import JointType
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import JointVectorError, SpecMismatchError
+from arm_kinematics_gate.fk.mujoco_fk import MujocoArm
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.model.types import JointType
 
 # Central differences with step h: truncation ~h^2/6 |p'''| ~ 2e-13, round-off ~eps |p| / h
 # ~ 2e-10 for |p| ~ 1 m and h = 1e-6. 1e-8 bounds both with margin.

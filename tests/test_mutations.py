@@ -16,14 +16,14 @@ from pathlib import Path
 import mujoco
 import pytest
 
-from kinematics.checks import test_spec_gate as spec_gate
-from kinematics.cli.main import main
-from kinematics.errors import UnknownEndEffectorError
-from kinematics.model.diff import angle_unit_hint, diff_specs, format_diff
-from kinematics.model.effect import tcp_effect
-from kinematics.model.extract import extract_spec
-from kinematics.model.spec_file import load_spec, read_spec_file
-from kinematics.readers.chain import ArmFile
+from arm_kinematics_gate.checks import test_spec_gate as spec_gate
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import UnknownEndEffectorError
+from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
+from arm_kinematics_gate.model.effect import tcp_effect
+from arm_kinematics_gate.model.extract import extract_spec
+from arm_kinematics_gate.model.spec_file import load_spec, read_spec_file
+from arm_kinematics_gate.readers.chain import ArmFile
 from tests.arms import CX4_SPEC, ROOT
 from tests.model_edits import (
     add_visual_geom,

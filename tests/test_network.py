@@ -17,9 +17,9 @@ def test_importing_and_using_the_package_attempts_no_connection() -> None:
     """Import, arm loading, the three FKs, every IK solver (EAIK's too) and fk/ik: no connection."""
     attempts = connection_attempts(f"""
         import numpy as np
-        from kinematics.arm import Arm
-        from kinematics.cli.main import main
-        from kinematics.ik import SolverName, make_solver
+        from arm_kinematics_gate.arm import Arm
+        from arm_kinematics_gate.cli.main import main
+        from arm_kinematics_gate.ik import SolverName, make_solver
         arm = Arm.load({str(CX4_MJCF)!r}, "end_effector")
         q = np.zeros(arm.spec.n_joints)
         arm.ikpy.forward(q), arm.mujoco.forward(q), arm.hand.forward(q)

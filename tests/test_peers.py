@@ -11,15 +11,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinematics.arm import Arm
-from kinematics.bench.suite.cases import bench_solver
-from kinematics.checks.strategies import positions_beyond
-from kinematics.cli.main import main
-from kinematics.errors import PeerModelError, SolverParameterError, SolverUnavailableError
-from kinematics.fk.tolerance import FK_POSITION_M
-from kinematics.ik import PeerName, Target, default_seed, make_solver
-from kinematics.ik.peers import peer_unavailable
-from kinematics.model.workspace import outer_sphere
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.bench.suite.cases import bench_solver
+from arm_kinematics_gate.checks.strategies import positions_beyond
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import PeerModelError, SolverParameterError, SolverUnavailableError
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
+from arm_kinematics_gate.ik import PeerName, Target, default_seed, make_solver
+from arm_kinematics_gate.ik.peers import peer_unavailable
+from arm_kinematics_gate.model.workspace import outer_sphere
 from tests.arms import CX4_SPEC, OTHER_ARMS, MenagerieArm, cx4_pick
 
 PEERS = list(PeerName)

@@ -8,11 +8,11 @@ import struct
 import matplotlib.pyplot as plt
 import numpy as np
 
-from kinematics.arm import Arm
-from kinematics.fk.tolerance import FK_POSITION_M
-from kinematics.model.types import JointType
-from kinematics.verify.junit import JUMP_PATH_PROPERTY, Check, Outcome
-from kinematics.verify.plots import (
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
+from arm_kinematics_gate.model.types import JointType
+from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, Check, Outcome
+from arm_kinematics_gate.verify.plots import (
     DPI,
     chain_figure,
     joint_path_figure,

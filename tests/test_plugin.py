@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.cli.main import main
-from kinematics.model.spec_file import read_spec_file, save_spec
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.model.spec_file import read_spec_file, save_spec
 from tests.arms import OTHER_ARMS
 
 UR5E, LITE6 = OTHER_ARMS[0], OTHER_ARMS[3]
@@ -66,9 +66,9 @@ def test_explicit_test_paths_run_without_the_checks(repo: pytest.Pytester) -> No
 def test_the_checks_by_name_without_an_arm_fail_saying_how_to_configure_one(
     repo: pytest.Pytester,
 ) -> None:
-    """`pytest --pyargs kinematics.checks` with no arm: errors naming the fix, never skips."""
+    """`pytest --pyargs arm_kinematics_gate.checks`, no arm: errors naming the fix, never skips."""
     result = repo.runpytest_inprocess(
-        "-q", "-p", "no:cacheprovider", "--pyargs", "kinematics.checks", "-k", "spec_gate"
+        "-q", "-p", "no:cacheprovider", "--pyargs", "arm_kinematics_gate.checks", "-k", "spec_gate"
     )
     result.assert_outcomes(errors=1)
     result.stdout.fnmatch_lines(["*no arm configured: list its spec in [[]tool.kinematics[]]*"])

@@ -5,7 +5,7 @@ or scaled, a rotation as quat/axisangle/euler/xyaxes/zaxis, any eulerseq, an axi
 degrees, a zero <frame>, attributes into or out of default classes) on the CX4 and every
 Menagerie arm, saved by MuJoCo's own writer. ikpy's and pinocchio's MJCF readers must then
 never error, and each either agrees with MuJoCo or misreads the file only by its known
-limitations (kinematics.readers.limits), each proven by the rewrite it reads right; and the
+limitations (arm_kinematics_gate.readers.limits), each proven by the rewrite it reads right; and the
 limitations named are the ones the drawn rewrite can cause, beyond those of the unedited file
 as MuJoCo writes it (measured, per reader and per kind, in EXPECTED).
 
@@ -25,21 +25,21 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinematics.arm import Arm
-from kinematics.checks.profiles import budget
-from kinematics.model.sampling import uniform_configs
-from kinematics.readers.chain import ArmFile, ReaderName
-from kinematics.readers.compare import compare
-from kinematics.readers.ikpy_mjcf import explain_ikpy
-from kinematics.readers.limits import Explanation, Fix, authored_spec
-from kinematics.readers.pinocchio_reader import (
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.profiles import budget
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.readers.chain import ArmFile, ReaderName
+from arm_kinematics_gate.readers.compare import compare
+from arm_kinematics_gate.readers.ikpy_mjcf import explain_ikpy
+from arm_kinematics_gate.readers.limits import Explanation, Fix, authored_spec
+from arm_kinematics_gate.readers.pinocchio_reader import (
     MISSING,
     PinocchioReading,
     explain_pinocchio,
     pinocchio_available,
 )
-from kinematics.readers.reference import MujocoReference
-from kinematics.readers.run import NotRun, Unreadable, reading
+from arm_kinematics_gate.readers.reference import MujocoReference
+from arm_kinematics_gate.readers.run import NotRun, Unreadable, reading
 from tests.arms import ARX_L5, CX4_EE, CX4_MJCF, GATE_ARMS
 from tests.gate_rewrites import (
     REWRITE_KINDS,

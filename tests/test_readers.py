@@ -12,15 +12,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.model.sampling import uniform_configs
-from kinematics.model.twin import UrdfTwin
-from kinematics.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
-from kinematics.readers.compare import Quantity, ReaderReport, compare, describe_transform
-from kinematics.readers.ikpy_mjcf import IkpyMjcfReading
-from kinematics.readers.pinocchio_reader import MISSING, PinocchioReading, pinocchio_available
-from kinematics.readers.reference import MujocoReference
-from kinematics.readers.run import NotRun, reading
-from kinematics.transforms import rotation_angle
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.model.twin import UrdfTwin
+from arm_kinematics_gate.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
+from arm_kinematics_gate.readers.compare import Quantity, ReaderReport, compare, describe_transform
+from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading
+from arm_kinematics_gate.readers.pinocchio_reader import (
+    MISSING,
+    PinocchioReading,
+    pinocchio_available,
+)
+from arm_kinematics_gate.readers.reference import MujocoReference
+from arm_kinematics_gate.readers.run import NotRun, reading
+from arm_kinematics_gate.transforms import rotation_angle
 from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
 from tests.nested_runs import run_shipped_check
 from tests.urdf_twins import (

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.cli.main import main
-from kinematics.errors import SpecFormatError
-from kinematics.model.spec_file import read_spec_file
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import SpecFormatError
+from arm_kinematics_gate.model.spec_file import read_spec_file
 from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
 from tests.urdf_twins import FER_URDF, PANDA, PANDA_TWIN_FIELDS, UR5E_URDF, twin_spec
 

@@ -11,12 +11,17 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 
-from kinematics.arm import Arm
-from kinematics.checks.strategies import box_points
-from kinematics.errors import ParameterError, RegionNotFoundError
-from kinematics.ik import SolverName, make_solver
-from kinematics.trajectory.path import solve_path, straight_line
-from kinematics.trajectory.region import JumpRegion, RegionSearch, find_jump_region, measure_region
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.strategies import box_points
+from arm_kinematics_gate.errors import ParameterError, RegionNotFoundError
+from arm_kinematics_gate.ik import SolverName, make_solver
+from arm_kinematics_gate.trajectory.path import solve_path, straight_line
+from arm_kinematics_gate.trajectory.region import (
+    JumpRegion,
+    RegionSearch,
+    find_jump_region,
+    measure_region,
+)
 from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS, MenagerieArm
 
 ARMS = (MenagerieArm(CX4_MJCF, CX4_EE), *OTHER_ARMS)

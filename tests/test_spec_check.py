@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from kinematics.cli.main import main
+from arm_kinematics_gate.cli.main import main
 from tests.arms import CX4_MJCF, CX4_SPEC, ROOT
 from tests.model_edits import edit_in_place, shift_body
 

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinematics.errors import SpecFormatError
-from kinematics.model.canonical import canonical_spec
-from kinematics.model.diff import diff_specs, format_diff
-from kinematics.model.spec_file import load_spec, save_spec, spec_from_toml, spec_to_toml
-from kinematics.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
+from arm_kinematics_gate.errors import SpecFormatError
+from arm_kinematics_gate.model.canonical import canonical_spec
+from arm_kinematics_gate.model.diff import diff_specs, format_diff
+from arm_kinematics_gate.model.spec_file import load_spec, save_spec, spec_from_toml, spec_to_toml
+from arm_kinematics_gate.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
 
 finite = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
 vec3 = st.tuples(finite, finite, finite)

@@ -19,11 +19,16 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kinematics.checks.profiles import check_settings
-from kinematics.model.diff import diff_specs
-from kinematics.model.extract import extract_spec, load_model
-from kinematics.model.spec_file import kept_twin, read_spec_file, spec_from_toml, spec_to_toml
-from kinematics.model.twin import Origin, TwinFields, UrdfTwin
+from arm_kinematics_gate.checks.profiles import check_settings
+from arm_kinematics_gate.model.diff import diff_specs
+from arm_kinematics_gate.model.extract import extract_spec, load_model
+from arm_kinematics_gate.model.spec_file import (
+    kept_twin,
+    read_spec_file,
+    spec_from_toml,
+    spec_to_toml,
+)
+from arm_kinematics_gate.model.twin import Origin, TwinFields, UrdfTwin
 from tests.arms import CX4_EE, CX4_MJCF
 from tests.cli_runs import run_captured
 from tests.model_edits import edit_in_place, shift_body

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.errors import TaskFormatError
-from kinematics.model.task import (
+from arm_kinematics_gate.errors import TaskFormatError
+from arm_kinematics_gate.model.task import (
     DEFAULT_MAX_STEP_DEG,
     DEFAULT_POSITION_TOLERANCE,
     DEFAULT_SPACING,

@@ -1,7 +1,8 @@
 """Trajectories: straight paths keep their ends and spacing; position-only ikpy jumps (CX4).
 
-That our continuity mode does not jump is a shipped check (kinematics/checks/test_task_paths.py
-on the CX4's task table, and the conditioning-derived region for every arm).
+That our continuity mode does not jump is a shipped check
+(arm_kinematics_gate.checks.test_task_paths on the CX4's task table, and the conditioning-derived
+region for every arm).
 """
 
 from __future__ import annotations
@@ -9,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.ik import SolverName, make_solver
-from kinematics.model.task import load_task
-from kinematics.trajectory.path import joint_jumps, solve_path, straight_line
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.ik import SolverName, make_solver
+from arm_kinematics_gate.model.task import load_task
+from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straight_line
 from tests.arms import CX4_TASK
 from tests.chapter_figures import IKPY_JUMPS_DEG, JUMP_PATH_POINTS
 

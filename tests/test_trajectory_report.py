@@ -7,11 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinematics.arm import Arm
-from kinematics.cli.main import main
-from kinematics.errors import ParameterError
-from kinematics.trajectory.cures import PathSet, measure, methods, random_segments, render_cures
-from kinematics.trajectory.path import straight_line
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import ParameterError
+from arm_kinematics_gate.trajectory.cures import (
+    PathSet,
+    measure,
+    methods,
+    random_segments,
+    render_cures,
+)
+from arm_kinematics_gate.trajectory.path import straight_line
 from tests.arms import CX4_MJCF, CX4_SPEC, OTHER_ARMS
 
 

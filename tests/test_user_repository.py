@@ -25,10 +25,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from kinematics.checks.profiles import Profile, profile_settings
+from arm_kinematics_gate.checks.profiles import Profile, profile_settings
 from tests.arms import OTHER_ARMS
 from tests.network_guard import guarded_env, guarded_processes
-from tests.user_repos import Installed, build_and_install
+from tests.user_repos import Installed, install
 
 UR5E = OTHER_ARMS[0]
 DEV = {"HYPOTHESIS_PROFILE": "dev"}
@@ -54,9 +54,9 @@ def test_a_property(n):
 
 
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
+def installed(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> Installed:
     """This project's wheel, installed alone into a fresh virtual environment."""
-    return build_and_install(tmp_path_factory.mktemp("install"))
+    return install([wheel], tmp_path_factory.mktemp("install") / "venv")
 
 
 @pytest.fixture(scope="module")
@@ -140,7 +140,7 @@ def runs(
     }
     for plugin in ("on", "off"):
         args = ["python", "-m", "pytest", "-p", "no:cacheprovider", "-p", "no:randomly"]
-        args += ["-p", "no:kinematics"] if plugin == "off" else []
+        args += ["-p", "no:arm_kinematics_gate"] if plugin == "off" else []
         # -rA lists every test with its outcome.
         jobs[f"{plugin}-run"] = functools.partial(installed.run, [*args, "-q", "-rA"], unrelated)
         jobs[f"{plugin}-fixtures"] = functools.partial(
@@ -166,18 +166,22 @@ def test_the_wheel_holds_the_plugin_the_checks_and_the_benchmarks(installed: Ins
         ["unzip", "-Z1", str(installed.wheel)], capture_output=True, text=True, check=True
     ).stdout.split()
     for path in (
-        "kinematics/checks/plugin.py",
-        "kinematics/checks/conftest.py",
-        "kinematics/checks/test_spec_gate.py",
-        "kinematics/bench/suite/conftest.py",
-        "kinematics/py.typed",
+        "arm_kinematics_gate/checks/plugin.py",
+        "arm_kinematics_gate/checks/conftest.py",
+        "arm_kinematics_gate/checks/test_spec_gate.py",
+        "arm_kinematics_gate/bench/suite/conftest.py",
+        "arm_kinematics_gate/py.typed",
     ):
         assert path in names
+    # One import package, under its own name: nothing of the wheel is importable as kinematics.
+    assert {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")} == {
+        "arm_kinematics_gate"
+    }
     (entry_points,) = [n for n in names if n.endswith(".dist-info/entry_points.txt")]
     text = subprocess.run(
         ["unzip", "-p", str(installed.wheel), entry_points], capture_output=True, text=True
     ).stdout
-    assert "[pytest11]\nkinematics = kinematics.checks.plugin" in text
+    assert "[pytest11]\narm_kinematics_gate = arm_kinematics_gate.checks.plugin" in text
     assert not any(n.startswith("tests/") for n in names)
 
 

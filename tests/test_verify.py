@@ -16,22 +16,22 @@ from typing import Any
 import pytest
 from hypothesis import settings
 
-import kinematics.verify.run
-import kinematics.verify.suite
-from kinematics.arm import Arm
-from kinematics.checks.plugin import CHECKS_DIR
-from kinematics.checks.profiles import Profile
-from kinematics.child_run import ArmOptions, child_pytest_env
-from kinematics.cli.main import main
-from kinematics.config import ArmCase
-from kinematics.errors import SuiteRunError
-from kinematics.model.canonical import canonical_spec
-from kinematics.model.spec_file import read_spec_file
-from kinematics.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
-from kinematics.verify.junit import Check, Outcome, SuiteResult, parse_junit
-from kinematics.verify.report import VerifyRun, render_verify_report
-from kinematics.verify.run import VerifyRequest, report_stem, verify
-from kinematics.verify.suite import (
+import arm_kinematics_gate.verify.run
+import arm_kinematics_gate.verify.suite
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.plugin import CHECKS_DIR
+from arm_kinematics_gate.checks.profiles import Profile
+from arm_kinematics_gate.child_run import ArmOptions, child_pytest_env
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.config import ArmCase
+from arm_kinematics_gate.errors import SuiteRunError
+from arm_kinematics_gate.model.canonical import canonical_spec
+from arm_kinematics_gate.model.spec_file import read_spec_file
+from arm_kinematics_gate.model.types import Frame, FrameKind, Joint, JointType, KinematicSpec
+from arm_kinematics_gate.verify.junit import Check, Outcome, SuiteResult, parse_junit
+from arm_kinematics_gate.verify.report import VerifyRun, render_verify_report
+from arm_kinematics_gate.verify.run import VerifyRequest, report_stem, verify
+from arm_kinematics_gate.verify.suite import (
     SuiteOptions,
     SuiteRun,
     pytest_command,
@@ -244,7 +244,7 @@ def test_extract_spec_writes_the_spec_beside_the_report_and_gates_against_it(
 ) -> None:
     """--extract-spec: the extracted spec goes to the output folder and is passed to the checks."""
     calls: list[dict[str, Any]] = []
-    monkeypatch.setattr(kinematics.verify.run, "run_suite", fake_suite(calls))
+    monkeypatch.setattr(arm_kinematics_gate.verify.run, "run_suite", fake_suite(calls))
     case: MenagerieArm = OTHER_ARMS[0]
     argv = ["verify", str(case.mjcf), "--ee", case.end_effector, "--extract-spec"]
     status = main([*argv, "--output-dir", str(tmp_path)])
@@ -267,7 +267,7 @@ def test_without_a_reviewed_spec_verify_refuses_to_run(
 ) -> None:
     """An MJCF with neither --spec nor --extract-spec is bad input (exit 2), not a green run."""
     calls: list[dict[str, Any]] = []
-    monkeypatch.setattr(kinematics.verify.run, "run_suite", fake_suite(calls))
+    monkeypatch.setattr(arm_kinematics_gate.verify.run, "run_suite", fake_suite(calls))
     case: MenagerieArm = OTHER_ARMS[0]
     argv = ["verify", str(case.mjcf), "--ee", case.end_effector, "--output-dir", str(tmp_path)]
     assert main(argv) == 2
@@ -286,7 +286,7 @@ def test_a_run_that_cannot_finish_leaves_the_previous_report_whole(
     def broken(**kwargs: Any) -> SuiteRun:
         raise SuiteRunError("pytest exited with status 3: INTERNALERROR")
 
-    monkeypatch.setattr(kinematics.verify.run, "run_suite", broken)
+    monkeypatch.setattr(arm_kinematics_gate.verify.run, "run_suite", broken)
     argv = ["verify", str(CX4_MJCF), "--ee", "end_effector", "--spec", str(CX4_SPEC)]
     assert main([*argv, "--output-dir", str(tmp_path)]) == 2
     assert capsys.readouterr().err.startswith(
@@ -300,7 +300,7 @@ def test_pytest_without_a_verdict_is_a_suite_run_error(monkeypatch: pytest.Monke
     """A pytest exit status other than 0 or 1 (4: usage error) is an error, never a verdict."""
     usage_error = "print('ERROR: unrecognized arguments: --x'); raise SystemExit(4)"
     monkeypatch.setattr(
-        kinematics.verify.suite,
+        arm_kinematics_gate.verify.suite,
         "pytest_command",
         lambda *a, **k: (sys.executable, "-c", usage_error),
     )

@@ -7,9 +7,9 @@ import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from pathlib import Path
 
-from kinematics.model.extract import extract_spec, load_model
-from kinematics.model.spec_file import relative_mjcf, spec_to_toml
-from kinematics.model.twin import Origin, UrdfTwin
+from arm_kinematics_gate.model.extract import extract_spec, load_model
+from arm_kinematics_gate.model.spec_file import relative_mjcf, spec_to_toml
+from arm_kinematics_gate.model.twin import Origin, UrdfTwin
 from tests.arms import ROOT, THIRD_PARTY
 
 URDF = ROOT / "tests" / "models" / "urdf"

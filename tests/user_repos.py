@@ -1,13 +1,12 @@
 """A user's world for end-to-end tests: this project built as a wheel, a fresh venv, a repo.
 
-The wheel is built from this checkout (``pip wheel``) and installed into a new virtual
-environment, exactly the files a user gets. Its dependencies (numpy, mujoco, pytest, ...) are
-not ours and would take minutes to download into every test run, so the new environment
-borrows them from the one running the tests: a ``.pth`` line appends that environment's
-site-packages to ``sys.path``. Only plain paths are added that way (a ``.pth`` inside a
-``.pth``-added folder is not processed), so this checkout's editable install is not active
-there: ``import kinematics`` finds the wheel's copy, and so do pytest's entry points and the
-``kinematics`` console script.
+The wheel is built from this checkout (``pip wheel``) and installed into a new virtual environment,
+exactly the files a user gets. Its dependencies (numpy, mujoco, pytest, ...) are not ours and would
+take minutes to download into every test run, so the new environment borrows them from the one
+running the tests: a ``.pth`` line appends that environment's site-packages to ``sys.path``. Only
+plain paths are added that way (a ``.pth`` inside a ``.pth``-added folder is not processed), so this
+checkout's editable install is not active there: ``import arm_kinematics_gate`` finds the wheel's
+copy, and so do pytest's entry points and the ``kinematics`` console script.
 """
 
 from __future__ import annotations
@@ -59,8 +58,8 @@ class Installed:
         )
 
 
-def build_and_install(work: Path) -> Installed:
-    """Build this project's wheel and install it alone into a new venv under ``work``.
+def build_wheel(work: Path) -> Path:
+    """Build this project's wheel into ``work / "dist"``; returns the wheel file.
 
     The wheel is built from a copy of the checkout: setuptools keeps a ``build/`` folder in
     the source tree, and a module removed since an earlier build would ride along from there.
@@ -77,7 +76,11 @@ def build_and_install(work: Path) -> Installed:
         timeout=300,
     )
     (wheel,) = dist.glob("arm_kinematics_gate-*.whl")
-    venv = work / "venv"
+    return wheel
+
+
+def install(wheels: list[Path], venv: Path) -> Installed:
+    """A new venv at ``venv`` holding ``wheels`` (ours first) and borrowing their dependencies."""
     subprocess.run(
         [sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=120
     )
@@ -90,13 +93,22 @@ def build_and_install(work: Path) -> Installed:
     ).stdout.strip()
     outer = sysconfig.get_paths()["purelib"]
     Path(purelib, "borrowed_dependencies.pth").write_text(outer + "\n", encoding="utf-8")
+    # pytest's console script, as installing pytest would write it: the borrowed packages bring
+    # their modules, not their scripts. A script puts its own folder first on sys.path, not the
+    # current one (python -m pytest does), and the tests run both.
+    launcher = venv / "bin" / "pytest"
+    launcher.write_text(
+        f"#!{python}\nimport sys\nfrom pytest import console_main\nsys.exit(console_main())\n",
+        encoding="utf-8",
+    )
+    launcher.chmod(0o755)
     subprocess.run(
         [
             *(sys.executable, "-m", "pip", "--python", str(python)),
-            *("install", "--quiet", "--no-deps", str(wheel)),
+            *("install", "--quiet", "--no-deps", *map(str, wheels)),
         ],
         check=True,
         capture_output=True,
         timeout=300,
     )
-    return Installed(wheel, python, venv / "bin")
+    return Installed(wheels[0], python, venv / "bin")

@@ -1,1 +1,0 @@
-"""Kinematics verification for MuJoCo serial arms: spec extraction, three FKs, IK checks."""

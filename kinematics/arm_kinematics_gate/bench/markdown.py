@@ -1,0 +1,382 @@
+"""The Markdown benchmark report: machine header, one table per group, and the floors.
+
+Everything is derived from one pytest-benchmark JSON run, so a report can be regenerated from
+a saved run and two reports built from the same JSON are identical.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+from arm_kinematics_gate.bench.results import BenchRow, BenchRun
+from arm_kinematics_gate.bench.schema import (
+    ANALYTIC_ROW,
+    EAIK_ROW,
+    NUMERIC_PEERS,
+    POSE_SUFFIX,
+    REFERENCE_ROW,
+    Group,
+    group_title,
+    is_closed_form,
+    is_pose_row,
+    target_of,
+)
+from arm_kinematics_gate.bench.text import (
+    DASH,
+    duration,
+    factor,
+    markdown_table,
+    percent,
+    scientific,
+)
+
+# The chapter's timing at the CX4's PICK (10 runs, ikpy 4.0.0): ikpy and DLS with mj_jacSite
+# [s], and the DLS error [m] at its tolerance 1e-4.
+CHAPTER_IKPY_S = 17.6e-3
+CHAPTER_DLS_MUJOCO_S = 0.96e-3
+CHAPTER_DLS_ERROR_M = 8.4e-5
+# The floors of our solver at a task target, against ikpy's position-only IK, and its accuracy.
+OURS_FLOOR = 50.0
+OURS_GOAL = 150.0
+OURS_ERROR_M = 1e-9
+# The sets on which ours must be faster per target than every numeric peer.
+PEER_SETS = (Group.IK_SAMPLED, Group.IK_BATCH)
+# The analytic solver's floors at a task target (issue 9): pose IK at least this many times
+# faster than ikpy's full-pose IK, and at most this many times the bare EAIK call it wraps.
+ANALYTIC_FLOOR = 1000.0
+ANALYTIC_OVERHEAD = 3.0
+IKPY_POSE_ROW = REFERENCE_ROW + POSE_SUFFIX
+
+_COLUMNS = (
+    "row",
+    "median",
+    "IQR",
+    "rounds",
+    "ops/s",
+    "error (worst)",
+    "success",
+    "tolerance",
+    "speed-up vs ikpy",
+    "time / MuJoCo FK",
+)
+
+
+class Verdict(StrEnum):
+    """How a measured figure stands against its floor."""
+
+    MET = "met"
+    MISSED = "missed"
+    NOT_MEASURED = "not measured"
+
+
+@dataclass(frozen=True)
+class Floor:
+    """One floor of the issue, with what the run measured.
+
+    Attributes:
+        claim: what is claimed, with the measured figure.
+        verdict: met, missed, or not measured.
+    """
+
+    claim: str
+    verdict: Verdict
+
+
+def report_order(rows: list[BenchRow]) -> list[BenchRow]:
+    """A group's rows in report order.
+
+    Position rows before pose rows, each with the field's numeric peers after this package's
+    solvers, and the closed-form rows (analytic, the bare EAIK call) last; otherwise in run
+    order.
+    """
+
+    def key(row: BenchRow) -> tuple[bool, bool, bool]:
+        base = row.series.removesuffix(POSE_SUFFIX)
+        return is_pose_row(row.row, row.series), is_closed_form(row.series), base in NUMERIC_PEERS
+
+    return sorted(rows, key=key)
+
+
+def speed_up(run: BenchRun, row: BenchRow) -> float | None:
+    """How many times faster than its group's ikpy row (same run), or None."""
+    ratio = run.per_reference(row)
+    return None if ratio is None else 1.0 / ratio
+
+
+def floors(run: BenchRun) -> list[Floor]:
+    """The product's floors (and the chapter's DLS figure for comparison), judged on this run.
+
+    At every task target: the chapter's DLS against ikpy, ours against ikpy and the
+    numeric peers, and (targets with an orientation) the analytic solver against ikpy's
+    full-pose IK and the bare EAIK call; on the sampled set and the batch: ours against the
+    numeric peers, and ours solving every sampled target, position and pose.
+    """
+    out: list[Floor] = []
+    chapter = CHAPTER_IKPY_S / CHAPTER_DLS_MUJOCO_S
+    targets = [(g, name) for g in run.groups() if (name := target_of(g)) is not None]
+    if not targets:
+        out.append(
+            Floor("IK at the task targets (the arm has no task table)", Verdict.NOT_MEASURED)
+        )
+    for group, name in targets:
+        dls = run.find(group, "dls-mujoco")
+        if dls is None or (dls_speed := speed_up(run, dls)) is None:
+            out.append(Floor(f"DLS with mj_jacSite vs ikpy at {name!r}", Verdict.NOT_MEASURED))
+        else:
+            out.append(
+                Floor(
+                    f"DLS with mj_jacSite vs ikpy at {name!r}: {factor(dls_speed)} at "
+                    f"{scientific(dls.error_m, 'm')} (the chapter, at the CX4's PICK: "
+                    f"{chapter:.0f}x, {duration(CHAPTER_DLS_MUJOCO_S)} vs "
+                    f"{duration(CHAPTER_IKPY_S)}, at {scientific(CHAPTER_DLS_ERROR_M, 'm')})",
+                    Verdict.MET if dls_speed > chapter else Verdict.MISSED,
+                )
+            )
+        ours = run.find(group, "ours")
+        if ours is None or (ours_speed := speed_up(run, ours)) is None:
+            out.append(Floor(f"ours vs ikpy position-only at {name!r}", Verdict.NOT_MEASURED))
+            continue
+        accurate = ours.error_m is not None and ours.error_m <= OURS_ERROR_M
+        goal = "goal met" if ours_speed >= OURS_GOAL else f"goal {OURS_GOAL:.0f}x missed"
+        out.append(
+            Floor(
+                f"ours vs ikpy position-only at {name!r}: {factor(ours_speed)} at "
+                f"{scientific(ours.error_m, 'm')} (floor {OURS_FLOOR:.0f}x at <= "
+                f"{scientific(OURS_ERROR_M, 'm')}; {goal})",
+                Verdict.MET if accurate and ours_speed >= OURS_FLOOR else Verdict.MISSED,
+            )
+        )
+        out += [_ahead_of(run, ours, peer, f"at {name!r}") for peer in NUMERIC_PEERS]
+    for group, name in targets:
+        out += _analytic_floors(run, group, name)
+    for group in PEER_SETS:
+        ours = run.find(group, "ours")
+        if ours is not None:
+            out += [
+                _ahead_of(run, ours, peer, f"per target in `{group}`") for peer in NUMERIC_PEERS
+            ]
+    for row_name in ("ours", "ours-pose"):
+        row = run.find(Group.IK_SAMPLED, row_name)
+        if row is None or row.success_rate is None:
+            out.append(Floor(f"{row_name} on the sampled targets", Verdict.NOT_MEASURED))
+            continue
+        out.append(
+            Floor(
+                f"{row_name} on the {row.units} sampled targets: {percent(row.success_rate)} "
+                f"solved to {scientific(row.tolerance_m, 'm')} (floor 100 %)",
+                Verdict.MET if row.solved == row.units else Verdict.MISSED,
+            )
+        )
+    return out
+
+
+def _ahead_of(run: BenchRun, ours: BenchRow, peer: str, where: str) -> Floor:
+    """Ours faster than a peer's row of the same group, both solving every target."""
+    theirs = run.find(ours.group, peer)
+    if theirs is None:
+        why = _absence(run, peer)
+        return Floor(f"ours faster than {peer} {where}{why}", Verdict.NOT_MEASURED)
+    ratio = theirs.median_s / ours.median_s
+    solved = ours.solved == ours.units
+    return Floor(
+        f"ours faster than {peer} {where}: {duration(ours.median_s)} vs "
+        f"{duration(theirs.median_s)} ({factor(ratio)}), ours solving "
+        f"{percent(ours.success_rate)}, {peer} {percent(theirs.success_rate)}",
+        Verdict.MET if ratio > 1.0 and solved else Verdict.MISSED,
+    )
+
+
+def _analytic_floors(run: BenchRun, group: str, name: str) -> list[Floor]:
+    """At one task target: analytic vs ikpy's full-pose IK, and vs the bare EAIK call."""
+    analytic = run.find(group, ANALYTIC_ROW)
+    ikpy = f"analytic pose IK >= {ANALYTIC_FLOOR:.0f}x faster than ikpy's full-pose IK at {name!r}"
+    bare = f"analytic pose IK within {ANALYTIC_OVERHEAD:.0f}x of the bare eaik call at {name!r}"
+    if analytic is None:
+        why = _absence(run, ANALYTIC_ROW)
+        return [Floor(claim + why, Verdict.NOT_MEASURED) for claim in (ikpy, bare)]
+    return [
+        _analytic_against(run, analytic, IKPY_POSE_ROW, ikpy, faster=True),
+        _analytic_against(run, analytic, EAIK_ROW, bare, faster=False),
+    ]
+
+
+def _analytic_against(
+    run: BenchRun, analytic: BenchRow, row: str, claim: str, *, faster: bool
+) -> Floor:
+    """The analytic row against another row of its group, solving every pose.
+
+    Args:
+        run: the run.
+        analytic: the analytic row.
+        row: the other row's name.
+        claim: the floor's claim.
+        faster: the floor is analytic at least :data:`ANALYTIC_FLOOR` times faster than the
+            row; else at most :data:`ANALYTIC_OVERHEAD` times the row's time.
+    """
+    other = run.find(analytic.group, row)
+    if other is None:
+        return Floor(claim + _absence(run, row), Verdict.NOT_MEASURED)
+    if faster:
+        ratio, times = other.median_s / analytic.median_s, ""
+        within = ratio >= ANALYTIC_FLOOR
+    else:
+        ratio, times = analytic.median_s / other.median_s, " its time"
+        within = ratio <= ANALYTIC_OVERHEAD
+    solving = (
+        f"analytic solving {percent(analytic.success_rate)} at "
+        f"{scientific(analytic.error_m, 'm')}, {scientific(analytic.orientation_error_rad, 'rad')}"
+    )
+    return Floor(
+        f"{claim}: {factor(ratio)}{times} ({duration(analytic.median_s)} vs "
+        f"{duration(other.median_s)}), {solving}",
+        Verdict.MET if within and analytic.solved == analytic.units else Verdict.MISSED,
+    )
+
+
+def _absence(run: BenchRun, row: str) -> str:
+    """Why a row is absent from the run: the reason its benchmarks were skipped, if any."""
+    reasons = sorted({s.reason for s in run.skipped if f"-{row}-" in f"-{s.test.strip('[]')}-"})
+    return f" ({'; '.join(reasons)})" if reasons else ""
+
+
+def render_bench_report(run: BenchRun, *, json_name: str = "benchmark.json") -> str:
+    """The whole report as Markdown.
+
+    Args:
+        run: the run.
+        json_name: the JSON file the report is built from (named in the header).
+    """
+    parts = [_header(run, json_name), _machine(run)]
+    parts += [_group(run, group) for group in run.groups()]
+    if run.in_group(Group.IK_TOLERANCE):
+        parts.append(_growth(run))
+    if run.skipped:
+        parts.append(_skipped(run))
+    parts.append(_floors(run))
+    return "\n".join(parts)
+
+
+def _header(run: BenchRun, json_name: str) -> str:
+    t = run.timing
+    warmup = t.get("warmup")
+    timing = (
+        f"at least {t.get('min_rounds', '?')} rounds and {t.get('max_time', '?')} s per "
+        f"benchmark, rounds of at least {duration(float(t.get('min_time', 0)))}, "
+        f"warm-up {'on' if warmup else 'off'}, garbage collector "
+        f"{'off' if t.get('disable_gc') else 'on'}, timer {t.get('timer', '?')}"
+    )
+    return (
+        "# Benchmark report\n\n"
+        f"Written by `kinematics bench` from `{json_name}` (pytest-benchmark "
+        f"{run.pytest_benchmark}); run {run.datetime}, commit {run.commit}.\n\n"
+        f"Timing: {timing}. Medians and IQRs are per unit of work (one solve, one target of "
+        "a set, one configuration of a batch). Speed-ups divide the group's ikpy median by the "
+        "row's; the last column divides the row's median by MuJoCo FK's, both from this run, "
+        "so they compare across machines. Errors and success are judged by MuJoCo FK.\n"
+    )
+
+
+def _machine(run: BenchRun) -> str:
+    m = run.machine
+    cores = DASH if m.cores is None else str(m.cores)
+    load = DASH if m.load_average is None else f"{m.load_average:.2f}"
+    rows = [
+        ["CPU", f"{m.cpu} ({cores} cores)"],
+        ["system", m.system],
+        ["Python", m.python],
+        ["numpy", f"{m.version('numpy')} (BLAS: {m.blas})"],
+        ["ikpy / mujoco / scipy", " / ".join(m.version(p) for p in ("ikpy", "mujoco", "scipy"))],
+        ["peers: pin / mink / daqp", " / ".join(m.version(p) for p in ("pin", "mink", "daqp"))],
+        ["load average at start (1 min)", load],
+    ]
+    return "## Machine\n\n" + markdown_table(["", ""], rows, numeric=False)
+
+
+def _group(run: BenchRun, group: str) -> str:
+    rows = run.in_group(group)
+    title = group_title(group)
+    units = {(r.unit, r.units) for r in rows if r.units > 1}
+    note = "".join(
+        f" One round of a `{unit}` row handles {count} {unit}s; its times are per {unit}."
+        for unit, count in sorted(units)
+    )
+    if not any(r.row == REFERENCE_ROW for r in rows):
+        note += " No ikpy row in this group: no speed-ups."
+    table = markdown_table(_COLUMNS, [_cells(run, r) for r in report_order(rows)])
+    intro = f"{note.strip()}\n\n" if note else ""
+    return f"## {title} (`{group}`)\n\n{intro}{table}"
+
+
+def _cells(run: BenchRun, row: BenchRow) -> list[str]:
+    error = scientific(row.error_m, "m")
+    if row.orientation_error_rad is not None:
+        error += f", {scientific(row.orientation_error_rad, 'rad')}"
+    if row.median_error_m is not None and row.units > 1:
+        error += f" (median {scientific(row.median_error_m, 'm')})"
+    success = (
+        DASH
+        if row.success_rate is None
+        else f"{percent(row.success_rate)} ({row.solved}/{row.units})"
+    )
+    return [
+        row.row,
+        duration(row.median_s),
+        duration(row.iqr_s),
+        str(row.rounds),
+        f"{row.ops:,.0f}",
+        error,
+        success,
+        scientific(row.tolerance_m, "m"),
+        factor(speed_up(run, row)),
+        factor(run.per_control(row)),
+    ]
+
+
+def growth_table(run: BenchRun) -> tuple[list[float], dict[str, dict[float, BenchRow]]]:
+    """The tolerance group's tolerances [m], loosest first, and solver -> tolerance -> row."""
+    series: dict[str, dict[float, BenchRow]] = {}
+    for row in run.in_group(Group.IK_TOLERANCE):
+        if row.tolerance_m is not None:
+            series.setdefault(row.series, {})[row.tolerance_m] = row
+    tolerances = sorted({t for rows in series.values() for t in rows}, reverse=True)
+    return tolerances, series
+
+
+def _growth(run: BenchRun) -> str:
+    tolerances, series = growth_table(run)
+    header = [f"{t:.0e} m" for t in tolerances]
+    table = []
+    for name, rows in series.items():
+        cells = [name]
+        for t in tolerances:
+            row = rows.get(t)
+            cells.append(
+                DASH if row is None else f"{duration(row.median_s)} ({percent(row.success_rate)})"
+            )
+        table.append(cells)
+    return (
+        "## Time per target against the tolerance\n\n"
+        "The sampled position targets solved to each tolerance (median time per target, and "
+        "the share solved); the chart plots the same figures.\n\n"
+        + markdown_table(["solver", *header], table)
+    )
+
+
+def _skipped(run: BenchRun) -> str:
+    reasons: dict[str, list[str]] = {}
+    for skip in run.skipped:
+        reasons.setdefault(skip.reason, []).append(skip.test)
+    lines = [
+        f"- {reason} ({len(tests)} benchmark{'s' if len(tests) > 1 else ''}: "
+        f"{', '.join(f'`{t}`' for t in tests)})"
+        for reason, tests in reasons.items()
+    ]
+    return "## Not measured\n\nThese benchmarks were skipped, so their rows are absent:\n\n" + (
+        "\n".join(lines) + "\n"
+    )
+
+
+def _floors(run: BenchRun) -> str:
+    lines = [f"- {f.claim}: **{f.verdict.value}**" for f in floors(run)]
+    return "## Floors\n\n" + "\n".join(lines) + "\n"

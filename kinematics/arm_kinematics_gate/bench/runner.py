@@ -1,0 +1,204 @@
+"""``kinematics bench``: run the pytest-benchmark suite on one arm and write the reports.
+
+The suite shipped in :mod:`arm_kinematics_gate.bench.suite` is the only place anything is measured;
+this module only builds its pytest command line (the arm, timing options, JSON output,
+optional saving into pytest-benchmark's storage; hermetic from the host repository, see
+:mod:`arm_kinematics_gate.child_run`) and turns the JSON into ``benchmark-<arm>.md`` and
+``benchmark-<arm>.png``. Every report file is replaced atomically, and nothing is written
+when a benchmark fails.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from enum import StrEnum
+from pathlib import Path
+
+from arm_kinematics_gate.bench.chart import chart_png
+from arm_kinematics_gate.bench.markdown import render_bench_report
+from arm_kinematics_gate.bench.results import load_run
+from arm_kinematics_gate.bench.storage import check_save_name, saved_runs
+from arm_kinematics_gate.child_run import ArmOptions, child_pytest_command, child_pytest_env
+from arm_kinematics_gate.errors import OutputError
+from arm_kinematics_gate.files import ensure_dir, write_atomic
+
+SUITE = Path(__file__).resolve().parent / "suite"
+STORAGE_NAME = "benchmarks"
+
+
+@dataclass(frozen=True)
+class BenchPaths:
+    """The files of one arm's benchmark report.
+
+    Attributes:
+        markdown: ``benchmark-<arm>.md``.
+        json: ``benchmark-<arm>.json``, pytest-benchmark's own JSON.
+        chart: ``benchmark-<arm>.png``.
+    """
+
+    markdown: Path
+    json: Path
+    chart: Path
+
+
+def bench_paths(output_dir: Path, arm: str) -> BenchPaths:
+    """Where the benchmark report of the arm named ``arm`` goes in ``output_dir``."""
+    stem = output_dir / f"benchmark-{arm}"
+    return BenchPaths(stem.with_suffix(".md"), stem.with_suffix(".json"), stem.with_suffix(".png"))
+
+
+class Mode(StrEnum):
+    """How long to measure."""
+
+    QUICK = "quick"  # a sanity check of the figures: well under a minute
+    FULL = "full"  # the committed report: stable medians, a few minutes
+
+
+@dataclass(frozen=True)
+class Timing:
+    """pytest-benchmark's timing options.
+
+    Attributes:
+        min_rounds: rounds per benchmark at least, whatever they cost.
+        max_time_s: time per benchmark to fill with rounds [s] (exceeded when min_rounds
+            rounds take longer).
+        min_time_s: time a round must last at least [s]; pytest-benchmark packs fast calls
+            into rounds of several iterations to reach it, so microsecond calls are not
+            dominated by the timer's own overhead.
+        warmup: run one untimed round first (imports, caches, allocator).
+    """
+
+    min_rounds: int
+    max_time_s: float
+    min_time_s: float
+    warmup: bool = True
+
+    @classmethod
+    def for_mode(cls, mode: Mode) -> Timing:
+        """The preset of a mode (quick: ~30 s, full: ~2 min on a 2-core machine)."""
+        if mode is Mode.QUICK:
+            return cls(min_rounds=5, max_time_s=0.3, min_time_s=1e-3)
+        # 30 rounds give the median and quartiles of the slowest rows (ikpy over 50 targets,
+        # ~1 s a round) a few percent of spread; 3 s fill the fast rows with thousands.
+        return cls(min_rounds=30, max_time_s=3.0, min_time_s=1e-3)
+
+    def pytest_args(self) -> list[str]:
+        """The pytest-benchmark options for this timing."""
+        args = [
+            f"--benchmark-min-rounds={self.min_rounds}",
+            f"--benchmark-max-time={self.max_time_s!r}",
+            f"--benchmark-min-time={self.min_time_s!r}",
+        ]
+        if self.warmup:
+            # One iteration of warm-up = one round, however many iterations a round packs.
+            args += ["--benchmark-warmup=on", "--benchmark-warmup-iterations=1"]
+        return args
+
+
+@dataclass(frozen=True)
+class BenchOutcome:
+    """What a benchmark run produced.
+
+    Attributes:
+        status: pytest's exit status (0: every benchmark passed its checks).
+        markdown: the report written, or None when the run failed.
+        json: pytest-benchmark's JSON written, or None.
+        chart: the PNG written, or None.
+        saved: runs added to the storage by ``--save`` (none when the run failed: a failed
+            run's partial save is removed again).
+    """
+
+    status: int
+    markdown: Path | None = None
+    json: Path | None = None
+    chart: Path | None = None
+    saved: tuple[Path, ...] = ()
+
+
+def pytest_command(
+    arm: ArmOptions,
+    json_path: Path,
+    timing: Timing,
+    storage: Path,
+    ini_folder: Path,
+    *,
+    save: str | None = None,
+    keyword: str | None = None,
+) -> list[str]:
+    """The pytest invocation of a benchmark run.
+
+    Args:
+        arm: the arm to time.
+        json_path: where pytest-benchmark writes its JSON.
+        timing: timing options.
+        storage: pytest-benchmark storage folder (used with ``save``).
+        ini_folder: a temporary folder for the child's own ini file.
+        save: name to save the run under in ``storage``, or None.
+        keyword: pytest ``-k`` expression selecting benchmarks, or None for all.
+    """
+    command = [
+        *child_pytest_command(SUITE, ini_folder, arm),
+        f"--benchmark-json={json_path}",
+        "--benchmark-columns=median,iqr,rounds,iterations,ops",
+        *timing.pytest_args(),
+    ]
+    if save is not None:
+        command += [f"--benchmark-storage=file://{storage}", f"--benchmark-save={save}"]
+    if keyword is not None:
+        command += ["-k", keyword]
+    return command
+
+
+def run_benchmarks(
+    arm: ArmOptions,
+    name: str,
+    output_dir: Path,
+    timing: Timing,
+    *,
+    save: str | None = None,
+    keyword: str | None = None,
+) -> BenchOutcome:
+    """Run the benchmark suite on one arm and write its report files into ``output_dir``.
+
+    Args:
+        arm: the arm to time.
+        name: the arm's short name (the report files are ``benchmark-<name>.*``).
+        output_dir: the reports folder (saved runs go to its ``benchmarks/`` subfolder).
+        timing: timing options (see :meth:`Timing.for_mode`).
+        save: also keep the run in pytest-benchmark's storage under this name.
+        keyword: run only the benchmarks matching this pytest ``-k`` expression.
+
+    Raises:
+        BenchmarkOptionError: a ``save`` name that is not a portable file name.
+        OutputError: the output folder cannot be written.
+    """
+    if save is not None:
+        check_save_name(save)
+    output_dir = ensure_dir(output_dir.resolve())
+    paths = bench_paths(output_dir, name)
+    storage = output_dir / STORAGE_NAME
+    before = set(saved_runs(storage))
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=output_dir, prefix=".bench-"))
+    except OSError as exc:
+        raise OutputError(output_dir, exc.strerror or str(exc)) from None
+    raw = tmp / paths.json.name
+    try:
+        command = pytest_command(arm, raw, timing, storage, tmp, save=save, keyword=keyword)
+        status = subprocess.run(command, env=child_pytest_env(), check=False).returncode
+        added = tuple(sorted(set(saved_runs(storage)) - before))
+        if status != 0:
+            # pytest-benchmark saves even when checks fail; a failed run must not be compared.
+            for path in added:
+                path.unlink()
+            return BenchOutcome(status)
+        run = load_run(raw)
+        write_atomic(paths.markdown, render_bench_report(run, json_name=paths.json.name))
+        write_atomic(paths.chart, chart_png(run))
+        write_atomic(paths.json, raw.read_bytes())
+        return BenchOutcome(status, paths.markdown, paths.json, paths.chart, added)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

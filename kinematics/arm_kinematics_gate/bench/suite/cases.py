@@ -1,0 +1,128 @@
+"""The benchmarked cases: task targets, the sampled target set, the batch, FK batches."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, TypeVar
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+from pytest_benchmark.fixture import BenchmarkFixture
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import NoDecompositionError
+from arm_kinematics_gate.ik import (
+    AnalyticSolver,
+    IKResult,
+    PeerName,
+    Solver,
+    Target,
+    make_solver,
+    solver_name,
+)
+from arm_kinematics_gate.ik.peers import peer_unavailable
+from arm_kinematics_gate.model.task import TaskTarget
+
+# The sampled set: joint vectors drawn uniformly in the joint ranges from this generator
+# seed, mapped to targets by MuJoCo's FK, so every target is reachable.
+SAMPLED_SEED = 20_240_804
+SAMPLED_COUNT = 50
+
+# The throughput batch: 1,000 more FK-sampled position targets, from another seed.
+BATCH_SEED = 20_261_111
+BATCH_COUNT = 1_000
+
+# The tolerances of the growth table [m].
+TOLERANCES = (1e-6, 1e-8, 1e-10, 1e-12)
+
+# Targets per set when benchmarks are disabled (the default `pytest` smoke-runs every
+# benchmark once): the batch and the peers' sets run on this many, so the smoke run checks
+# each row's code path without paying for a thousand solves of a slow peer.
+SMOKE_COUNT = 5
+
+# Configurations of the batched hand FK (one call evaluates them all).
+FK_SEED = 7
+FK_BATCH = 1_000
+
+
+def bench_solver(name: str, arm: Arm, **params: Any) -> Solver:
+    """``make_solver``, or a skip saying why the solver cannot run on this arm.
+
+    A peer's package may not be installed (the skip names the extra); the arm's chain may
+    have no known analytic decomposition (the skip is the refusal's message).
+    """
+    key = solver_name(name)
+    if isinstance(key, PeerName) and (reason := peer_unavailable(key)) is not None:
+        pytest.skip(reason)
+    try:
+        return make_solver(key, arm, **params)
+    except NoDecompositionError as exc:
+        pytest.skip(str(exc))
+
+
+def task_pose(task_target: TaskTarget) -> Target:
+    """A task target's pose, or a skip when the target has no orientation."""
+    if task_target.rotation is None:
+        pytest.skip(f"target {task_target.name!r} has no orientation")
+    return Target(np.array(task_target.position), np.array(task_target.rotation))
+
+
+def best_output(solver: AnalyticSolver, target: Target, solution: Any) -> IKResult:
+    """The best output of one bare EAIK call, judged by MuJoCo FK (outside any timing).
+
+    A converged output if there is one (exact, inside the limits, within the tolerances),
+    else the one nearest the pose. A call with no output at all fails the benchmark.
+
+    Args:
+        solver: the analytic solver whose ``robot`` made the call.
+        target: the pose given to the call.
+        solution: the call's return value (an ``EAIK.IKSolution``).
+    """
+    judged = solver.judge_outputs(target, solution)
+    if not judged:
+        pytest.fail(f"the bare EAIK call gave no output for the pose {target}")
+    return min(
+        judged,
+        key=lambda r: (not r.converged, r.position_error, r.orientation_error or 0.0),
+    )
+
+
+T = TypeVar("T")
+
+
+def smoke_trimmed(benchmark: BenchmarkFixture, targets: Sequence[T]) -> Sequence[T]:
+    """The targets a set benchmark solves: the first :data:`SMOKE_COUNT` in an untimed run."""
+    return targets[:SMOKE_COUNT] if benchmark.disabled else targets
+
+
+def set_rounds(config: pytest.Config, *, share: int = 3) -> int:
+    """Rounds of a benchmark that solves a whole set per round: the minimum rounds / ``share``.
+
+    A set round lasts from a hundredth of a second (ours over 50 targets) to tens of seconds
+    (ikpy over 1,000), so these benchmarks take a fixed count instead of filling
+    pytest-benchmark's time budget; each round already averages over its set (the full run:
+    10 rounds of the 50 sampled targets, 3 of the 1,000-target batch with ``share=10``).
+    """
+    return max(1, int(config.getoption("benchmark_min_rounds")) // share)
+
+
+def solve_all(
+    solver: Solver, targets: Sequence[Target], seed: npt.ArrayLike | None
+) -> list[IKResult]:
+    """Solve every target from the same seed: one benchmark round of a set."""
+    return [solver.solve(target, seed) for target in targets]
+
+
+def solve_rounds(
+    benchmark: BenchmarkFixture,
+    rounds: int,
+    solver: Solver,
+    targets: Sequence[Target],
+    seed: npt.ArrayLike | None,
+) -> list[IKResult]:
+    """Time ``rounds`` rounds of :func:`solve_all` (one call each) and return the last results."""
+    results: list[IKResult] = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
+        solve_all, (solver, targets, seed), rounds=rounds
+    )
+    return results

@@ -1,0 +1,264 @@
+"""The arm fixtures of the shipped checks and benchmarks, and their parametrisation over arms.
+
+The conftests of :mod:`arm_kinematics_gate.checks` and :mod:`arm_kinematics_gate.bench.suite` import
+these, so the fixtures reach the checks and benchmarks alone, never the host repository's tests.
+Every test that takes ``arm_case`` runs once per configured arm, its id naming the arm; tests that
+take a task item (``task_target``, ``task_grid``, ``task_path``, ``task_region``) run once per arm
+and item of that arm's task table, the id naming both. Fixtures are session-scoped, so an arm is
+loaded once.
+
+Nothing here reads as green without checking: a run with no arm configured, a missing or broken
+spec and a malformed task table fail the tests of that arm; only an arm whose task table does
+not exist (or lists no item of that kind) skips the task tests, saying where it looked.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pytest
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.plugin import configured_arms
+from arm_kinematics_gate.config import ArmCase, ResolvedArm, resolve
+from arm_kinematics_gate.errors import KinematicsError
+from arm_kinematics_gate.model.spec_file import SpecFile
+from arm_kinematics_gate.model.task import TaskTable, find_task, task_path_for
+from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.model.workspace import outer_sphere
+from arm_kinematics_gate.verify.junit import RecordFigure
+
+# Stands in for the arm of a run that configured none, so its checks fail instead of being
+# skipped as an empty parameter set.
+NO_ARM = ArmCase("no-arm", None)
+
+# Task-item fixtures and the TaskTable attribute each one runs over.
+TASK_ITEMS = {
+    "task_target": "targets",
+    "task_grid": "grids",
+    "task_path": "paths",
+    "task_region": "regions",
+}
+
+
+@dataclass(frozen=True)
+class NoTaskItem:
+    """Stands in for the task items of an arm that has none, or whose table cannot be read.
+
+    Attributes:
+        reason: what is missing or wrong.
+        failure: True when the table exists but is malformed (the tests fail), False when
+            there is nothing to check (the tests skip).
+    """
+
+    reason: str
+    failure: bool
+
+
+def parametrize_arms(metafunc: pytest.Metafunc) -> None:
+    """Parametrise a test over the configured arms (and their task items, if it takes one).
+
+    Call it from a ``pytest_generate_tests`` hook.
+    """
+    arms = configured_arms(metafunc.config) or (NO_ARM,)
+    kind = next((name for name in TASK_ITEMS if name in metafunc.fixturenames), None)
+    if kind is not None:
+        pairs, ids = _task_pairs(arms, TASK_ITEMS[kind])
+        metafunc.parametrize(("arm_case", kind), pairs, ids=ids, indirect=True, scope="session")
+    elif "arm_case" in metafunc.fixturenames:
+        metafunc.parametrize(
+            "arm_case", arms, ids=[a.name for a in arms], indirect=True, scope="session"
+        )
+
+
+def _task_pairs(
+    arms: Sequence[ArmCase], attribute: str
+) -> tuple[list[tuple[ArmCase, Any]], list[str]]:
+    """Every (arm, task item) pair of one kind, with test ids ``<arm>-<item>``."""
+    pairs: list[tuple[ArmCase, Any]] = []
+    ids: list[str] = []
+    kind = attribute.removesuffix("s")
+    for case in arms:
+        items: Sequence[Any]
+        if case.spec is None:
+            items = [NoTaskItem("no spec file, so no task table beside it", failure=False)]
+        else:
+            try:
+                table = find_task(case.spec)
+            except KinematicsError as exc:
+                items = [NoTaskItem(str(exc), failure=True)]
+            else:
+                where = task_path_for(case.spec)
+                if table is None:
+                    items = [NoTaskItem(f"no task table (looked for {where})", failure=False)]
+                else:
+                    found = getattr(table, attribute)
+                    items = found or [NoTaskItem(f"{where} lists no {kind}", failure=False)]
+        for item in items:
+            pairs.append((case, item))
+            label = f"no-{kind}" if isinstance(item, NoTaskItem) else item.name
+            ids.append(f"{case.name}-{label}")
+    return pairs, ids
+
+
+def drop_redundant_task_skips(items: list[pytest.Item]) -> None:
+    """Drop the task tests past the first, per test function and arm, that would only skip.
+
+    A test parametrised by solver as well as by task item would otherwise skip once per
+    solver for an arm without a task table; the one kept says why. They are not reported as
+    deselected: nobody deselected them, there is nothing to check. Call it from
+    ``pytest_collection_modifyitems``.
+    """
+    seen: set[tuple[object, str]] = set()
+    dropped = []
+    for item in items:
+        callspec = getattr(item, "callspec", None)
+        if callspec is None:
+            continue
+        skipped = [
+            v for k, v in callspec.params.items() if k in TASK_ITEMS and isinstance(v, NoTaskItem)
+        ]
+        if not skipped or skipped[0].failure:
+            continue
+        key = (getattr(item, "function", None), callspec.params["arm_case"].name)
+        if key in seen:
+            dropped.append(item)
+        seen.add(key)
+    if dropped:
+        items[:] = [item for item in items if item not in dropped]
+
+
+def _task_item(request: pytest.FixtureRequest) -> Any:
+    item = request.param
+    if isinstance(item, NoTaskItem):
+        if item.failure:
+            pytest.fail(item.reason, pytrace=False)
+        pytest.skip(item.reason)
+    return item
+
+
+@pytest.fixture(scope="session")
+def arm_case(request: pytest.FixtureRequest) -> ArmCase:
+    """The arm as configured (one parameter per arm of the run)."""
+    case: ArmCase = request.param
+    if case is NO_ARM:
+        pytest.fail(
+            "no arm configured: list its spec in [tool.kinematics] specs of pyproject.toml "
+            "(kinematics init MJCF --ee NAME does it) or pass --spec",
+            pytrace=False,
+        )
+    return case
+
+
+@pytest.fixture(scope="session")
+def resolved_arm(arm_case: ArmCase) -> ResolvedArm:
+    """The arm's spec file read, its MJCF and end effector decided."""
+    try:
+        return resolve(arm_case)
+    except KinematicsError as exc:
+        pytest.fail(f"arm {arm_case.name!r}: {exc}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def arm(resolved_arm: ResolvedArm) -> Arm:
+    """The arm, loaded once: compiled model, extracted spec and the three FKs."""
+    try:
+        return Arm.load(resolved_arm.mjcf, resolved_arm.end_effector)
+    except KinematicsError as exc:
+        pytest.fail(f"arm {resolved_arm.name!r}: {exc}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def reviewed_spec_file(resolved_arm: ResolvedArm) -> SpecFile:
+    """The reviewed spec file the MJCF is gated against (a failure when there is none)."""
+    if resolved_arm.spec_file is None:
+        pytest.fail(
+            f"arm {resolved_arm.name!r} has no reviewed spec: make one with "
+            f"`kinematics init {resolved_arm.mjcf} --ee {resolved_arm.end_effector}`, review "
+            "and commit it, then pass it with --spec or list it in [tool.kinematics] specs",
+            pytrace=False,
+        )
+    return resolved_arm.spec_file
+
+
+@pytest.fixture(scope="session")
+def reviewed_spec(reviewed_spec_file: SpecFile) -> KinematicSpec:
+    """The reviewed, committed kinematics."""
+    return reviewed_spec_file.spec
+
+
+@pytest.fixture(scope="session")
+def task_table(arm_case: ArmCase) -> TaskTable | None:
+    """The arm's task table, or None when it has none (a malformed one fails)."""
+    if arm_case.spec is None:
+        return None
+    try:
+        return find_task(arm_case.spec)
+    except KinematicsError as exc:
+        pytest.fail(f"arm {arm_case.name!r}: {exc}", pytrace=False)
+
+
+@pytest.fixture(scope="session")
+def task_target(request: pytest.FixtureRequest) -> Any:
+    """One named target of the arm's task table.
+
+    Returns:
+        A :class:`~arm_kinematics_gate.model.task.TaskTarget`.
+    """
+    return _task_item(request)
+
+
+@pytest.fixture(scope="session")
+def task_grid(request: pytest.FixtureRequest) -> Any:
+    """One named grid of the arm's task table.
+
+    Returns:
+        A :class:`~arm_kinematics_gate.model.task.TaskGrid`.
+    """
+    return _task_item(request)
+
+
+@pytest.fixture(scope="session")
+def task_path(request: pytest.FixtureRequest) -> Any:
+    """One straight path of the arm's task table.
+
+    Returns:
+        A :class:`~arm_kinematics_gate.model.task.TaskPath`.
+    """
+    return _task_item(request)
+
+
+@pytest.fixture(scope="session")
+def task_region(request: pytest.FixtureRequest) -> Any:
+    """One segment box of the arm's task table.
+
+    Returns:
+        A :class:`~arm_kinematics_gate.model.task.TaskRegion`.
+    """
+    return _task_item(request)
+
+
+@pytest.fixture(scope="session")
+def workspace(arm: Arm) -> tuple[np.ndarray, float]:
+    """Centre [m] and radius [m] of the arm's outer workspace sphere (skips if unbounded)."""
+    centre, radius = outer_sphere(arm.spec)
+    if not np.isfinite(radius):
+        pytest.skip("the workspace is unbounded (an unlimited slide joint on the chain)")
+    return centre, radius
+
+
+@pytest.fixture
+def record_figure(request: pytest.FixtureRequest) -> RecordFigure:
+    """Record a measured figure on the test (a JUnit property ``kinematics verify`` reports).
+
+    Unlike pytest's ``record_property`` it does not warn under the ``xunit2`` JUnit family,
+    which still writes the properties.
+    """
+
+    def record(name: str, value: object) -> None:
+        request.node.user_properties.append((name, value))
+
+    return record

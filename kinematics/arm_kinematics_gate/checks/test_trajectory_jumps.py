@@ -1,0 +1,114 @@
+"""Trajectories do not make the joints jump: the jump limit on the arm's own region.
+
+Every arm gets this check, with or without a task table: the region is a box chosen from the
+arm's own conditioning (:func:`arm_kinematics_gate.trajectory.region.find_jump_region`), and the
+per-step bound follows from it. On a straight segment solved every ``spacing`` metres, the
+minimum-norm step moves the joints by at most ``spacing / sigma_min`` (``sigma_min`` the
+smallest singular value of the position Jacobian over the region); the bound adds a 10 %
+margin for second-order effects and for the solver's null-space push away from the joint
+limits. A step above it is a jump: the solver left the branch it was following.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given
+from hypothesis import strategies as st
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.profiles import budget, check_settings
+from arm_kinematics_gate.checks.strategies import box_points
+from arm_kinematics_gate.errors import KinematicsError
+from arm_kinematics_gate.ik import SolverName, make_solver
+from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straight_line
+from arm_kinematics_gate.trajectory.region import JumpRegion, find_jump_region
+from arm_kinematics_gate.verify.junit import RecordFigure
+
+# Segments are 5 cm long at least (shorter ones on a box too small for that: half its edge).
+SHORTEST_SEGMENT_M = 0.05
+# Every waypoint reached to this (MuJoCo FK); the solver's own tolerance is 1e-9 m.
+WAYPOINT_TOLERANCE_M = 1e-6
+
+
+@pytest.fixture(scope="session")
+def jump_region(arm: Arm) -> JumpRegion:
+    """The arm's jump region, found once per arm; none found is a failure, never a skip."""
+    try:
+        return find_jump_region(arm)
+    except KinematicsError as exc:
+        pytest.fail(str(exc), pytrace=False)
+
+
+@dataclass
+class JumpTally:
+    """What the examples of one run of the property measured, over all its examples."""
+
+    segments: int = 0
+    worst_step_deg: float = 0.0
+    worst_error_m: float = 0.0
+
+
+@pytest.fixture
+def jump_tally(jump_region: JumpRegion, record_figure: RecordFigure) -> Iterator[JumpTally]:
+    """A tally the examples add to; the region, its bound and the tally become figures."""
+    tally = JumpTally()
+    yield tally
+    record_figure("jump_region_box_m", jump_region.box)
+    record_figure(
+        "jump_region_home_deg", [round(float(v), 2) for v in np.degrees(jump_region.home)]
+    )
+    record_figure("jump_region_sigma_min_m_per_rad", jump_region.sigma_min)
+    record_figure("jump_first_order_step_deg", jump_region.first_order_deg)
+    record_figure("jump_null_space_push_deg", math.degrees(jump_region.push))
+    record_figure("jump_step_bound_deg", jump_region.bound_deg)
+    record_figure("jump_segments", tally.segments)
+    record_figure("jump_worst_step_deg", tally.worst_step_deg)
+    record_figure("jump_worst_waypoint_error_m", tally.worst_error_m)
+
+
+# The tally is function-scoped on purpose: it gathers every example of one run.
+@check_settings(
+    max_examples=budget(dev=10, ci=25, thorough=500),
+    suppress_health_check=[
+        *check_settings().suppress_health_check,
+        HealthCheck.function_scoped_fixture,
+    ],
+)
+@given(data=st.data())
+def test_straight_segments_in_the_arms_own_region_never_jump(
+    arm: Arm, jump_region: JumpRegion, jump_tally: JumpTally, data: st.DataObject
+) -> None:
+    """Random segments in the arm's own region: steps under its conditioning bound, TCP 1e-6 m."""
+    region = jump_region
+    start = data.draw(box_points(region.lower, region.upper), label="start")
+    end = data.draw(box_points(region.lower, region.upper), label="end")
+    shortest = min(SHORTEST_SEGMENT_M, float(region.size.min()) / 2)
+    assume(float(np.linalg.norm(end - start)) >= shortest)
+    path = straight_line(start, end, region.spacing)
+    # Seeded from home, each waypoint from the previous solution: the path stays on its branch.
+    solver = make_solver(SolverName.OURS, arm, continuity=True)
+    results = solve_path(solver, path, region.home)
+    steps = joint_jumps(arm.spec, [r.q for r in results]).norm_deg
+    errors = [
+        float(np.linalg.norm(arm.mujoco.position(r.q) - p))
+        for r, p in zip(results, path, strict=True)
+    ]
+    jump_tally.segments += 1
+    jump_tally.worst_step_deg = max(jump_tally.worst_step_deg, float(steps.max()))
+    jump_tally.worst_error_m = max(jump_tally.worst_error_m, max(errors))
+    worst = int(np.argmax(steps))
+    assert steps[worst] < region.bound_deg, (
+        f"a jump: step {worst + 1} of {len(steps)} moves the hinges {steps[worst]:.3f} deg "
+        f"(norm), over the bound {region.bound_deg:.3f} deg. Where the bound comes from: "
+        f"{region.statement}"
+    )
+    far = int(np.argmax(errors))
+    assert errors[far] <= WAYPOINT_TOLERANCE_M, (
+        f"waypoint {far} of {len(path)} missed by {errors[far]:.3g} m (MuJoCo FK), over "
+        f"{WAYPOINT_TOLERANCE_M:g} m"
+    )

@@ -1,0 +1,315 @@
+"""The arms a repository checks: ``[tool.kinematics]`` in its ``pyproject.toml``.
+
+A repository names its arms by their reviewed spec files, and nothing else::
+
+    [tool.kinematics]
+    specs = ["models/ur5e.kinematics.toml", "models/ur5e_gripper.kinematics.toml"]
+
+Each spec file names the MJCF it belongs to and the end effector (see
+:mod:`arm_kinematics_gate.model.spec_file`), so a spec alone names an arm. Paths are relative to the
+``pyproject.toml``. An :class:`ArmCase` is what the configuration says; reading the spec file
+is deferred to :func:`resolve`, so a missing or broken spec fails the checks of that arm
+(never the collection of somebody else's tests).
+
+The pytest plugin reads the table once :func:`arm_kinematics_gate.table.has_arm_table` finds
+one; the spec file's reader (numpy) is imported when :func:`resolve` needs it.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tomllib
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.files import write_atomic
+from arm_kinematics_gate.table import SPECS_KEY, TABLE
+
+if TYPE_CHECKING:
+    from arm_kinematics_gate.model.spec_file import SpecFile
+
+# The file name ending of a reviewed spec: ``<arm>.kinematics.toml``.
+SPEC_SUFFIX = ".kinematics.toml"
+
+
+@dataclass(frozen=True)
+class ArmCase:
+    """One arm to check, as the configuration or the command line names it.
+
+    Attributes:
+        name: short name, unique among the configured arms; every check's test id carries it.
+        spec: the reviewed spec file, or None when only an MJCF was named (the gate then fails).
+        mjcf: the MJCF file, or None to take the one the spec names.
+        end_effector: site or body name, or None to take the spec's.
+    """
+
+    name: str
+    spec: Path | None
+    mjcf: Path | None = None
+    end_effector: str | None = None
+
+
+@dataclass(frozen=True)
+class ResolvedArm:
+    """An arm with its spec file read and its MJCF and end effector decided.
+
+    Attributes:
+        name: the arm's short name.
+        mjcf: the MJCF file.
+        end_effector: site or body name.
+        spec_file: the reviewed spec file, or None when there is none.
+    """
+
+    name: str
+    mjcf: Path
+    end_effector: str
+    spec_file: SpecFile | None
+
+
+def read_pyproject(path: Path) -> tuple[ArmCase, ...]:
+    """The arms listed in ``[tool.kinematics] specs`` of a ``pyproject.toml``.
+
+    Args:
+        path: the ``pyproject.toml``; spec paths in it are relative to its folder.
+
+    Returns:
+        One case per listed spec, in order; empty when the file or the table is absent.
+
+    Raises:
+        ConfigError: the file is not TOML, or ``specs`` is not a list of paths.
+    """
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return ()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(path, "file", f"cannot read it ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(path, "file", f"not valid TOML ({exc})") from None
+    tool = doc.get("tool", {})
+    if not isinstance(tool, dict):
+        raise ConfigError(path, "tool", "must be a table")
+    table = tool.get(TABLE)
+    if table is None:
+        return ()
+    if not isinstance(table, dict):
+        raise ConfigError(path, f"tool.{TABLE}", "must be a table")
+    unknown = sorted(set(table) - {SPECS_KEY})
+    if unknown:
+        raise ConfigError(
+            path, f"tool.{TABLE}", f"unknown key(s) {', '.join(map(repr, unknown))}; valid: specs"
+        )
+    specs = table.get(SPECS_KEY, [])
+    if not (isinstance(specs, list) and all(isinstance(s, str) and s.strip() for s in specs)):
+        raise ConfigError(
+            path, f"tool.{TABLE}.{SPECS_KEY}", f"must be a list of spec file paths, got {specs!r}"
+        )
+    paths = [path.parent / s for s in specs]
+    duplicated = sorted(s for s, n in Counter(p.resolve() for p in paths).items() if n > 1)
+    if duplicated:
+        raise ConfigError(path, f"tool.{TABLE}.{SPECS_KEY}", f"lists {duplicated[0]} twice")
+    names = arm_names(paths, path.parent)
+    return tuple(ArmCase(name, spec) for name, spec in zip(names, paths, strict=True))
+
+
+def options_arm(
+    spec: Path | None, mjcf: Path | None, end_effector: str | None, root: Path
+) -> ArmCase | None:
+    """The arm ``--spec`` / ``--mjcf`` / ``--ee`` name (pytest's or ``kinematics bench``'s).
+
+    Args:
+        spec: the spec file given, or None.
+        mjcf: the MJCF file given, or None.
+        end_effector: the end effector given, or None.
+        root: the folder arm names are made relative to (the working directory).
+
+    Returns:
+        The arm, or None when no option names one.
+
+    Raises:
+        ConfigError: ``--mjcf`` without ``--ee`` (and no spec), or ``--ee`` alone.
+    """
+    if spec is None and (mjcf is None) != (end_effector is None):
+        raise ConfigError(
+            mjcf or ".",
+            "arguments",
+            "--mjcf needs --ee NAME and --ee needs --mjcf (or --spec, which names both)",
+        )
+    if spec is not None:
+        return ArmCase(arm_names([spec], root)[0], spec, mjcf, end_effector)
+    if mjcf is not None:
+        # No spec: nothing is gated; the checks that need one say so.
+        return ArmCase(mjcf.stem, None, mjcf, end_effector)
+    return None
+
+
+def spec_stem(path: str | Path) -> str:
+    """``ur5e`` for ``models/ur5e.kinematics.toml`` (``arm`` for ``arm.toml``)."""
+    name = Path(path).name
+    for suffix in (SPEC_SUFFIX, ".toml"):
+        if name.endswith(suffix) and len(name) > len(suffix):
+            return name[: -len(suffix)]
+    return name
+
+
+def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
+    """Short names of arms by their spec files: the stem, or the relative path where stems clash.
+
+    Args:
+        specs: the spec files.
+        root: the folder the paths are shown relative to when two stems are equal.
+    """
+    stems = [spec_stem(p) for p in specs]
+    clash = {s for s, n in Counter(stems).items() if n > 1}
+    names = []
+    for stem, path in zip(stems, specs, strict=True):
+        if stem not in clash:
+            names.append(stem)
+            continue
+        try:
+            relative = path.resolve().parent.relative_to(root.resolve()).as_posix()
+        except ValueError:
+            relative = path.resolve().parent.as_posix()
+        names.append(f"{relative}/{stem}".replace("/", "-").strip("-"))
+    return names
+
+
+def resolve(case: ArmCase) -> ResolvedArm:
+    """Read an arm's spec file and decide its MJCF and end effector.
+
+    The command line's ``--mjcf`` / ``--ee`` win over what the spec names.
+
+    Raises:
+        SpecFormatError: the spec file is missing or malformed.
+        ConfigError: neither the case nor its spec names an MJCF, or an end effector.
+    """
+    # Imported here: numpy and the spec types load only once an arm is resolved.
+    from arm_kinematics_gate.model.spec_file import read_spec_file
+
+    spec_file = None if case.spec is None else read_spec_file(case.spec)
+    mjcf = case.mjcf or (spec_file.mjcf if spec_file is not None else None)
+    if mjcf is None:
+        raise ConfigError(
+            case.spec or Path("."),
+            "mjcf",
+            f"arm {case.name!r}: the spec names no MJCF file; regenerate it with "
+            "`kinematics init MJCF --ee NAME --force` or pass --mjcf",
+        )
+    end_effector = case.end_effector or (
+        spec_file.spec.end_effector if spec_file is not None else None
+    )
+    if end_effector is None:
+        raise ConfigError(mjcf, "end effector", f"arm {case.name!r}: pass --ee NAME")
+    return ResolvedArm(case.name, mjcf, end_effector, spec_file)
+
+
+def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:
+    """List a spec file in ``[tool.kinematics] specs``, keeping every other byte of the file.
+
+    The file is created when missing, the table appended when absent, and the path added to
+    the end of an existing ``specs`` array; the edited text is read back and must hold exactly
+    the old document plus the new entry, or nothing is written.
+
+    Args:
+        pyproject: the ``pyproject.toml`` to edit.
+        spec: the spec file (recorded relative to the pyproject's folder, ``/``-separated).
+
+    Returns:
+        True when the file changed, False when the spec was listed already.
+
+    Raises:
+        ConfigError: the file is not TOML, or its ``[tool.kinematics]`` is written in a form
+            (inline table, dotted keys, a multi-line array with comments after the last entry)
+            this edit does not rewrite; the message says what to add by hand.
+        OutputError: the file cannot be written.
+    """
+    entry = Path(os.path.relpath(spec.resolve(), pyproject.resolve().parent)).as_posix()
+    old = pyproject.read_text(encoding="utf-8") if pyproject.exists() else ""
+    try:
+        doc = tomllib.loads(old)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(pyproject, "file", f"not valid TOML ({exc})") from None
+    listed = read_pyproject(pyproject) if old else ()
+    if any(case.spec is not None and case.spec.resolve() == spec.resolve() for case in listed):
+        return False
+    by_hand = f"add {entry!r} to [tool.kinematics] specs by hand"
+    table = doc.get("tool", {}).get(TABLE)
+    if table is None:
+        separator = "" if not old else ("\n" if old.endswith("\n") else "\n\n")
+        new: str | None = f'{old}{separator}[tool.{TABLE}]\n{SPECS_KEY} = ["{entry}"]\n'
+    else:
+        new = _append_to_specs(old, entry)
+    if new is None:
+        raise ConfigError(pyproject, f"tool.{TABLE}", f"cannot edit it in place: {by_hand}")
+    expected = [*(table or {}).get(SPECS_KEY, []), entry]
+    reread = tomllib.loads(new)
+    if reread.get("tool", {}).get(TABLE, {}).get(SPECS_KEY) != expected or _without_specs(
+        reread
+    ) != _without_specs(doc):
+        raise ConfigError(pyproject, f"tool.{TABLE}", f"the edit would change more: {by_hand}")
+    write_atomic(pyproject, new)
+    return True
+
+
+_TABLE_HEADER = re.compile(rf"^\[tool\.{TABLE}\][ \t]*(#[^\n]*)?$", re.M)
+_NEXT_HEADER = re.compile(r"^\[", re.M)
+_SPECS_ARRAY = re.compile(rf"^{SPECS_KEY}[ \t]*=[ \t]*\[(?P<body>[^\]]*)\]", re.M)
+
+
+def _append_to_specs(text: str, entry: str) -> str | None:
+    """``text`` with ``entry`` added to the ``specs`` array of its ``[tool.kinematics]`` header.
+
+    None when the table is not written as a ``[tool.kinematics]`` header or its ``specs`` is
+    not a plain array this can extend.
+    """
+    header = _TABLE_HEADER.search(text)
+    if header is None:
+        return None
+    following = _NEXT_HEADER.search(text, header.end())
+    end = len(text) if following is None else following.start()
+    section = text[header.end() : end]
+    array = _SPECS_ARRAY.search(section)
+    quoted = f'"{entry}"'
+    if array is None:
+        # No specs key yet: it goes right under the header.
+        at = header.end()
+        return f"{text[:at]}\n{SPECS_KEY} = [{quoted}]{text[at:]}"
+    body = array.group("body")
+    if "#" in body:
+        return None
+    stripped = body.rstrip()
+    if not stripped.strip():
+        new_body = quoted
+    elif "\n" in body:
+        indent = re.search(r"\n([ \t]*)\S", body)
+        pad = indent.group(1) if indent else "    "
+        comma = "" if stripped.endswith(",") else ","
+        new_body = f"{stripped}{comma}\n{pad}{quoted},\n"
+    else:
+        comma = "" if stripped.endswith(",") else ","
+        new_body = f"{stripped}{comma} {quoted}"
+    start = header.end() + array.start("body")
+    stop = header.end() + array.end("body")
+    return text[:start] + new_body + text[stop:]
+
+
+def _without_specs(doc: dict[str, object]) -> dict[str, object]:
+    """The document with ``[tool.kinematics] specs`` removed (an empty table dropped)."""
+    tool = dict(doc.get("tool", {}))  # type: ignore[call-overload]
+    table = dict(tool.get(TABLE, {}))
+    table.pop(SPECS_KEY, None)
+    if table:
+        tool[TABLE] = table
+    else:
+        tool.pop(TABLE, None)
+    out = dict(doc)
+    if tool:
+        out["tool"] = tool
+    else:
+        out.pop("tool", None)
+    return out

@@ -1,0 +1,133 @@
+"""Inverse kinematics: every solver behind one interface, every result judged by MuJoCo FK.
+
+``make_solver(name, arm, **params).solve(target, seed) -> IKResult``; the names are
+:class:`SolverName`. See :mod:`arm_kinematics_gate.ik.ours` for this project's iterative solver and
+:mod:`arm_kinematics_gate.ik.analytic` for the closed-form one (every branch of a pose); the field's
+solvers, :class:`PeerName`, are in :mod:`arm_kinematics_gate.ik.peers` (pinocchio, mink: the
+optional extra ``[peers]``).
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from typing import Any
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import SolverParameterError, UnknownSolverError
+from arm_kinematics_gate.ik.analytic import AnalyticSolver, Branch, PoseSolutions
+from arm_kinematics_gate.ik.base import Solver, default_seed
+from arm_kinematics_gate.ik.dls import DLSSolver, JacobianSource
+from arm_kinematics_gate.ik.ikpy_solver import IkpyMode, IkpySolver
+from arm_kinematics_gate.ik.names import AnyName, PeerName, SolverName
+from arm_kinematics_gate.ik.ours import OurSolver
+from arm_kinematics_gate.ik.peers.mink_ik import MinkSolver
+from arm_kinematics_gate.ik.peers.pinocchio_clik import PinocchioSolver
+from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.target import Target
+
+# ikpy adds its regularisation term to every residual, so any weight biases the solution; 1e-8
+# is the largest power of ten that still meets the suite's 1e-6 m on the chapter's targets
+# (1e-7 gives 1.7e-6 m). The trajectory report measures larger weights too.
+IKPY_REGULARIZATION = 1e-8
+
+__all__ = [
+    "IKPY_REGULARIZATION",
+    "AnalyticSolver",
+    "Branch",
+    "DLSSolver",
+    "IKResult",
+    "IkpyMode",
+    "IkpySolver",
+    "JacobianSource",
+    "MinkSolver",
+    "OurSolver",
+    "PeerName",
+    "PinocchioSolver",
+    "PoseSolutions",
+    "Solver",
+    "SolverName",
+    "Target",
+    "default_seed",
+    "evaluate",
+    "make_solver",
+    "solver_name",
+]
+
+
+def _factories(arm: Arm) -> dict[AnyName, Callable[..., Solver]]:
+    return {
+        SolverName.IKPY: lambda **p: IkpySolver(arm, IkpyMode.POSITION, **p),
+        SolverName.IKPY_POSE: lambda **p: IkpySolver(arm, IkpyMode.POSE, **p),
+        SolverName.IKPY_REGULARIZED: lambda regularization=IKPY_REGULARIZATION, **p: IkpySolver(
+            arm, IkpyMode.POSITION, regularization=regularization, **p
+        ),
+        SolverName.DLS_NUMERIC: lambda **p: DLSSolver(arm, JacobianSource.NUMERIC, **p),
+        SolverName.DLS_MUJOCO: lambda **p: DLSSolver(arm, JacobianSource.MUJOCO, **p),
+        SolverName.OURS: lambda **p: OurSolver(arm, **p),
+        SolverName.ANALYTIC: lambda **p: AnalyticSolver(arm, **p),
+        PeerName.PINOCCHIO: lambda **p: PinocchioSolver(arm, **p),
+        PeerName.MINK: lambda **p: MinkSolver(arm, **p),
+    }
+
+
+# Constructor keywords a solver name does not expose (its identity fixes them).
+_FIXED: dict[AnyName, tuple[type, frozenset[str]]] = {
+    SolverName.IKPY: (IkpySolver, frozenset({"regularization"})),
+    SolverName.IKPY_POSE: (IkpySolver, frozenset({"regularization"})),
+    SolverName.IKPY_REGULARIZED: (IkpySolver, frozenset()),
+    SolverName.DLS_NUMERIC: (DLSSolver, frozenset()),
+    SolverName.DLS_MUJOCO: (DLSSolver, frozenset({"difference_step"})),
+    SolverName.OURS: (OurSolver, frozenset()),
+    SolverName.ANALYTIC: (AnalyticSolver, frozenset()),
+    PeerName.PINOCCHIO: (PinocchioSolver, frozenset()),
+    PeerName.MINK: (MinkSolver, frozenset()),
+}
+
+
+def solver_parameters(name: AnyName) -> list[str]:
+    """Keyword parameters ``make_solver`` accepts for a solver."""
+    cls, fixed = _FIXED[name]
+    params = inspect.signature(cls).parameters.values()
+    return sorted(p.name for p in params if p.kind is p.KEYWORD_ONLY and p.name not in fixed)
+
+
+def solver_name(name: AnyName | str) -> AnyName:
+    """The solver or peer of a name.
+
+    Raises:
+        UnknownSolverError: no such solver (the message lists every solver and peer).
+    """
+    for kind in (SolverName, PeerName):
+        try:
+            return kind(name)
+        except ValueError:
+            continue
+    raise UnknownSolverError(str(name), [*SolverName, *PeerName])
+
+
+def make_solver(name: AnyName | str, arm: Arm, **params: Any) -> Solver:
+    """Build a solver by name.
+
+    Args:
+        name: a :class:`SolverName` or :class:`PeerName` value, e.g. ``"ours"``, ``"ikpy"``
+            or ``"pinocchio"``.
+        arm: the arm to solve for.
+        **params: solver parameters (tolerance, max_iterations, damping, ...).
+
+    Raises:
+        UnknownSolverError: no such solver (the message lists them).
+        SolverParameterError: an unknown parameter name or an invalid value.
+        SolverUnavailableError: a peer whose optional extra is not installed.
+    """
+    key = solver_name(name)
+    valid = solver_parameters(key)
+    for param in params:
+        if param not in valid:
+            raise SolverParameterError(
+                key,
+                param,
+                params[param],
+                f"it is not a parameter of this solver (valid: {', '.join(valid)})",
+            )
+    return _factories(arm)[key](**params)

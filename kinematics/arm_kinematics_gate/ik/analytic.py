@@ -1,0 +1,732 @@
+"""Closed-form IK by subproblem decomposition (EAIK): every solution of a pose, in microseconds.
+
+EAIK (Ostermeier, Kuelz, Althoff, "Automatic Geometric Decomposition for Analytical Inverse
+Kinematics", IEEE RA-L 10(10), 2025) remodels a revolute chain from its joint axes and, when
+the axes intersect or are parallel in one of the known patterns (a spherical wrist, three
+parallel axes, ...), solves a pose by pre-solved geometric subproblems: every branch at once.
+
+The decomposition is built from the extracted spec: each joint's axis and anchor in the world
+frame at the reference configuration (every joint at its ``ref``, where the spec's frames are
+the bodies' rest frames) and the end effector's pose there. EAIK measures its angles from that
+configuration, so ``q = theta + reference``.
+
+What the solver adds to EAIK's raw output:
+
+- every in-range representative ``q + 2 pi k`` of a branch is a solution (a +-2 pi joint holds
+  each branch twice); unlimited joints are wrapped to one value, in [-pi, pi); a branch with no
+  representative inside the limits is reported once, outside them;
+- least-squares outputs (EAIK's nearest approximation where a subproblem has no exact solution)
+  are kept, flagged, and never reported converged;
+- outputs within 1e-6 rad of each other are one branch (a singularity's square root splits one
+  configuration into two about 1.5e-8 rad apart);
+- every solution is judged by MuJoCo FK (:func:`~arm_kinematics_gate.ik.result.evaluate`).
+
+7-joint arms are solved with a joint locked (``lock={"joint7": 0.0}``). Arms with slide joints,
+a number of free joints other than six, or no known decomposition are refused with
+:class:`~arm_kinematics_gate.errors.NoDecompositionError`, which names the kinematic family found
+(:mod:`arm_kinematics_gate.ik.decomposition` builds the chain EAIK solves, or says why it cannot).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import operator
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import SolverParameterError, TargetError
+from arm_kinematics_gate.ik.base import checked_seed, default_seed, require_positive
+from arm_kinematics_gate.ik.decomposition import decompose
+from arm_kinematics_gate.ik.names import SolverName
+from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult, evaluate, evaluate_many
+from arm_kinematics_gate.ik.target import Target
+from arm_kinematics_gate.model.types import KinematicSpec
+
+TWO_PI = 2 * math.pi
+# ||R_a - R_b||_F = 2 sqrt(2) sin(angle / 2) (transforms.rotation_angle).
+_CHORD_PER_SIN = 2 * math.sqrt(2)
+# A joint moved a turn further from the seed than its nearest turn is at least pi from it; a
+# shade under pi^2 allows for the round-off of the squared steps.
+_TURN_SQUARED = math.pi**2 - 1e-9
+# Outputs closer than this (largest joint difference, modulo 2 pi) are one branch: at a
+# singular pose a subproblem's square root splits one configuration into two about
+# sqrt(eps) = 1.5e-8 rad apart (q5 = +-1.49e-8 at the CX4's wrist singularity); distinct
+# branches away from singularities are radians apart.
+DUPLICATE_RAD = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class Branch:
+    """One branch of a pose: a solution up to whole turns of its joints.
+
+    Attributes:
+        index: position in :attr:`PoseSolutions.branches` (exact branches first).
+        q: (n,) the branch's configuration, every unlocked hinge in [-pi, pi) [rad].
+        least_squares: EAIK's approximation where no exact solution exists (never converged).
+        solutions: every in-range representative of the branch, judged by MuJoCo FK; when
+            none is in range, the configuration ``q`` alone, outside the limits.
+    """
+
+    index: int
+    q: np.ndarray
+    least_squares: bool
+    solutions: tuple[IKResult, ...]
+
+    @property
+    def within_limits(self) -> bool:
+        """Whether a representative of the branch lies inside every joint range."""
+        return any(s.within_bounds for s in self.solutions)
+
+
+@dataclass(frozen=True, eq=False)
+class PoseSolutions:
+    """Every analytic solution of one pose.
+
+    Attributes:
+        target: the pose.
+        family: EAIK's kinematic family of the arm.
+        branches: exact branches, then least-squares outputs.
+    """
+
+    target: Target
+    family: str
+    branches: tuple[Branch, ...]
+
+    @property
+    def exact(self) -> tuple[Branch, ...]:
+        """The branches that are exact solutions (not least-squares outputs)."""
+        return tuple(b for b in self.branches if not b.least_squares)
+
+    @property
+    def solutions(self) -> tuple[IKResult, ...]:
+        """Every solution of every branch, in branch order."""
+        return tuple(s for b in self.branches for s in b.solutions)
+
+    @property
+    def converged(self) -> tuple[IKResult, ...]:
+        """The solutions that reach the pose within the tolerances, inside the limits."""
+        return tuple(s for s in self.solutions if s.converged)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        """JSON-ready values: counts, and a ``solutions`` list (each with its branch)."""
+        exact = self.exact
+        return {
+            "family": self.family,
+            "branches": len(exact),
+            "branches_within_limits": sum(b.within_limits for b in exact),
+            "least_squares_outputs": len(self.branches) - len(exact),
+            "solutions": [
+                {**s.to_json_dict(), "branch": b.index, "least_squares": b.least_squares}
+                for b in self.branches
+                for s in b.solutions
+            ],
+        }
+
+
+def wrap(angles: npt.ArrayLike) -> np.ndarray:
+    """Angles moved by whole turns into [-pi, pi) [rad]."""
+    return np.remainder(np.asarray(angles, float) + math.pi, TWO_PI) - math.pi
+
+
+def branch_distance(a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
+    """Largest joint difference of configurations modulo whole turns [rad] (broadcasts)."""
+    return np.max(np.abs(wrap(np.asarray(a, float) - np.asarray(b, float))), axis=-1)
+
+
+def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
+    """Largest joint difference of configurations [rad], unlimited hinges modulo whole turns.
+
+    A limited joint's values are compared as they are (q and q + 2 pi are different
+    solutions there); an unlimited joint's modulo 2 pi (its solutions are wrapped to one).
+
+    Args:
+        spec: the chain.
+        a: (..., n) joint values [rad].
+        b: (..., n) joint values [rad] (broadcasts against a).
+    """
+    diff = np.asarray(a, float) - np.asarray(b, float)
+    unlimited = ~(np.isfinite(spec.lower) & np.isfinite(spec.upper))
+    return np.max(np.abs(np.where(unlimited, wrap(diff), diff)), axis=-1)
+
+
+class AnalyticSolver:
+    """Closed-form pose IK (EAIK) with every branch, judged by MuJoCo FK.
+
+    ``solve`` returns the converged solution nearest the seed (the fast path, one MuJoCo
+    judgement in the usual case); ``solve_all`` returns every solution of every branch. A
+    solver reuses its own buffers and ``MjData`` on every solve: one solver per thread.
+
+    Args:
+        arm: the arm (revolute joints only; six free joints after ``lock``).
+        tolerance: position tolerance [m] (default 1e-9).
+        orientation_tolerance: orientation tolerance [rad] (default 1e-9).
+        lock: joints held at a value [rad], by name: one joint of a 7-joint arm.
+
+    Attributes:
+        robot: the EAIK robot (``robot.calculate_IK(pose)`` is the bare call this wraps).
+        axis_signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed
+            (:func:`~arm_kinematics_gate.ik.decomposition.axis_signs`): EAIK's angle of joint i is
+            ``axis_signs[i] * (q[i] - reference[i])``.
+        family: EAIK's kinematic family of the (locked) chain.
+
+    Raises:
+        SolverParameterError: a tolerance <= 0, or a lock naming no joint of the chain or
+            holding one outside its range.
+        NoDecompositionError: slide joints, a number of free joints other than six, or a
+            chain of no known family.
+    """
+
+    def __init__(
+        self,
+        arm: Arm,
+        *,
+        tolerance: float = 1e-9,
+        orientation_tolerance: float = 1e-9,
+        lock: Mapping[str, float] | None = None,
+    ) -> None:
+        self.name = SolverName.ANALYTIC
+        require_positive(
+            self.name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
+        )
+        spec = arm.spec
+        self.arm = arm
+        self.tolerance = tolerance
+        self.orientation_tolerance = orientation_tolerance
+        self.lock = _checked_lock(spec, lock)
+        decomposition = decompose(spec, self.lock)
+        self.robot = decomposition.robot
+        self.axis_signs = decomposition.signs
+        self.family: str = self.robot.get_kinematic_family()
+        # None when EAIK is given every axis as it is (the usual arm: no cost on the fast path).
+        self._signs = None if np.all(self.axis_signs > 0) else self.axis_signs
+        self._locked = [spec.joint_names.index(name) for name in self.lock]
+        self._locked_values = np.array(list(self.lock.values()), dtype=float)
+        self._reference = np.array([j.reference for j in spec.joints])
+        self._shape = self._reference.shape
+        self._reference_pi = self._reference + math.pi
+        self._lower = spec.lower - BOUNDS_SLACK
+        self._upper = spec.upper + BOUNDS_SLACK
+        self._seed = default_seed(spec)
+        # The fast path's: the limits (with slack) and a seed's bounds as plain floats (a
+        # Python pass over six floats is cheaper than numpy's per-call overhead), the largest
+        # float for an unlimited joint's seed bound (so that +-inf fails them as NaN does);
+        # the solver's own MjData and a rotation difference buffer for the judgement; the
+        # pose buffer EAIK copies from.
+        self._bounds = (self._lower.tolist(), self._upper.tolist())
+        self._seed_bounds = (
+            np.nan_to_num(spec.lower).tolist(),
+            np.nan_to_num(spec.upper).tolist(),
+        )
+        self._fk = arm.mujoco.linearisation()
+        self._difference = np.zeros(9)
+        self._pose = np.eye(4)
+        self._judging: dict[str, Any] = {
+            "solver": self.name,
+            "iterations": 0,
+            "tolerance": tolerance,
+            "orientation_tolerance": orientation_tolerance,
+        }
+
+    def with_lock(self, q: npt.ArrayLike) -> np.ndarray:
+        """q (n,) or (N, n) [rad] with the locked joints set to their values (a copy)."""
+        out = np.array(q, dtype=float)
+        if self._locked:
+            out[..., self._locked] = self._locked_values
+        return out
+
+    def eaik_pose(self, target: Target) -> np.ndarray:
+        """(4, 4) the pose EAIK is given for a target: the target in the world frame [m]."""
+        self._require_pose(target)
+        pose = np.eye(4)
+        pose[:3, :3] = target.rotation
+        pose[:3, 3] = target.position
+        return pose
+
+    def _require_pose(self, target: Target) -> None:
+        """Raise TargetError unless the target has an orientation."""
+        if target.rotation is None:
+            raise TargetError(
+                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
+            )
+
+    def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
+
+        Args:
+            target: a pose: a Target with a rotation or a (4, 4) matrix [m].
+
+        Returns:
+            (k, n) joint values [rad] (locked joints at their value), and (k,) whether each
+            is a least-squares output. Non-finite outputs are dropped.
+        """
+        solution = self.robot.calculate_IK(self.eaik_pose(Target.parse(target)))
+        q, least_squares = _finite(*self._joint_values(solution.Q, solution.is_LS))
+        return q, least_squares
+
+    def judge_outputs(self, target: Target, solution: Any) -> tuple[IKResult, ...]:
+        """Every output of one bare EAIK call, as it is, judged by MuJoCo FK.
+
+        The bare call is ``robot.calculate_IK(eaik_pose(target))``: its outputs are joint
+        values ``theta + reference`` with no turn chosen, no limit or seed consulted (an
+        output outside the limits is not converged); a least-squares output is never
+        converged.
+
+        Args:
+            target: the pose the call solved.
+            solution: its return value (an ``EAIK.IKSolution``).
+
+        Returns:
+            One result per finite output, in EAIK's order.
+        """
+        q, least_squares = _finite(*self._joint_values(solution.Q, solution.is_LS))
+        judged = self._judge_many([target] * len(q), q)
+        return tuple(
+            _unconverged(r) if ls else r for r, ls in zip(judged, least_squares, strict=True)
+        )
+
+    def branches(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct branches of a pose, unjudged: exact ones first, hinges in [-pi, pi).
+
+        Returns:
+            (b, n) one configuration per branch [rad] and (b,) least-squares flags.
+        """
+        q, least_squares = self.configurations(target)
+        order = np.argsort(least_squares, kind="stable")
+        canonical = wrap(q[order])
+        if self._locked:
+            canonical[:, self._locked] = self._locked_values
+        kept: list[int] = []
+        for i in range(canonical.shape[0]):
+            if not kept or np.min(branch_distance(canonical[kept], canonical[i])) > DUPLICATE_RAD:
+                kept.append(i)
+        return canonical[kept], least_squares[order][kept]
+
+    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
+        """The converged solution nearest the seed; else the best one, not converged.
+
+        The candidates are each output's representative nearest the seed (an unlimited
+        joint takes the turn nearest the seed): exact outputs inside the limits first,
+        nearest first, each judged by MuJoCo FK until one converges (usually the first).
+        When none does, the one with the smallest errors inside the limits (or anywhere) is
+        returned.
+
+        Args:
+            target: a pose: a Target with a rotation or a (4, 4) matrix [m].
+            seed: (n,) joint values inside the limits the solution should be near; None for
+                the default seed.
+        """
+        goal = Target.parse(target)
+        start = self._start(seed)
+        self._require_pose(goal)
+        pose = self._pose  # EAIK copies it: the buffer is reused (eaik_pose's values)
+        pose[:3, :3] = goal.rotation
+        pose[:3, 3] = goal.position
+        solution = self.robot.calculate_IK(pose)
+        theta, least_squares = self._signed(solution.Q), solution.is_LS
+        if theta.ndim == 2 and theta.shape[0] and least_squares.shape == theta.shape[:1]:
+            result = self._first_inside(goal, theta, least_squares, start)
+            if result is not None:
+                return result
+        theta, least_squares = _finite(*self._outputs(theta, least_squares))
+        near, order = self._ranked(theta, least_squares, start)
+        return self._first_converged(goal, near, least_squares, order, start)
+
+    def solve_many(
+        self, targets: Sequence[Target] | npt.ArrayLike, seed: npt.ArrayLike | None = None
+    ) -> tuple[IKResult, ...]:
+        """:meth:`solve` for a batch of poses: one EAIK call, one MuJoCo pass, vectorised.
+
+        Args:
+            targets: Targets with rotations, or (N, 4, 4) poses [m]. Targets built once are
+                the fast input: a (4, 4) matrix is validated as a new Target each call.
+            seed: (n,) joint values every solution should be near; None for the default seed.
+        """
+        goals = [Target.parse(t) for t in _rows(targets)]
+        if not goals:
+            return ()
+        start = self._start(seed)
+        for goal in goals:
+            self._require_pose(goal)
+        poses = np.zeros((len(goals), 4, 4))
+        poses[:, :3, :3] = [goal.rotation for goal in goals]
+        poses[:, :3, 3] = [goal.position for goal in goals]
+        poses[:, 3, 3] = 1.0
+        outputs = self.robot.calculate_IK_batched(list(poses), 1)
+        flags = [o.is_LS for o in outputs]
+        owner = np.repeat(np.arange(len(goals)), [len(f) for f in flags])
+        theta, least_squares = self._outputs(
+            self._signed(
+                np.concatenate([o.Q.reshape(-1, self._reference.shape[0]) for o in outputs])
+            ),
+            np.concatenate(flags),
+        )
+        theta, least_squares, owner = _finite(theta, least_squares, owner)
+        near, order = self._ranked(theta, least_squares, start, owner)
+        # Each pose's candidates are a run of ``order``; its first candidates are judged in
+        # one batch, the rest only where the first does not converge.
+        ranked_owner = owner[order]
+        bounds = np.flatnonzero(np.r_[True, ranked_owner[1:] != ranked_owner[:-1], True])
+        firsts = order[bounds[:-1]]
+        owners = ranked_owner[bounds[:-1]]
+        results: list[IKResult | None] = [None] * len(goals)
+        judged = self._judge_many([goals[i] for i in owners], near[firsts])
+        for i, begin, end, result in zip(owners, bounds[:-1], bounds[1:], judged, strict=True):
+            if least_squares[order[begin]]:
+                result = _unconverged(result)
+            if not result.converged:
+                rest = order[begin + 1 : end]
+                result = self._first_converged(goals[i], near, least_squares, rest, start, result)
+            results[i] = result
+        return tuple(
+            r
+            if r is not None
+            else self._first_converged(g, near[:0], least_squares, order[:0], start)
+            for g, r in zip(goals, results, strict=True)
+        )
+
+    def solve_all(self, target: Target | npt.ArrayLike) -> PoseSolutions:
+        """Every solution of a pose: each branch's in-range representatives, judged.
+
+        Args:
+            target: a pose: a Target with a rotation or a (4, 4) matrix [m].
+        """
+        goal = Target.parse(target)
+        q, least_squares = self.branches(goal)
+        representatives = [self._representatives(row) for row in q]
+        if not representatives:
+            return PoseSolutions(goal, self.family, ())
+        # Every branch's representatives in one MuJoCo pass, split back by branch.
+        stacked = np.concatenate(representatives)
+        judged = self._judge_many([goal] * len(stacked), stacked)
+        branches = []
+        begin = 0
+        for i, (row, ls, rows) in enumerate(zip(q, least_squares, representatives, strict=True)):
+            own = judged[begin : begin + len(rows)]
+            begin += len(rows)
+            solutions = tuple(_unconverged(r) if ls else r for r in own)
+            branches.append(Branch(i, row, bool(ls), solutions))
+        return PoseSolutions(goal, self.family, tuple(branches))
+
+    def _outputs(self, theta: npt.ArrayLike, is_ls: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """EAIK's angles as a (k, n) array [rad], and its least-squares flags as (k,)."""
+        n = self._reference.shape[0]
+        return np.asarray(theta, dtype=float).reshape(-1, n), np.asarray(is_ls, bool).reshape(-1)
+
+    def _joint_values(
+        self, theta: npt.ArrayLike, is_ls: npt.ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """EAIK's angles (k, n) as joint values, and its least-squares flags (k,)."""
+        angles, least_squares = self._outputs(theta, is_ls)
+        q = self._signed(angles) + self._reference
+        if self._locked:
+            q[:, self._locked] = self._locked_values  # exactly, not theta + ref to round-off
+        return q, least_squares
+
+    def _signed(self, theta: np.ndarray) -> np.ndarray:
+        """EAIK's angles (k, n) [rad] in the joints' own senses (reversed axes negated)."""
+        return theta if self._signs is None else theta * self._signs
+
+    def _ranked(
+        self,
+        theta: np.ndarray,
+        least_squares: np.ndarray,
+        start: np.ndarray,
+        owner: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Each output's representative nearest ``start``, and the order to judge them in.
+
+        Args:
+            theta: (k, n) finite EAIK outputs [rad].
+            least_squares: (k,) their flags.
+            start: (n,) the seed.
+            owner: (k,) the pose each output belongs to, for a batch (grouped first).
+
+        Returns:
+            (k, n) representatives and the (k,) order: by pose, exact before least-squares,
+            inside the limits before outside, nearest first.
+        """
+        near, distance, outside = self._nearest(theta, start)
+        if outside is None:
+            outside = np.zeros(near.shape[0], dtype=bool)
+        keys = (distance, outside, least_squares)
+        return near, np.lexsort(keys if owner is None else (*keys, owner))
+
+    def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each output moved by whole turns to within pi of the seed, joint by joint.
+
+        Args:
+            theta: (k, n) EAIK outputs [rad].
+            start: (n,) the seed.
+
+        Returns:
+            (k, n) the steps from the seed, ``wrap(theta + reference - start)`` [rad], and
+            (k, n) the joint values ``start + step`` (locked joints at their values).
+        """
+        # In as few numpy calls as the formula allows: each costs about as much as EAIK's
+        # own arithmetic on these 48 numbers.
+        step = np.remainder(theta + (self._reference_pi - start), TWO_PI)
+        step -= math.pi
+        near = step + start
+        if self._locked:
+            near[:, self._locked] = self._locked_values  # exactly, not moved by round-off
+            step = near - start
+        return step, near
+
+    def _moved(
+        self, step: np.ndarray, near: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """:meth:`_turns`'s joints outside their range moved one more turn towards it.
+
+        Args:
+            step: (k, n) the steps from the seed [rad] (updated in place).
+            near: (k, n) the joint values [rad] (updated in place).
+
+        Returns:
+            near, step, and (k,) whether each output is still outside the limits, or None
+            when every joint of every output was inside them (nothing moved).
+        """
+        upper, lower = self._upper, self._lower
+        above, below = near > upper, near < lower
+        if not (above.any() or below.any()):
+            return near, step, None
+        turn = np.subtract(below, above, dtype=float)
+        turn *= TWO_PI
+        near += turn
+        step += turn
+        return near, step, np.logical_or.reduce((near > upper) | (near < lower), axis=1)
+
+    def _nearest(
+        self, theta: np.ndarray, start: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Each output's representative nearest the seed, a turn away where that is in range.
+
+        Args:
+            theta: (k, n) EAIK outputs [rad].
+            start: (n,) the seed.
+
+        Returns:
+            (k, n) representatives [rad], (k,) their squared distances to the seed [rad^2],
+            and (k,) whether each is outside the limits, or None when none is.
+        """
+        near, step, outside = self._moved(*self._turns(theta, start))
+        return near, np.square(step).sum(axis=1), outside
+
+    def _first_inside(
+        self, goal: Target, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
+    ) -> IKResult | None:
+        """The first candidate of :meth:`_ranked`'s order, judged, if it converges; else None.
+
+        That candidate is the nearest exact output inside the limits. An output that
+        :meth:`_moved` moves a turn further has a joint at least pi from the seed, so when an
+        unmoved one inside the limits is nearer than pi (squared distance), it comes first
+        and the turns need not be tried. The usual case, the output nearest the seed being
+        that candidate, is decided in four numpy calls and a pass over one row in plain
+        floats (a numpy call costs about as much as EAIK's own arithmetic on these numbers).
+        Non-finite outputs compare as outside. None leaves the decision to the full order:
+        no exact output is inside the limits, or the first one does not converge.
+
+        Args:
+            goal: the pose.
+            theta: (k, n) EAIK outputs [rad].
+            least_squares: (k,) their flags.
+            start: (n,) the seed.
+        """
+        step, near = self._turns(theta, start)
+        distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
+        first = int(distance.argmin())  # NaN sorts first: then the general case below
+        if (
+            not least_squares[first]
+            and _within(near[first], self._bounds)
+            and distance[first] < _TURN_SQUARED
+        ):
+            result = self._judge_inside(goal, near[first])
+            return result if result.converged else None
+        inside = np.logical_and.reduce((near <= self._upper) & (near >= self._lower), axis=1)
+        candidate = np.greater(inside, least_squares)  # inside and exact, in one call
+        key = np.where(candidate, distance, math.inf)
+        first = int(key.argmin())
+        if not key[first] < _TURN_SQUARED:
+            near, step, outside = self._moved(step, near)
+            if outside is not None:  # some joints moved: rank again
+                candidate = np.greater(~outside, least_squares)
+                key = np.where(candidate, np.square(step).sum(axis=1), math.inf)
+                first = int(key.argmin())
+            if not key[first] < math.inf:
+                return None
+        result = self._judge_inside(goal, near[first])
+        return result if result.converged else None
+
+    def _start(self, seed: npt.ArrayLike | None) -> np.ndarray:
+        """The seed validated as :func:`checked_seed` does; a float (n,) array in range as is.
+
+        The usual seed (a float array of the right length, inside the limits) is checked by
+        one pass over plain floats (NaN and +-inf fail the comparisons); anything else goes
+        through :func:`checked_seed`, which converts it or raises JointVectorError.
+        """
+        if seed is None:
+            return self._seed
+        if (
+            type(seed) is np.ndarray
+            and seed.dtype == np.float64
+            and seed.shape == self._shape
+            and _within(seed, self._seed_bounds)
+        ):
+            return seed
+        return checked_seed(self.arm.spec, seed)
+
+    def _judge_inside(self, goal: Target, q: np.ndarray) -> IKResult:
+        """:func:`evaluate` of a pose target at q inside the limits, on the solver's own MjData.
+
+        The same MuJoCo FK, error formulas and verdict as :func:`evaluate` (to round-off:
+        MuJoCo's C sums the squares) for q (n,) [rad] that this solver made (finite, the
+        chain's length) and found inside the limits with ``evaluate``'s bounds; it costs a
+        fraction of ``evaluate``, whose time in a closed-form solve is mostly numpy's
+        per-call overhead and the re-validation of q.
+        """
+        fk, rotation = self._fk, goal.rotation
+        assert rotation is not None  # the caller's pose target
+        fk.kinematics(q)
+        position_error = mujoco.mju_dist3(fk.position, goal.position)
+        difference = self._difference
+        mujoco.mju_sub(difference, fk.rotation, rotation.ravel())
+        chord = mujoco.mju_norm(difference) / _CHORD_PER_SIN
+        orientation_error = 2 * math.asin(min(chord, 1.0))
+        return IKResult(
+            q=q,
+            converged=position_error <= self.tolerance
+            and orientation_error <= self.orientation_tolerance,
+            position_error=position_error,
+            orientation_error=orientation_error,
+            iterations=0,
+            solver=self.name,
+            within_bounds=True,
+            tolerance=self.tolerance,
+            orientation_tolerance=self.orientation_tolerance,
+        )
+
+    def _first_converged(
+        self,
+        goal: Target,
+        near: np.ndarray,
+        least_squares: np.ndarray,
+        order: np.ndarray,
+        start: np.ndarray,
+        best: IKResult | None = None,
+    ) -> IKResult:
+        """Judge ``near[order]`` in turn until one converges; else the best (``_rank``) one.
+
+        A candidate inside the limits is judged by :meth:`_judge_inside`, one outside them
+        by :func:`evaluate`. With no candidate at all (EAIK gave nothing) the seed is judged,
+        not converged.
+        """
+        for i in order:
+            q = near[i]
+            result = (
+                self._judge_inside(goal, q) if _within(q, self._bounds) else self._judge(goal, q)
+            )
+            if least_squares[i]:
+                result = _unconverged(result)
+            if result.converged:
+                return result
+            if best is None or _rank(result) < _rank(best):
+                best = result
+        return best if best is not None else _unconverged(self._judge(goal, start))
+
+    def _judge(self, goal: Target, q: np.ndarray) -> IKResult:
+        return evaluate(self.arm, goal, q, **self._judging)
+
+    def _representatives(self, q: np.ndarray) -> np.ndarray:
+        """(m, n) every in-range ``q + 2 pi k`` of a branch; ``q`` alone when none is."""
+        choices: list[np.ndarray] = []
+        for j, value in enumerate(q):
+            lower, upper = self._lower[j], self._upper[j]
+            if j in self._locked or not (np.isfinite(lower) and np.isfinite(upper)):
+                choices.append(np.array([value]))  # locked, or unlimited: wrapped to one
+                continue
+            turns = np.arange(math.ceil((lower - value) / TWO_PI), (upper - value) // TWO_PI + 1)
+            if turns.size == 0:
+                return q[None]
+            choices.append(value + TWO_PI * turns)
+        return np.array(list(itertools.product(*choices)))
+
+    def _judge_many(self, goals: list[Target], q: np.ndarray) -> tuple[IKResult, ...]:
+        return evaluate_many(self.arm, goals, q, **self._judging)
+
+
+def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
+    """Whether q (n,) lies inside (lower, upper) as plain floats; NaN and +-inf fail.
+
+    One pass over plain floats: for six joints cheaper than numpy's per-call overhead.
+    """
+    values = q.tolist()
+    lower, upper = bounds
+    return all(map(operator.le, lower, values)) and all(map(operator.le, values, upper))
+
+
+def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The rows of q (k, n) and of each (k,) column where q is finite.
+
+    A non-finite output is no solution (none seen, but EAIK does not promise).
+    """
+    finite = np.isfinite(q).all(axis=1)
+    if finite.all():
+        return (q, *columns)
+    return (q[finite], *(c[finite] for c in columns))
+
+
+def _unconverged(result: IKResult) -> IKResult:
+    """A least-squares output is never converged, however small its error."""
+    return replace(result, converged=False) if result.converged else result
+
+
+def _rank(result: IKResult) -> tuple[bool, float, float]:
+    """Sort key of unconverged results: inside the limits first, then the smaller errors."""
+    return (not result.within_bounds, result.position_error, result.orientation_error or 0.0)
+
+
+def _rows(targets: Sequence[Target] | npt.ArrayLike) -> Sequence[Any]:
+    if isinstance(targets, np.ndarray) and targets.ndim == 3:
+        return list(targets)
+    return targets  # type: ignore[return-value]  # a sequence of Targets or (4, 4) poses
+
+
+def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict[str, float]:
+    """The locked joints in chain order, each validated against the chain."""
+    if lock is None:
+        return {}
+    if not isinstance(lock, Mapping):
+        raise SolverParameterError(
+            SolverName.ANALYTIC, "lock", lock, "must map joint names to values"
+        )
+    names = spec.joint_names
+    checked: dict[str, float] = {}
+    for name, value in lock.items():
+        if name not in names:
+            raise SolverParameterError(
+                SolverName.ANALYTIC,
+                "lock",
+                dict(lock),
+                f"{name!r} is not a joint of the chain (joints: {', '.join(names)})",
+            )
+        joint = spec.joints[names.index(name)]
+        if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
+            raise SolverParameterError(
+                SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} needs a finite value [rad]"
+            )
+        if joint.range is not None and not joint.range[0] <= value <= joint.range[1]:
+            raise SolverParameterError(
+                SolverName.ANALYTIC,
+                "lock",
+                dict(lock),
+                f"{name!r} = {value:g} is outside its range [{joint.range[0]:g}, "
+                f"{joint.range[1]:g}]",
+            )
+        checked[name] = float(value)
+    return {name: checked[name] for name in names if name in checked}

@@ -1,0 +1,179 @@
+"""The arm's URDF twin as its spec file names it: optional top-level fields of the spec.
+
+::
+
+    urdf = "ur5e.urdf"                  # relative to the spec file
+    urdf_tip = "tool0"                  # the URDF link that is the MJCF end effector
+    urdf_joints = { joint1 = "fer_joint1" }  # MJCF joint -> URDF joint, where names differ
+    urdf_base = [0, 0, 0, 0, 0, 3.141592653589793]  # URDF root in the MJCF world: x y z r p y
+    urdf_tool = [0, 0, 0, 0, 0, 0]      # URDF tip in the MJCF end-effector frame: x y z r p y
+
+Only ``urdf`` and ``urdf_tip`` are required (together). The two transforms are declared
+differences: without them the twin must match the MJCF frame for frame at the base and tool.
+
+They are the user's, not the MJCF's: regenerating a spec over an existing file keeps them
+(:class:`TwinFields`), written in one canonical place and form (:meth:`TwinFields.toml_lines`):
+after ``end_effector``, in the order above, ``urdf_joints`` in the chain's joint order, every
+number as its shortest exact float, so the same fields always give the same text.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+from typing import Any
+
+from arm_kinematics_gate.errors import SpecFormatError
+
+TWIN_KEYS = frozenset({"urdf", "urdf_tip", "urdf_joints", "urdf_base", "urdf_tool"})
+
+Origin = tuple[float, float, float, float, float, float]
+
+
+@dataclass(frozen=True)
+class UrdfTwin:
+    """A URDF description of the same arm, to be read by other tools and compared.
+
+    Attributes:
+        urdf: the URDF file.
+        tip: the URDF link that corresponds to the MJCF end effector.
+        joints: MJCF joint name -> URDF joint name, for joints whose names differ.
+        base: declared pose of the URDF root link in the MJCF world (x y z roll pitch yaw
+            [m, rad]), or None for none.
+        tool: declared pose of the URDF tip link in the MJCF end-effector frame, or None.
+    """
+
+    urdf: Path
+    tip: str
+    joints: tuple[tuple[str, str], ...] = ()
+    base: Origin | None = None
+    tool: Origin | None = None
+
+    def urdf_joint(self, mjcf_joint: str) -> str:
+        """The URDF name of an MJCF joint (the same name unless mapped)."""
+        return dict(self.joints).get(mjcf_joint, mjcf_joint)
+
+
+@dataclass(frozen=True)
+class TwinFields:
+    """The twin as a spec file names it: the twin and its ``urdf`` path as written.
+
+    Attributes:
+        urdf: the ``urdf`` field's text (relative to the spec file's folder, or absolute).
+        twin: the twin it names.
+    """
+
+    urdf: str
+    twin: UrdfTwin
+
+    def normalised(self) -> TwinFields:
+        """The fields with a relative ``urdf`` normalised and ``/``-separated.
+
+        ``./a/../b.urdf`` is ``b.urdf`` (lexically, as the spec file's folder resolves it); an
+        absolute one is kept.
+        """
+        if PurePosixPath(self.urdf).is_absolute() or Path(self.urdf).is_absolute():
+            return self
+        return TwinFields(Path(os.path.normpath(self.urdf)).as_posix(), self.twin)
+
+    def toml_lines(self, joint_order: Sequence[str]) -> list[str]:
+        """The fields' canonical TOML lines (``urdf_joints`` in ``joint_order``, then sorted)."""
+        twin = self.twin
+        lines = [f"urdf = {toml_str(self.urdf)}", f"urdf_tip = {toml_str(twin.tip)}"]
+        if twin.joints:
+            mapping = dict(twin.joints)
+            order = [j for j in joint_order if j in mapping]
+            order += sorted(set(mapping) - set(order))
+            pairs = ", ".join(f"{toml_key(k)} = {toml_str(mapping[k])}" for k in order)
+            lines.append(f"urdf_joints = {{ {pairs} }}")
+        for key, origin in (("urdf_base", twin.base), ("urdf_tool", twin.tool)):
+            if origin is not None:
+                # + 0.0: no negative zero; repr: the shortest text of the same float.
+                lines.append(f"{key} = [{', '.join(repr(float(v) + 0.0) for v in origin)}]")
+        return lines
+
+
+def toml_str(text: str) -> str:
+    """A TOML basic string of ``text`` (escaped)."""
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    escaped = "".join(c if c.isprintable() else _toml_escape(c) for c in escaped)
+    return f'"{escaped}"'
+
+
+def toml_key(key: str) -> str:
+    """A TOML key: bare when it can be, else quoted."""
+    return key if re.fullmatch(r"[A-Za-z0-9_-]+", key) else toml_str(key)
+
+
+def _toml_escape(char: str) -> str:
+    code = ord(char)
+    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
+
+
+def read_twin_fields(doc: Mapping[str, Any], source: str, folder: Path) -> TwinFields | None:
+    """The twin fields of a spec document with the ``urdf`` text as written, or None.
+
+    Raises:
+        SpecFormatError: see :func:`read_twin`.
+    """
+    twin = read_twin(doc, source, folder)
+    return None if twin is None else TwinFields(str(doc["urdf"]), twin)
+
+
+def read_twin(doc: Mapping[str, Any], source: str, folder: Path) -> UrdfTwin | None:
+    """The twin named by a spec document's top-level fields, or None when it names none.
+
+    Args:
+        doc: the parsed TOML document.
+        source: the spec file, for messages.
+        folder: the spec file's folder (``urdf`` is relative to it).
+
+    Raises:
+        SpecFormatError: a field is malformed, or ``urdf`` and ``urdf_tip`` come apart.
+    """
+    present = TWIN_KEYS & set(doc)
+    if not present:
+        return None
+    for key in ("urdf", "urdf_tip"):
+        value = doc.get(key)
+        if not (isinstance(value, str) and value.strip()):
+            raise SpecFormatError(
+                source,
+                key,
+                f"the URDF twin needs urdf and urdf_tip as non-empty strings, got {value!r}",
+            )
+    joints = doc.get("urdf_joints", {})
+    if not (isinstance(joints, Mapping) and all(isinstance(v, str) and v for v in joints.values())):
+        raise SpecFormatError(
+            source, "urdf_joints", f'expected a table of MJCF joint = "URDF joint", got {joints!r}'
+        )
+    return UrdfTwin(
+        urdf=folder / doc["urdf"],
+        tip=doc["urdf_tip"],
+        joints=tuple((str(k), str(v)) for k, v in joints.items()),
+        base=_origin(doc, "urdf_base", source),
+        tool=_origin(doc, "urdf_tool", source),
+    )
+
+
+def _origin(doc: Mapping[str, Any], key: str, source: str) -> Origin | None:
+    if key not in doc:
+        return None
+    values = doc[key]
+    if not (
+        isinstance(values, list)
+        and len(values) == 6
+        and all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            for v in values
+        )
+    ):
+        raise SpecFormatError(
+            source, key, f"expected six finite numbers x y z roll pitch yaw, got {values!r}"
+        )
+    x, y, z, roll, pitch, yaw = (float(v) for v in values)
+    return (x, y, z, roll, pitch, yaw)

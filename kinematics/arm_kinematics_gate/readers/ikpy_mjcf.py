@@ -1,0 +1,344 @@
+"""ikpy's own MJCF reader (``Chain.from_mjcf_file``) as an oracle, its links matched by name.
+
+ikpy 4 parses the MJCF text itself: it follows the bodies named in ``base_elements``, makes one
+link per joint (named after the joint) or one fixed link per jointless body (named after the
+body), and takes joint axes and ranges from the joint, its ``class`` or its own body's
+``childclass``. This module reads the arm with it along the path MuJoCo's extractor found, and
+evaluates its forward kinematics at MuJoCo joint values: each joint's axis line and each body
+frame, so a disagreement names the first joint or body that differs.
+
+Known gaps of that reader, which this oracle exists to expose (ikpy 4.2; each found by
+:func:`ikpy_limitations` from ikpy's own parse, and proven by
+:mod:`arm_kinematics_gate.readers.limits`):
+
+- a joint gets its defaults only from its own ``class`` attribute or its own body's
+  ``childclass`` (not a ``childclass`` inherited from an ancestor body), and only from that
+  class's own ``<joint>`` element (not from its parent classes); otherwise its axis is
+  ikpy's fallback ``0 1 0`` (MJCF's is ``0 0 1``) and it is unlimited. It keeps a range only
+  when the joint writes ``limited="true"`` or no ``limited`` (MJCF's ``limited="auto"``
+  limits a joint that has a range), converts only a range written on the joint from degrees,
+  and reads ``type`` only from the joint;
+- a joint axis is used as written, not normalised: its rotations are not rotations;
+- every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
+- a ``zaxis`` within 1e-10 of -z (in the dot product) is read as exactly 180 degrees about x,
+  and one within 1e-10 of +z as no rotation (MJCF: the minimal rotation onto it, exactly); the
+  angle between is ``arccos`` of the dot product, which loses precision near either;
+- a body inside a ``<frame>`` is not followed: the chain ends at the frame's body.
+
+Sites are not read: the tip is the end effector's body.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from arm_kinematics_gate.errors import ReaderMismatchError
+from arm_kinematics_gate.fk.ikpy_import import import_ikpy
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
+from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
+from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
+from arm_kinematics_gate.readers.compare import ReaderReport, fmt_vec
+from arm_kinematics_gate.readers.ikpy_links import LinkPoses
+from arm_kinematics_gate.readers.limits import (
+    EULER_RULE,
+    FRAME_RULE,
+    ZAXIS_RULE,
+    Explanation,
+    Fix,
+    Limitation,
+    authored_spec,
+    eulerseq,
+    explain_by_rewriting,
+    framed,
+    moving_axes_euler,
+    quat_matrix,
+)
+from arm_kinematics_gate.transforms import rotation_angle, vector_angle
+
+TOLERANCE = Tolerance(
+    position=FK_POSITION_M,
+    rotation=FK_ROTATION_RAD,
+    range=1e-12,
+    reason="ikpy reads the same numbers from the same file as MuJoCo; what remains is the FK "
+    "round-off of arm_kinematics_gate.fk.tolerance (RPY and axis-angle products, <= 6e-14 on "
+    "these arms); ranges are the same decimal text parsed twice",
+)
+
+
+def read_chain(arm: ArmModel) -> Any:
+    """ikpy's chain of the arm's MJCF, along the bodies of MuJoCo's chain.
+
+    Raises:
+        ReaderMismatchError: ikpy cannot parse the file at all.
+    """
+    import_ikpy()
+    from ikpy.chain import Chain
+
+    bodies = [f.name for f in arm.spec.frames if f.kind is FrameKind.BODY]
+    with warnings.catch_warnings():
+        # Without a mask ikpy marks its fixed links active and warns; the mask only
+        # matters to ikpy's IK, and only FK is used here.
+        warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
+        try:
+            return Chain.from_mjcf_file(str(arm.mjcf), base_elements=bodies, symbolic=False)
+        except (ValueError, KeyError, IndexError) as exc:
+            raise ReaderMismatchError(
+                ReaderName.IKPY_MJCF, arm.mjcf, f"ikpy cannot parse it ({exc})"
+            ) from None
+
+
+class IkpyMjcfReading:
+    """An arm as ikpy's MJCF reader reads it (see the module docstring).
+
+    Args:
+        arm: the arm; its MJCF file is read again by ikpy along ``arm.spec``'s bodies.
+
+    Raises:
+        ReaderMismatchError: ikpy's chain lacks one of the arm's joints.
+    """
+
+    reader = ReaderName.IKPY_MJCF
+    tolerance = TOLERANCE
+
+    def __init__(self, arm: ArmModel) -> None:
+        self.arm = arm
+        self.source = Path(arm.mjcf)
+        self.declared = Declared()
+        bodies = [f for f in arm.spec.frames if f.kind is FrameKind.BODY]
+        self.chain = read_chain(arm)
+        links: list[Any] = list(self.chain.links)
+        names = [link.name for link in links]
+        self.joint_names = arm.spec.joint_names
+        self.reader_joint_names = self.joint_names
+        missing = [name for name in self.joint_names if name not in names]
+        if missing:
+            raise ReaderMismatchError(
+                self.reader, self.source, f"no link for joint(s) {missing}", names
+            )
+        joint_links = [names.index(name) for name in self.joint_names]
+        self.lower = np.array([float(links[i].bounds[0]) for i in joint_links])
+        self.upper = np.array([float(links[i].bounds[1]) for i in joint_links])
+        # A body's frame is its last joint's link, or the fixed link named after it.
+        frame_links: dict[str, int] = {}
+        for body in bodies:
+            if body.joints:
+                frame_links[body.name] = names.index(body.joints[-1].name)
+            elif body.name in names:
+                frame_links[body.name] = names.index(body.name)
+        self.frame_names = tuple(frame_links)
+        self.tip_frame = self.frame_names[-1]
+        self.tip_name = self.tip_frame
+        self._links = LinkPoses(self.chain, joint_links, frame_links, frame_links[self.tip_frame])
+
+    def explain(self, report: ReaderReport, q: np.ndarray) -> str | None:
+        """ikpy's known limitations that explain the report, proven by a rewrite; else None."""
+        found = explain_ikpy(self.arm, q)
+        return None if found is None else found.text()
+
+    def raw_poses(self, q: np.ndarray) -> Poses:
+        """ikpy's poses at MuJoCo joint values q (N, n) (ikpy ignores MJCF ``ref``)."""
+        return self._links.poses(q)
+
+
+def explain_ikpy(arm: ArmModel, q: np.ndarray) -> Explanation | None:
+    """Why ikpy misreads or cannot read the arm, each reason proven by a rewrite (``limits``)."""
+    return explain_by_rewriting(
+        str(ReaderName.IKPY_MJCF), arm, q, ikpy_limitations, IkpyMjcfReading
+    )
+
+
+_FALLBACK_AXIS = (0.0, 1.0, 0.0)
+_IKPY_TYPES = {JointType.HINGE: "revolute", JointType.SLIDE: "prismatic"}
+_DEFAULTS_RULE = (
+    "MJCF gives a joint what it does not write from its default class (inherited through "
+    "parent classes, and from a childclass on any ancestor body), else MuJoCo's built-in "
+    'defaults (axis 0 0 1); limited="auto" limits a joint that has a range; every angle is '
+    "in the compiler's unit"
+)
+
+
+def ikpy_limitations(arm: ArmModel) -> list[Limitation]:
+    """The elements of the arm's file that ikpy reads otherwise than MuJoCo, by known gaps.
+
+    ikpy's own parse (its links' axes, ranges, types and rotations) is compared with MuJoCo's
+    compiled model element by element; a difference is listed only when one of ikpy's known
+    gaps accounts for it exactly (module docstring), with what each reads. Other differences
+    are left out: the proof of :func:`~arm_kinematics_gate.readers.limits.explain_by_rewriting` then
+    fails, and so does the check.
+    """
+    try:
+        chain = read_chain(arm)
+    except ReaderMismatchError:
+        return []
+    links = {link.name: link for link in chain.links}
+    spec = authored_spec(arm.mjcf)
+    out: list[Limitation] = []
+    for frame in arm.spec.frames:
+        if frame.kind is not FrameKind.BODY:
+            continue
+        names = [j.name for j in frame.joints] or [frame.name]
+        if any(name not in links for name in names):
+            if framed(spec, "body", frame.name):
+                out.append(_frame_limitation(arm, frame))
+            break  # ikpy reads nothing past a body it lost
+        out += _rotation(arm, spec, frame, links[names[0]])
+        for joint in frame.joints:
+            out += _joint(arm, spec, joint.name, links[joint.name])
+    return out
+
+
+def _frame_limitation(arm: ArmModel, frame: Frame) -> Limitation:
+    joints = arm.spec.joint_names
+    index = joints.index(frame.joints[0].name) if frame.joints else None
+    lost = list(joints[index:]) if index is not None else []
+    return Limitation(
+        "body",
+        frame.name,
+        FRAME_RULE,
+        f"ikpy follows only <body> children of a <body>, so its chain ends before body "
+        f"{frame.name!r}" + (f" and has no link for joint(s) {lost}" if lost else ""),
+        Fix.UNFRAME,
+    )
+
+
+# ikpy's rotation_matrix_to_rpy takes |R[2, 0]| >= 1 - 1e-10 for gimbal lock (ikpy 4.2).
+_GIMBAL = 1e-10
+
+
+def _rotation(arm: ArmModel, spec: mujoco.MjSpec, frame: Frame, link: Any) -> list[Limitation]:
+    from ikpy.mjcf.utils import rotation_matrix_to_rpy
+    from ikpy.utils.geometry import rpy_matrix
+
+    ikpy = np.asarray(rpy_matrix(*link.origin_orientation), dtype=float)
+    mj = quat_matrix(arm.model.body(frame.name).quat)
+    if rotation_angle(ikpy, mj) <= TOLERANCE.rotation:
+        return []
+    out = []
+    body = spec.body(frame.name)
+    seq = eulerseq(spec)
+    meant = mj  # the rotation ikpy means to store, before its roll-pitch-yaw conversion
+    if body.alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not seq.islower():
+        meant = moving_axes_euler(spec, body)
+        out.append(
+            Limitation(
+                "body",
+                frame.name,
+                EULER_RULE.format(seq=seq),
+                f"ikpy turns about the moving axes for every letter, reading a rotation "
+                f"{float(rotation_angle(meant, mj)):.6g} rad away from MuJoCo's",
+                Fix.QUAT,
+            )
+        )
+    elif body.alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
+        from ikpy.mjcf.utils import zaxis_to_rotation_matrix
+
+        # ikpy's own conversion of the axis MuJoCo parsed from the file.
+        meant = np.asarray(zaxis_to_rotation_matrix(np.asarray(body.alt.zaxis)), dtype=float)
+        turn = float(rotation_angle(meant, mj))
+        if turn > TOLERANCE.rotation:
+            out.append(
+                Limitation(
+                    "body",
+                    frame.name,
+                    ZAXIS_RULE,
+                    "ikpy turns z onto the zaxis by arccos of their dot product, and takes one "
+                    "within 1e-10 of -z as exactly 180 degrees about x (of +z as no turn), "
+                    f"reading a rotation {turn:.6g} rad away from MuJoCo's",
+                    Fix.QUAT,
+                )
+            )
+    if rotation_angle(meant, ikpy) <= TOLERANCE.rotation:
+        return out
+    stored = np.asarray(rpy_matrix(*rotation_matrix_to_rpy(meant)), dtype=float)
+    if abs(meant[2, 0]) < 1 - _GIMBAL or rotation_angle(stored, ikpy) > TOLERANCE.rotation:
+        return []  # not what ikpy's gaps make of it: unexplained
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, ikpy.ravel())
+    out.append(
+        Limitation(
+            "body",
+            frame.name,
+            "MJCF keeps a body's orientation as written (MuJoCo compiles it to a quaternion)",
+            "ikpy stores it as roll-pitch-yaw and, with the pitch within 1.5e-5 rad of +-90 "
+            "degrees (|R[2, 0]| >= 1 - 1e-10), sets the pitch to exactly +-90 degrees: it reads "
+            f"the body turned {float(rotation_angle(meant, ikpy)):.3g} rad from that; no form "
+            "of the file avoids it",
+            Fix.AS_READ,
+            tuple(float(v) for v in quat),
+        )
+    )
+    return out
+
+
+def _joint(arm: ArmModel, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitation]:
+    mj = arm.model.joint(name)
+    joint = next(j for j in arm.spec.joints if j.name == name)
+    cls = spec.joint(name).classname.name or "main"
+    written = np.asarray(link.rotation if link.rotation is not None else link.translation)
+    found: list[str] = []
+    length = float(np.linalg.norm(written)) if written.ndim else 0.0
+    axis = written / length if length > 0 else written
+    if link.joint_type != _IKPY_TYPES[joint.type]:
+        found.append(f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}")
+    elif float(vector_angle(axis, mj.axis)) > TOLERANCE.rotation:
+        if not np.array_equal(written, _FALLBACK_AXIS):
+            return []
+        found.append(
+            f"axis: MuJoCo {fmt_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0], its fallback when "
+            "neither the joint nor the one class it looks in (the joint's class attribute or "
+            "its own body's childclass, that class's own <joint>) writes an axis"
+        )
+    ranges = _range(spec, joint.range, (float(link.bounds[0]), float(link.bounds[1])), cls, mj)
+    if ranges is None:
+        return []
+    found += ranges
+    out = []
+    if found:
+        out.append(Limitation("joint", name, _DEFAULTS_RULE, "; ".join(found), Fix.EXPLICIT_JOINT))
+    if abs(length - 1.0) > 1e-12 and not (found and found[0].startswith("type")):
+        out.append(
+            Limitation(
+                "joint",
+                name,
+                "MJCF normalises a joint's axis (its length means nothing)",
+                f"ikpy uses the axis as written, of length {length:.15g}, so what it turns the "
+                f"links after it by is no rotation (scaled and sheared by {abs(length - 1):.2g})",
+                Fix.UNIT_AXIS,
+            )
+        )
+    return out
+
+
+def _range(
+    spec: mujoco.MjSpec,
+    limits: tuple[float, float] | None,
+    bounds: tuple[float, float],
+    cls: str,
+    mj: Any,
+) -> list[str] | None:
+    """The range difference ikpy's gaps account for: [] none, None an unexplained one."""
+    unlimited = all(math.isinf(b) for b in bounds)
+    if limits is None:
+        return [] if unlimited else None
+    if np.allclose(bounds, limits, rtol=0, atol=TOLERANCE.range):
+        return []
+    limited = ("false", "true", "auto")[int(spec.joint(mj.name).limited)]
+    if unlimited:
+        return [
+            f"range: MuJoCo {fmt_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy "
+            'unlimited: it keeps a range only with limited="true" or none, and only one '
+            "written on the joint or its own class's <joint>"
+        ]
+    degrees = tuple(math.degrees(v) for v in limits)
+    if spec.compiler.degree and np.allclose(bounds, degrees, rtol=1e-12, atol=0):
+        return [
+            f"range: MuJoCo {fmt_vec(limits)} rad (class {cls!r}), ikpy {fmt_vec(bounds)}: it "
+            "converts from degrees only a range written on the joint, not one from a class"
+        ]
+    return None

@@ -1,0 +1,431 @@
+"""pinocchio's MJCF and URDF readers as oracles (the optional extra ``[readers]``: ``pin``).
+
+pinocchio (``buildModelFromMJCF`` / ``buildModelFromUrdf``) is the control community's
+rigid-body library; its parsers are independent of MuJoCo's compiler and of ikpy. Joints are
+matched by name; each joint's axis comes from its motion subspace (the joint's own column of
+its local Jacobian), its anchor is the joint frame's origin, and body, site and link frames are
+pinocchio's frames of those names.
+
+Known gaps this oracle exposes (pinocchio 4.1; found by :func:`pinocchio_limitations` and
+proven by :mod:`arm_kinematics_gate.readers.limits`):
+
+- a jointless body directly under ``<worldbody>`` is placed at the universe origin, its
+  ``pos`` and ``quat`` dropped, so an arm whose root body is offset or turned (Menagerie's
+  UR5e: ``quat="0 0 0 -1"``, pi about z) is read shifted or turned as a whole;
+- the children of a ``<frame>`` are dropped (the parse then fails, or lacks those bodies);
+- every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
+- an ``axisangle`` axis is used as written, not normalised: the matrix is no rotation;
+- a ``zaxis`` near -z (a half turn) is converted with a loss of precision: its matrix is no
+  rotation (det 0.99999 for an axis 7.3e-6 rad from -z);
+- a joint's range is shifted by its default class's ``ref`` (MJCF: a range bounds qpos
+  itself, and the joint's own ``ref`` overrides its class's), converted from degrees by the
+  class's joint type, not the joint's.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from arm_kinematics_gate.errors import ReaderMismatchError
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
+from arm_kinematics_gate.model.twin import UrdfTwin
+from arm_kinematics_gate.model.types import FrameKind, JointType
+from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
+from arm_kinematics_gate.readers.compare import ReaderReport
+from arm_kinematics_gate.readers.limits import (
+    EULER_RULE,
+    FRAME_RULE,
+    ZAXIS_RULE,
+    Explanation,
+    Fix,
+    Limitation,
+    authored_spec,
+    element,
+    eulerseq,
+    explain_by_rewriting,
+    moving_axes_euler,
+    orientation,
+    quat_matrix,
+)
+from arm_kinematics_gate.readers.urdf import TOLERANCE as URDF_TOLERANCE
+from arm_kinematics_gate.readers.urdf import declared, match_joints, urdf_path
+from arm_kinematics_gate.transforms import rotation_angle
+
+EXTRA = "readers"
+MISSING = (
+    "pinocchio is not installed: install the optional readers with "
+    f"pip install 'arm-kinematics-gate[{EXTRA}]'"
+)
+MJCF_TOLERANCE = Tolerance(
+    position=FK_POSITION_M,
+    rotation=FK_ROTATION_RAD,
+    range=1e-12,
+    reason="pinocchio reads the same numbers from the same file as MuJoCo; what remains is "
+    "the round-off of composing rigid transforms (arm_kinematics_gate.fk.tolerance: <= 6e-14 on "
+    "these arms); ranges are the same decimal text parsed twice",
+)
+# A zaxis with 1 + cos(angle to z) below this: pinocchio's conversion loses precision as
+# eps / (1 + cos), beyond 1e-12 (the ARX L5's link3 written as a zaxis: 2.7e-11, 1e-5 off).
+_ZAXIS_HALF_TURN = 1e-4
+# An axis length this close to 1 is round-off of a unit axis, not a length written.
+_UNIT_ROUND_OFF = 4 * float(np.finfo(float).eps)
+# pinocchio writes "no limit" as the largest double.
+_UNLIMITED = 1e300
+
+
+def pinocchio_available() -> bool:
+    """Whether pinocchio can be imported (the ``pin`` package)."""
+    try:
+        return importlib.util.find_spec("pinocchio") is not None
+    except (ImportError, ValueError):  # a module blocked with sys.modules[name] = None
+        return False
+
+
+def _pinocchio() -> ModuleType:
+    return importlib.import_module("pinocchio")
+
+
+class PinocchioReading:
+    """An arm as one of pinocchio's parsers reads it, matched to MuJoCo's chain by joint name.
+
+    Build it with :meth:`from_mjcf` or :meth:`from_urdf`.
+
+    Args:
+        reader: which of pinocchio's parsers built ``model``.
+        model: the pinocchio model.
+        source: the file it was read from.
+        arm: the MuJoCo arm whose joints are matched.
+        reader_joint_names: pinocchio's names of the arm's joints, base to tip.
+        tip_name: pinocchio's frame that is the tip.
+        frame_ids: MuJoCo frame name -> pinocchio frame id, for the frames both have.
+        tip_id: pinocchio's id of the tip frame.
+        declared: declared base and tool transforms.
+        tolerance: the tolerance of this reading.
+
+    Raises:
+        ReaderMismatchError: a joint is missing from the model or of another type.
+    """
+
+    def __init__(
+        self,
+        reader: ReaderName,
+        model: Any,
+        source: Path,
+        arm: ArmModel,
+        reader_joint_names: tuple[str, ...],
+        tip_name: str,
+        frame_ids: dict[str, int],
+        tip_id: int,
+        declared: Declared,
+        tolerance: Tolerance,
+    ) -> None:
+        pin = _pinocchio()
+        self.reader = reader
+        self.model = model
+        self.data = model.createData()
+        self.source = source
+        self.joint_names = arm.spec.joint_names
+        self.reader_joint_names = reader_joint_names
+        self.tip_name = tip_name
+        self.tip_frame = arm.spec.end_effector
+        self.frame_names = tuple(frame_ids)
+        self._tip_id = tip_id
+        self.declared = declared
+        self.tolerance = tolerance
+        joints = [model.getJointId(name) for name in reader_joint_names]
+        valid = [str(n) for n in model.names][1:]
+        neutral = pin.neutral(model)
+        self._joints: list[tuple[int, int, int]] = []
+        axes = []
+        for joint, name, jid in zip(arm.spec.joints, reader_joint_names, joints, strict=True):
+            if jid >= model.njoints:
+                raise ReaderMismatchError(reader, source, f"no joint {name!r}", valid)
+            jm = model.joints[jid]
+            local = pin.computeJointJacobian(model, self.data, neutral, jid)[:, jm.idx_v]
+            part = local[3:] if joint.type is JointType.HINGE else local[:3]
+            if jm.nv != 1 or np.linalg.norm(part) < 0.5:
+                raise ReaderMismatchError(
+                    reader, source, f"joint {name!r} is not a {joint.type.value} joint", valid
+                )
+            axes.append(part / np.linalg.norm(part))
+            self._joints.append((jid, int(jm.idx_q), int(jm.nq)))
+        self._local_axes = np.array(axes)
+        lower, upper = [], []
+        for _, idx_q, nq in self._joints:
+            # A two-coordinate revolute joint (cos, sin) is pinocchio's unbounded joint.
+            lo = model.lowerPositionLimit[idx_q] if nq == 1 else -np.inf
+            hi = model.upperPositionLimit[idx_q] if nq == 1 else np.inf
+            lower.append(-np.inf if lo <= -_UNLIMITED else float(lo))
+            upper.append(np.inf if hi >= _UNLIMITED else float(hi))
+        self.lower = np.array(lower)
+        self.upper = np.array(upper)
+        self._frame_ids = frame_ids
+        self._root = arm.spec.frames[0] if reader is ReaderName.PINOCCHIO_MJCF else None
+        self.arm = arm
+
+    @classmethod
+    def from_mjcf(cls, arm: ArmModel) -> PinocchioReading:
+        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name."""
+        pin = _pinocchio()
+        model = build_from_mjcf(arm)
+        kinds = {FrameKind.BODY: pin.FrameType.BODY, FrameKind.SITE: pin.FrameType.OP_FRAME}
+        shared = {
+            f.name: model.getFrameId(f.name, kinds[f.kind])
+            for f in arm.spec.frames
+            if model.existFrame(f.name, kinds[f.kind])
+        }
+        if arm.spec.end_effector not in shared:
+            raise ReaderMismatchError(
+                ReaderName.PINOCCHIO_MJCF,
+                arm.mjcf,
+                f"no frame for the end effector {arm.spec.end_effector!r}",
+                [f.name for f in model.frames],
+            )
+        return cls(
+            ReaderName.PINOCCHIO_MJCF,
+            model,
+            Path(arm.mjcf),
+            arm,
+            arm.spec.joint_names,
+            arm.spec.end_effector,
+            shared,
+            shared[arm.spec.end_effector],
+            Declared(),
+            MJCF_TOLERANCE,
+        )
+
+    @classmethod
+    def from_urdf(cls, arm: ArmModel, twin: UrdfTwin) -> PinocchioReading:
+        """The URDF twin read by ``pinocchio.buildModelFromUrdf``; tip is the twin's tip link.
+
+        Raises:
+            UrdfError, ReaderMismatchError: no chain to the tip, or joints that do not match.
+        """
+        chain = urdf_path(twin.urdf, twin.tip)
+        names = match_joints(arm, twin, chain, ReaderName.PINOCCHIO_URDF)
+        pin = _pinocchio()
+        model = pin.buildModelFromUrdf(str(twin.urdf))
+        return cls(
+            ReaderName.PINOCCHIO_URDF,
+            model,
+            twin.urdf,
+            arm,
+            names,
+            twin.tip,
+            {},
+            model.getFrameId(twin.tip, pin.FrameType.BODY),
+            declared(twin),
+            URDF_TOLERANCE,
+        )
+
+    def explain(self, report: ReaderReport, q: np.ndarray) -> str | None:
+        """pinocchio's known limitations that explain the report, proven; else None."""
+        root = self.root_note(report)
+        if root is not None or self.reader is not ReaderName.PINOCCHIO_MJCF:
+            return root
+        found = explain_pinocchio(self.arm, q)
+        return None if found is None else found.text()
+
+    def root_note(self, report: ReaderReport) -> str | None:
+        """Why pinocchio's MJCF reading is off as a whole: the root body's pose it dropped."""
+        root, first, fit = self._root, report.first, report.fit
+        if root is None or first is None or root.joints or report.ranges:
+            return None
+        if first.where != f"body {root.name!r}" or fit is None or not fit.fits:
+            return None
+        return (
+            f"pinocchio's buildModelFromMJCF places a jointless body directly under <worldbody> "
+            f"at the origin, dropping its pos and quat; MuJoCo places body {root.name!r} at pos "
+            f"{list(root.translation)} quat {list(root.rotation)}, so every frame after it is "
+            "moved by that constant transform"
+        )
+
+    def raw_poses(self, q: np.ndarray) -> Poses:
+        """pinocchio's poses at MuJoCo joint values q (N, n), in its universe frame."""
+        pin = _pinocchio()
+        batch = np.atleast_2d(q)
+        count, n = batch.shape
+        out = Poses.empty(count, n, self._frame_ids)
+        config = pin.neutral(self.model)
+        for i, row in enumerate(batch):
+            for (_, idx_q, nq), value in zip(self._joints, row, strict=True):
+                config[idx_q : idx_q + nq] = (value,) if nq == 1 else (np.cos(value), np.sin(value))
+            pin.forwardKinematics(self.model, self.data, config)
+            pin.updateFramePlacements(self.model, self.data)
+            for k, (jid, _, _) in enumerate(self._joints):
+                placement = self.data.oMi[jid]
+                out.axes[i, k] = placement.rotation @ self._local_axes[k]
+                out.anchors[i, k] = placement.translation
+            for name, fid in self._frame_ids.items():
+                out.frames[name][i] = self.data.oMf[fid].homogeneous
+            out.tip[i] = self.data.oMf[self._tip_id].homogeneous
+        return out
+
+
+def build_from_mjcf(arm: ArmModel) -> Any:
+    """``pinocchio.buildModelFromMJCF`` of the arm's file.
+
+    Raises:
+        ReaderMismatchError: pinocchio's parser fails on it (with pinocchio's message).
+    """
+    try:
+        return _pinocchio().buildModelFromMJCF(str(arm.mjcf))
+    except (RuntimeError, ValueError) as exc:
+        raise ReaderMismatchError(
+            ReaderName.PINOCCHIO_MJCF, arm.mjcf, f"pinocchio cannot build a model ({exc})"
+        ) from None
+
+
+def explain_pinocchio(arm: ArmModel, q: np.ndarray) -> Explanation | None:
+    """Why pinocchio misreads or cannot read the arm's MJCF, proven by a rewrite; else None."""
+
+    def residual(reading: Any, report: ReaderReport) -> str | None:
+        return reading.root_note(report) if isinstance(reading, PinocchioReading) else None
+
+    return explain_by_rewriting(
+        str(ReaderName.PINOCCHIO_MJCF),
+        arm,
+        q,
+        pinocchio_limitations,
+        PinocchioReading.from_mjcf,
+        residual,
+    )
+
+
+def pinocchio_limitations(arm: ArmModel) -> list[Limitation]:
+    """The elements of the arm's file that pinocchio's MJCF parser reads otherwise, by known gaps.
+
+    Found from MuJoCo's parse of the file (frames, orientation forms, classes) and, where
+    pinocchio builds a model, from what it read (the bodies it has, its joint limits).
+    """
+    try:
+        model = build_from_mjcf(arm)
+        failure = None
+    except ReaderMismatchError as exc:
+        model, failure = None, exc.problem
+    spec = authored_spec(arm.mjcf)
+    out: list[Limitation] = []
+    for frame in arm.spec.frames:
+        kind = frame.kind.value
+        item = element(spec, kind, frame.name)
+        if item.frame is not None and (model is None or not model.existFrame(frame.name)):
+            reads = (
+                f"pinocchio's model has no {kind} {frame.name!r}"
+                if failure is None
+                else f"pinocchio's parse fails: {failure}"
+            )
+            out.append(Limitation(kind, frame.name, FRAME_RULE, reads, Fix.UNFRAME))
+        out += _orientation_limitations(spec, kind, frame.name, item)
+    if model is not None:
+        out += _class_ref_limitations(spec, arm, model)
+    return out
+
+
+def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list[Limitation]:
+    alt = item.alt
+    if alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not eulerseq(spec).islower():
+        turn = float(
+            rotation_angle(moving_axes_euler(spec, item), quat_matrix(orientation(spec, item)))
+        )
+        if turn > MJCF_TOLERANCE.rotation:
+            return [
+                Limitation(
+                    kind,
+                    name,
+                    EULER_RULE.format(seq=eulerseq(spec)),
+                    f"pinocchio turns about the moving axes for every letter, reading a rotation "
+                    f"{turn:.6g} rad away from MuJoCo's",
+                    Fix.QUAT,
+                )
+            ]
+    if alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
+        axis = np.asarray(alt.zaxis, dtype=float)
+        gap = 1.0 + float(axis[2] / np.linalg.norm(axis))  # 1 + cos of the angle to z
+        if gap < _ZAXIS_HALF_TURN:
+            return [
+                Limitation(
+                    kind,
+                    name,
+                    ZAXIS_RULE,
+                    f"pinocchio's conversion of a zaxis this near -z (1 + cos = {gap:.3g}) "
+                    "loses precision: the matrix it builds is no rotation to 1e-12",
+                    Fix.QUAT,
+                )
+            ]
+    if alt.type == mujoco.mjtOrientation.mjORIENTATION_AXISANGLE:
+        values = np.asarray(alt.axisangle, dtype=float)
+        length = float(np.linalg.norm(values[:3]))
+        half_turns = values[3] * (np.pi / 180 if spec.compiler.degree else 1.0) / (2 * np.pi)
+        # Any length off unit beyond round-off: 3.4e-13 already turns a Panda body 1.2e-12 rad
+        # in the world frame, past the tolerance (whether it matters, the proof decides).
+        if abs(length - 1.0) > _UNIT_ROUND_OFF and abs(half_turns - round(half_turns)) > 1e-12:
+            return [
+                Limitation(
+                    kind,
+                    name,
+                    "MJCF normalises an axisangle axis (its length means nothing)",
+                    f"pinocchio uses the axis as written, of length {length:.6g}, and builds a "
+                    "matrix that is no rotation",
+                    Fix.UNIT_AXISANGLE,
+                )
+            ]
+    return []
+
+
+def _class_ref_limitations(spec: Any, arm: ArmModel, model: Any) -> list[Limitation]:
+    out = []
+    classes: set[str] = set()
+    for joint in arm.spec.joints:
+        cls = spec.joint(joint.name).classname
+        # In the model's angle unit for a hinge, as the range MuJoCo compiled from it.
+        unit = np.pi / 180 if spec.compiler.degree and joint.type is JointType.HINGE else 1.0
+        written = float(cls.joint.ref)
+        if joint.range is None or written == 0 or not model.existJointName(joint.name):
+            continue
+        idx = model.joints[model.getJointId(joint.name)].idx_q
+        read = (float(model.lowerPositionLimit[idx]), float(model.upperPositionLimit[idx]))
+        # The ref in radians, or as written: pinocchio converts a class's ref from degrees by
+        # the class's own joint type, so not at all when the class says slide and the joint
+        # hinge (measured on the UR5e with its angles in degrees).
+        ref = next(
+            (
+                r
+                for r in (written * unit, written)
+                if np.allclose(
+                    read,
+                    (joint.range[0] - r, joint.range[1] - r),
+                    rtol=0,
+                    atol=MJCF_TOLERANCE.range,
+                )
+            ),
+            None,
+        )
+        if ref is None or cls.name in classes:
+            continue
+        classes.add(cls.name)
+        out.append(
+            Limitation(
+                "class",
+                cls.name,
+                "MJCF bounds qpos itself by range, and ref (the joint's own overriding its "
+                "class's) is only the qpos of the model's reference configuration",
+                f"pinocchio subtracts the class's ref {ref:g}"
+                + (
+                    " (not converted from degrees: the class's joint type is "
+                    f"{'slide' if cls.joint.type == mujoco.mjtJoint.mjJNT_SLIDE else 'hinge'})"
+                    if ref != written * unit
+                    else ""
+                )
+                + f" from the range of joint {joint.name!r}: MuJoCo {list(joint.range)}, "
+                f"pinocchio {list(read)}",
+                Fix.CLASS_REF,
+            )
+        )
+    return out

@@ -1,0 +1,131 @@
+"""Run every independent reader of an arm against MuJoCo: the readers a user has, by name.
+
+ikpy's MJCF reader always runs; pinocchio's readers run when pinocchio is installed (the
+``[readers]`` extra), and the URDF readers when the arm has a URDF twin. A reader that cannot
+run is reported as :class:`NotRun` with the reason, never silently left out; an MJCF reader
+that cannot read a valid file because of a known limitation of its own is :class:`Unreadable`,
+with the limitation explained and proven (:mod:`arm_kinematics_gate.readers.limits`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from arm_kinematics_gate.errors import ReaderMismatchError
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.model.twin import UrdfTwin
+from arm_kinematics_gate.readers.chain import ArmModel, ReaderName, Reading
+from arm_kinematics_gate.readers.compare import ReaderReport, compare
+from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading, explain_ikpy
+from arm_kinematics_gate.readers.limits import Explanation
+from arm_kinematics_gate.readers.pinocchio_reader import (
+    MISSING,
+    PinocchioReading,
+    explain_pinocchio,
+    pinocchio_available,
+)
+from arm_kinematics_gate.readers.reference import MujocoReference
+from arm_kinematics_gate.readers.urdf import IkpyUrdfReading
+
+NO_TWIN = "the arm names no URDF twin (urdf and urdf_tip in its spec, or --urdf FILE --tip LINK)"
+# Configurations the rewritten arm of an unreadable file is compared at (a fixed sample).
+PROOF_SAMPLES = 32
+
+
+@dataclass(frozen=True)
+class NotRun:
+    """A reader that could not run here, and why (not a disagreement).
+
+    Attributes:
+        reader: the reader.
+        reason: why it did not run, with what would make it run.
+    """
+
+    reader: ReaderName
+    reason: str
+
+    def text(self) -> str:
+        """One line for a terminal."""
+        return f"{self.reader}: not run ({self.reason})"
+
+
+@dataclass(frozen=True)
+class Unreadable:
+    """An MJCF reader that cannot read a valid file, by a known limitation of its own.
+
+    Attributes:
+        reader: the reader.
+        problem: how its reading fails.
+        why: the limitation, explained and proven.
+    """
+
+    reader: ReaderName
+    problem: str
+    why: Explanation
+
+    @property
+    def agrees(self) -> bool:
+        """Never: it could not read the file."""
+        return False
+
+    def text(self) -> str:
+        """Lines for a terminal or an xfail reason."""
+        return (
+            f"{self.reader}: cannot read this valid MJCF ({self.problem})\n  why: {self.why.text()}"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        """The outcome as JSON-ready fields (``note``: the explanation, as in a report)."""
+        return {
+            "reader": str(self.reader),
+            "agrees": False,
+            "readable": False,
+            "problem": self.problem,
+            "limitations": [str(f) for f in self.why.limitations],
+            "note": self.why.text(),
+        }
+
+
+def reading(
+    name: ReaderName, arm: ArmModel, twin: UrdfTwin | None
+) -> Reading | NotRun | Unreadable:
+    """Build one reader's reading of the arm, or say why it cannot run or cannot read it.
+
+    Raises:
+        UrdfError, ReaderMismatchError: the twin is unreadable or does not match the arm, or
+            an MJCF reader fails on the file for no known reason.
+    """
+    if name in (ReaderName.IKPY_URDF, ReaderName.PINOCCHIO_URDF) and twin is None:
+        return NotRun(name, NO_TWIN)
+    if name in (ReaderName.PINOCCHIO_MJCF, ReaderName.PINOCCHIO_URDF) and not pinocchio_available():
+        return NotRun(name, MISSING)
+    if name in (ReaderName.IKPY_MJCF, ReaderName.PINOCCHIO_MJCF):
+        ikpy = name is ReaderName.IKPY_MJCF
+        try:
+            return IkpyMjcfReading(arm) if ikpy else PinocchioReading.from_mjcf(arm)
+        except ReaderMismatchError as exc:
+            q = uniform_configs(arm.spec, np.random.default_rng(0), PROOF_SAMPLES)
+            why = (explain_ikpy if ikpy else explain_pinocchio)(arm, q)
+            if why is None:
+                raise
+            return Unreadable(name, exc.problem, why)
+    assert twin is not None  # checked above, for the URDF readers
+    if name is ReaderName.IKPY_URDF:
+        return IkpyUrdfReading(arm, twin)
+    return PinocchioReading.from_urdf(arm, twin)
+
+
+def read_all(
+    arm: ArmModel, twin: UrdfTwin | None, q: np.ndarray
+) -> tuple[ReaderReport | NotRun | Unreadable, ...]:
+    """Every reader compared with MuJoCo at joint values q (N, n), in :class:`ReaderName` order."""
+    # Every reading is built first: a twin that does not fit the arm is bad input, found before
+    # any comparison runs.
+    built = [reading(name, arm, twin) for name in ReaderName]
+    reference = MujocoReference(arm)
+    return tuple(
+        b if isinstance(b, NotRun | Unreadable) else compare(b, reference, q) for b in built
+    )

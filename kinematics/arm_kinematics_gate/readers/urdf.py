@@ -1,0 +1,198 @@
+"""The URDF twin: its chain from the root link to the tip, and ikpy's URDF reader of it.
+
+Only the tree is taken from the URDF text here (which joint joins which parent and child link,
+and its type): URDF is a flat list with no defaults or units to resolve, and the path is what
+ikpy's ``Chain.from_urdf_file`` needs as ``base_elements``. Every number (origins, axes,
+limits) is read by the readers themselves, ikpy's and pinocchio's.
+"""
+
+from __future__ import annotations
+
+import warnings
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from arm_kinematics_gate.errors import ReaderMismatchError, UrdfError
+from arm_kinematics_gate.fk.ikpy_import import import_ikpy
+from arm_kinematics_gate.model.diff import Tolerances
+from arm_kinematics_gate.model.twin import UrdfTwin
+from arm_kinematics_gate.readers.chain import (
+    ArmModel,
+    Declared,
+    Poses,
+    ReaderName,
+    Tolerance,
+    transform_from_xyz_rpy,
+)
+from arm_kinematics_gate.readers.ikpy_links import LinkPoses
+
+_GATE = Tolerances()
+TOLERANCE = Tolerance(
+    position=_GATE.translation,
+    rotation=_GATE.rotation,
+    range=_GATE.range,
+    reason="the spec gate's own threshold of 'unchanged' "
+    "(arm_kinematics_gate.model.diff.Tolerances): "
+    "the twin is another text of the same arm, written by other tools to their own digits, "
+    "so it must match only as closely as the gate requires of an unedited MJCF; 10 "
+    "significant digits pass, a 0.1 mm or 0.1 degree edit is 1e5 times larger",
+)
+MOVABLE = ("revolute", "continuous", "prismatic")
+
+
+@dataclass(frozen=True)
+class UrdfPath:
+    """The URDF chain from its root link to a tip link.
+
+    Attributes:
+        root: the root link.
+        elements: link, joint, link, ... joint, tip: ikpy's ``base_elements``.
+        movable: names of the revolute, continuous and prismatic joints on the path, in order.
+    """
+
+    root: str
+    elements: tuple[str, ...]
+    movable: tuple[str, ...]
+
+
+def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
+    """Find the chain from the URDF's root link to ``tip``.
+
+    Raises:
+        UrdfError: missing or unreadable file, not a URDF, unknown tip link (the message lists
+            the links), or a tree with no single root.
+    """
+    path = Path(urdf)
+    if not path.is_file():
+        raise UrdfError(path, "no such file" if not path.exists() else "not a file")
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise UrdfError(path, f"cannot read it ({exc})") from None
+    if root.tag != "robot":
+        raise UrdfError(path, f"root element is <{root.tag}>, not <robot>")
+    links = [link.get("name", "") for link in root.findall("link")]
+    if tip not in links:
+        raise UrdfError(path, f"no link {tip!r}", links)
+    parent_of: dict[str, tuple[str, str, str]] = {}
+    for joint in root.findall("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if parent is None or child is None:
+            raise UrdfError(path, f"joint {joint.get('name')!r} lacks a parent or child")
+        parent_of[child.get("link", "")] = (
+            joint.get("name", ""),
+            joint.get("type", ""),
+            parent.get("link", ""),
+        )
+    elements = [tip]
+    movable = []
+    link = tip
+    while link in parent_of:
+        name, kind, link = parent_of[link]
+        if link in elements:
+            raise UrdfError(path, f"the joints form a loop through link {link!r}")
+        elements += [name, link]
+        if kind in MOVABLE:
+            movable.append(name)
+    elements.reverse()
+    movable.reverse()
+    return UrdfPath(root=link, elements=tuple(elements), movable=tuple(movable))
+
+
+def declared(twin: UrdfTwin) -> Declared:
+    """The twin's declared base and tool transforms (identity where it declares none)."""
+    return Declared(
+        base=np.eye(4) if twin.base is None else transform_from_xyz_rpy(twin.base),
+        tool=np.eye(4) if twin.tool is None else transform_from_xyz_rpy(twin.tool),
+    )
+
+
+def match_joints(
+    arm: ArmModel, twin: UrdfTwin, chain: UrdfPath, reader: ReaderName
+) -> tuple[str, ...]:
+    """The URDF joint names of the arm's joints, base to tip (by name, or the declared mapping).
+
+    Raises:
+        ReaderMismatchError: an arm joint has no movable URDF joint on the path to the tip, or
+            the path holds a movable joint the arm does not have.
+    """
+    names = tuple(twin.urdf_joint(j) for j in arm.spec.joint_names)
+    missing = [
+        m for m, u in zip(arm.spec.joint_names, names, strict=True) if u not in chain.movable
+    ]
+    if missing:
+        raise ReaderMismatchError(
+            reader,
+            twin.urdf,
+            f"MJCF joint(s) {', '.join(map(repr, missing))} have no movable URDF joint of that "
+            f"name between {chain.root!r} and {twin.tip!r} (declare urdf_joints in the spec)",
+            chain.movable,
+        )
+    extra = [u for u in chain.movable if u not in names]
+    if extra:
+        raise ReaderMismatchError(
+            reader,
+            twin.urdf,
+            f"URDF joint(s) {', '.join(map(repr, extra))} between {chain.root!r} and "
+            f"{twin.tip!r} match no joint of the MJCF chain",
+            arm.spec.joint_names,
+        )
+    return names
+
+
+class IkpyUrdfReading:
+    """The URDF twin as ikpy's URDF reader (``Chain.from_urdf_file``) reads it.
+
+    Args:
+        arm: the arm whose joints the URDF's are matched to.
+        twin: the URDF twin.
+
+    Raises:
+        UrdfError, ReaderMismatchError: see :func:`urdf_path` and :func:`match_joints`.
+    """
+
+    reader = ReaderName.IKPY_URDF
+    tolerance = TOLERANCE
+    frame_names: tuple[str, ...] = ()
+
+    def __init__(self, arm: ArmModel, twin: UrdfTwin) -> None:
+        import_ikpy()
+        from ikpy.chain import Chain
+
+        self.source = twin.urdf
+        chain_path = urdf_path(twin.urdf, twin.tip)
+        self.joint_names = arm.spec.joint_names
+        self.reader_joint_names = match_joints(arm, twin, chain_path, self.reader)
+        self.declared = declared(twin)
+        self.tip_name = twin.tip
+        self.tip_frame = arm.spec.end_effector
+        with warnings.catch_warnings():
+            # Without a mask ikpy marks its fixed links active and warns; the mask only
+            # matters to ikpy's IK, and only FK is used here. (ikpy follows the tree past the
+            # tip when the path ends, so a mask could not be sized before reading.)
+            warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
+            self.chain = Chain.from_urdf_file(
+                str(twin.urdf), base_elements=list(chain_path.elements), symbolic=False
+            )
+        links: list[Any] = list(self.chain.links)
+        names = [link.name for link in links]
+        joint_links = [names.index(u) for u in self.reader_joint_names]
+        self.lower = np.array([_bound(links[i].bounds[0], -np.inf) for i in joint_links])
+        self.upper = np.array([_bound(links[i].bounds[1], np.inf) for i in joint_links])
+        self._links = LinkPoses(self.chain, joint_links, {}, names.index(chain_path.elements[-2]))
+
+    def explain(self, report: object, q: np.ndarray) -> str | None:
+        """Nothing reader-specific: a URDF twin's differences are the files' own."""
+        return None
+
+    def raw_poses(self, q: np.ndarray) -> Poses:
+        """ikpy's poses of the URDF at joint values q (N, n), in the URDF root link's frame."""
+        return self._links.poses(q)
+
+
+def _bound(value: Any, unlimited: float) -> float:
+    return unlimited if value is None else float(value)

@@ -1,0 +1,529 @@
+"""A region for the jump check chosen from the arm's own conditioning, and its per-step bound.
+
+Why the bound is a bound. Position-only IK on a straight segment, waypoints ``spacing``
+apart; ``J`` is the (3, n) position Jacobian and ``sigma`` its smallest singular value. The
+minimum-norm joint motion that moves the tool by ``dx`` is ``dq = J^+ dx``, and
+``|J^+ dx| <= |dx| / sigma``. Integrated between two waypoints the joint path is at most
+``spacing / sigma`` long, ``sigma`` the smallest met on the way, and the step (a chord of that
+path) no longer; with ``sigma >= sigma_min`` on every configuration the path visits, a step
+is at most ``spacing / sigma_min`` [rad]: the first-order figure. Our solver's continuity
+mode takes that minimum-norm step from the previous waypoint's solution plus two things:
+
+- second-order effects: ``J`` changes within the step; with the limit push off, no step on
+  the seven arms of this project's tests exceeded its first-order figure (at the step's
+  start) by more than 0.2 %;
+- a null-space motion away from the joint limits: each iteration adds ``seed_gain (seed - q)
+  + limit_gain repulsion(q)`` projected on the null space, which from ``q = seed`` sums to at
+  most ``(limit_gain / seed_gain) |N repulsion(q)|`` per waypoint, ``N`` the projector on
+  the null space of ``J`` (measured: within 5 %). It is orthogonal to the minimum-norm step,
+  so it adds in quadrature; the region is chosen so that it stays under ``push_share``
+  (30 %) of the first-order figure, which adds at most ``sqrt(1 + 0.3^2) - 1 = 4.4 %``.
+
+:attr:`JumpRegion.bound_deg` is the first-order figure plus ``margin`` (10 %): the push's
+4.4 %, the second-order effects, and configurations between the surveyed ones whose
+``sigma`` dips below the surveyed floor. Only hinge joints are measured, a sub-vector of
+``dq``, so the bound holds for them too (with slide joints ``sigma`` mixes m/rad and m/m).
+
+How :func:`find_jump_region` chooses the region, every draw from a seeded generator:
+
+1. Draw configurations inside the joint ranges (clear of each limit by twice the limit
+   margin) and rank them by ``sigma``; the arm's scale ("reach") is the farthest tool point
+   from the first joint's anchor among the draws.
+2. A candidate region is a cube centred on a candidate's tool point, the candidate its home
+   configuration. The cube keeps to the arm's side of the base's mounting face and clear of
+   the base axis (the first joint's, when it is a hinge), where a short tool motion can swing
+   the base half a turn.
+3. Survey the cube: a grid of points, each solved from home in continuity mode (as the check
+   solves a segment's first waypoint), and random segments walked waypoint by waypoint from
+   home (as the check does). Every solution must converge, keep the limit margin, have
+   ``sigma`` at least ``keep`` times the draws' best and a push within its share; every grid
+   solution must lie within the bound's reach of home, ``|q - home| <= (1 + margin)
+   |p - p_home| / sigma_min``, or it is on another IK branch.
+4. The region is the candidate with the highest floor at the largest edge any candidate
+   passes, edges shrinking from ``edge`` to ``min_edge`` of the reach.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import lsq_linear
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import ParameterError, RegionNotFoundError
+from arm_kinematics_gate.ik import OurSolver
+from arm_kinematics_gate.model.types import JointType
+from arm_kinematics_gate.trajectory.path import solve_path, straight_line
+
+# Each smaller cube edge tried is this fraction of the previous one.
+_EDGE_SHRINK = 0.8
+
+
+class Rejection(StrEnum):
+    """Why a candidate region was turned down."""
+
+    BELOW_BASE = "below the base's mounting face"
+    BASE_AXIS = "too near the base axis"
+    UNREACHED = "a point not reached from home"
+    NEAR_LIMIT = "a solution within the limit margin"
+    ILL_CONDITIONED = "sigma below the floor"
+    PUSHED = "the limit push above its share"
+    OTHER_BRANCH = "a solution on another branch"
+
+
+def _require(name: str, value: object, ok: Callable[[float], bool], requirement: str) -> None:
+    """Raise ParameterError unless value is a finite number (not a bool) for which ok holds."""
+    number = isinstance(value, int | float) and not isinstance(value, bool)
+    if not (number and math.isfinite(value) and ok(value)):  # type: ignore[arg-type]
+        raise ParameterError(name, value, requirement)
+
+
+def _require_count(name: str, value: object, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise ParameterError(name, value, f"must be an integer >= {minimum}")
+
+
+@dataclass(frozen=True)
+class RegionSearch:
+    """Parameters of :func:`find_jump_region` (defaults suit arms of 0.3-1.5 m reach).
+
+    Attributes:
+        spacing: distance between waypoints of the checked segments [m].
+        margin: fraction added to the first-order bound (see the module docstring).
+        push_share: largest null-space limit push, as a fraction of the first-order figure;
+            the margin must cover it in quadrature (``sqrt(1 + share^2) <= 1 + margin``).
+        edge: largest cube edge tried, as a fraction of the arm's reach.
+        min_edge: smallest cube edge tried, as a fraction of the reach.
+        limit_margin: fraction of each limited joint's range every surveyed solution keeps
+            from either limit (homes are drawn twice as far in).
+        axis_clearance: distance the cube keeps from the base axis, as a fraction of the reach.
+        keep: the floor must be at least this fraction of the best ``sigma`` of the draws.
+        draws: configurations drawn to rank homes by.
+        homes: best-ranked draws tried as homes.
+        grid: grid points per cube edge solved from home (``grid**3`` in all).
+        segments: random segments walked from home in each survey.
+        seed: seed of the generator of draws and segments.
+
+    Raises:
+        ParameterError: a value outside its range.
+    """
+
+    spacing: float = 0.005
+    margin: float = 0.10
+    push_share: float = 0.3
+    edge: float = 0.30
+    min_edge: float = 0.15
+    limit_margin: float = 0.10
+    axis_clearance: float = 0.10
+    keep: float = 0.5
+    draws: int = 256
+    homes: int = 8
+    grid: int = 5
+    segments: int = 8
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        _require("spacing", self.spacing, lambda v: v > 0, "must be > 0 [m]")
+        _require("margin", self.margin, lambda v: v >= 0, "must be >= 0")
+        _require(
+            "push_share",
+            self.push_share,
+            lambda v: v >= 0 and math.hypot(1, v) <= 1 + self.margin,
+            f"must be >= 0 with sqrt(1 + push_share^2) <= 1 + margin={self.margin}",
+        )
+        _require("edge", self.edge, lambda v: 0 < v <= 1, "must be in (0, 1] (of the reach)")
+        _require(
+            "min_edge",
+            self.min_edge,
+            lambda v: 0 < v <= self.edge,
+            f"must be in (0, edge={self.edge}] (of the reach)",
+        )
+        _require(
+            "limit_margin",
+            self.limit_margin,
+            lambda v: 0 <= v < 0.25,
+            "must be in [0, 0.25) (homes are drawn twice as far from the limits)",
+        )
+        _require(
+            "axis_clearance",
+            self.axis_clearance,
+            lambda v: v >= 0,
+            "must be >= 0 (of the reach)",
+        )
+        _require("keep", self.keep, lambda v: 0 < v <= 1, "must be in (0, 1]")
+        _require_count("draws", self.draws, 1)
+        _require_count("homes", self.homes, 1)
+        if self.homes > self.draws:
+            raise ParameterError("homes", self.homes, f"must be <= draws={self.draws}")
+        _require_count("grid", self.grid, 2)
+        _require_count("segments", self.segments, 0)
+        _require_count("seed", self.seed, 0)
+
+
+@dataclass(frozen=True, eq=False)
+class JumpRegion:
+    """A Cartesian box where straight segments may not make the joints jump, and the bound.
+
+    Attributes:
+        arm: the arm it belongs to (MJCF file and end effector), for messages.
+        lower: (3,) lowest corner of the box [m], world frame.
+        upper: (3,) highest corner of the box [m].
+        home: (n,) configuration [rad or m] whose IK branch the box belongs to; its tool
+            point is inside the box (the centre, for a region found by the search).
+        sigma_min: smallest singular value of the position Jacobian over the survey [m/rad].
+        push: largest null-space motion per waypoint the solver's limit push adds over the
+            survey [rad].
+        spacing: distance between waypoints [m].
+        margin: fraction added to the first-order bound.
+        samples: configurations surveyed.
+        size: (3,) edge lengths of the box [m].
+
+    Raises:
+        ParameterError: an empty box, sigma_min or spacing not > 0, push or margin < 0.
+    """
+
+    arm: str
+    lower: np.ndarray
+    upper: np.ndarray
+    home: np.ndarray
+    sigma_min: float
+    push: float
+    spacing: float
+    margin: float
+    samples: int
+    size: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        lower, upper = _box(self.lower, self.upper)
+        _require("sigma_min", self.sigma_min, lambda v: v > 0, "must be > 0 [m/rad]")
+        _require("push", self.push, lambda v: v >= 0, "must be >= 0 [rad]")
+        _require("spacing", self.spacing, lambda v: v > 0, "must be > 0 [m]")
+        _require("margin", self.margin, lambda v: v >= 0, "must be >= 0")
+        object.__setattr__(self, "lower", lower)
+        object.__setattr__(self, "upper", upper)
+        object.__setattr__(self, "home", np.asarray(self.home, float))
+        object.__setattr__(self, "size", upper - lower)
+
+    @property
+    def first_order_deg(self) -> float:
+        """``spacing / sigma_min``: the largest minimum-norm step [deg]."""
+        return math.degrees(self.spacing / self.sigma_min)
+
+    @property
+    def bound_deg(self) -> float:
+        """Largest allowed norm of one step's hinge motion [deg]: first order plus margin."""
+        return self.first_order_deg * (1 + self.margin)
+
+    @property
+    def box(self) -> str:
+        """The box as text: ``x [lo, hi] y [lo, hi] z [lo, hi]`` [m]."""
+        return " ".join(
+            f"{axis} [{lo:.3f}, {hi:.3f}]"
+            for axis, lo, hi in zip("xyz", self.lower, self.upper, strict=True)
+        )
+
+    @property
+    def statement(self) -> str:
+        """One line: where the box is, its conditioning and how the bound follows from it."""
+        home = ", ".join(f"{v:.1f}" for v in np.degrees(self.home))
+        mm = f"{self.spacing * 1e3:g} mm"
+        return (
+            f"{self.arm}: box {self.box} m on the IK branch of home q = [{home}] deg; smallest "
+            f"position-Jacobian singular value {self.sigma_min:.4f} m/rad over {self.samples} "
+            f"configurations, so a {mm} minimum-norm step moves the joints by at most {mm} / "
+            f"{self.sigma_min:.4f} m/rad = {self.first_order_deg:.2f} deg to first order; "
+            f"bound {self.bound_deg:.2f} deg with a {self.margin:.0%} margin for second-order "
+            f"effects and the solver's null-space push from the limits (at most "
+            f"{math.degrees(self.push):.2f} deg a step here, added in quadrature)"
+        )
+
+
+def _box(lower: npt.ArrayLike, upper: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+    if lo.shape != (3,) or hi.shape != (3,) or not np.all(lo < hi):
+        raise ParameterError("lower, upper", (lower, upper), "need (3,) corners, lower < upper")
+    return lo, hi
+
+
+def _row_space(arm: Arm, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Singular values (k,) and right singular vectors (k, n) of the position Jacobian at q."""
+    _, jac = arm.mujoco.jacobian(q)
+    _, values, rows = np.linalg.svd(jac[:3], full_matrices=False)
+    return values, rows
+
+
+def position_sigma_min(arm: Arm, q: npt.ArrayLike) -> float:
+    """Smallest singular value of the (3, n) position Jacobian at q [m/rad] (0 when n < 3).
+
+    Args:
+        arm: the arm (MuJoCo's Jacobian at its end effector).
+        q: (n,) joint values [rad or m].
+    """
+    values, _ = _row_space(arm, q)
+    return float(values[-1]) if values.size == 3 else 0.0
+
+
+def arm_label(arm: Arm) -> str:
+    """The arm's MJCF file and end effector, as messages name it."""
+    return f"{arm.mjcf.name} ({arm.spec.end_effector_kind.value} {arm.spec.end_effector!r})"
+
+
+@dataclass(frozen=True)
+class _Survey:
+    floor: float
+    push: float
+    samples: int
+
+
+@dataclass(frozen=True)
+class _Base:
+    """Where the arm stands: the first joint's axis and the base's mounting face.
+
+    Attributes:
+        anchor: (3,) a point on the first joint's axis [m].
+        axis: (3,) the first joint's unit axis, pointing from the mounting face to the arm.
+        hinge: whether the first joint is a hinge (a slide has no axis singularity).
+        height: how far the first joint's anchor sits above the base body's origin along
+            the axis [m]; the mounting face is the plane through that origin, normal to the
+            axis (0: unknown, no face).
+    """
+
+    anchor: np.ndarray
+    axis: np.ndarray
+    hinge: bool
+    height: float
+
+    @classmethod
+    def of(cls, arm: Arm) -> _Base:
+        spec = arm.spec
+        # Nothing moves the chain's first joint: its world axis is the same at every q.
+        q = np.clip(np.zeros(spec.n_joints), spec.lower, spec.upper)
+        anchors, axes = arm.mujoco.joint_axes(q)
+        origin = np.array(spec.frames[0].translation)  # the world's child, placed in the world
+        height = float((anchors[0] - origin) @ axes[0])
+        axis = axes[0] if height >= 0 else -axes[0]
+        return cls(anchors[0], axis, spec.joints[0].type is JointType.HINGE, abs(height))
+
+    def rejects(self, lower: np.ndarray, upper: np.ndarray, clearance: float) -> Rejection | None:
+        """Why the box cannot be a region (below the mounting face, near the axis), or None."""
+        # The box's lowest point along the axis is a corner; the face is `height` below the anchor.
+        lowest = np.minimum(self.axis * lower, self.axis * upper).sum() - self.axis @ self.anchor
+        if self.height > 1e-9 and lowest < -self.height:
+            return Rejection.BELOW_BASE
+        if self.hinge:
+            project = np.eye(3) - np.outer(self.axis, self.axis)  # onto the plane normal to it
+            nearest = lsq_linear(project, project @ self.anchor, bounds=(lower, upper)).x
+            if np.linalg.norm(project @ (nearest - self.anchor)) < clearance:
+                return Rejection.BASE_AXIS
+        return None
+
+
+class _Surveyor:
+    """Solves boxes from a home and measures sigma, the limit push and the limit margin."""
+
+    def __init__(self, arm: Arm, search: RegionSearch) -> None:
+        self.arm = arm
+        self.search = search
+        # The check's solver: the push is measured for the gains it uses.
+        self.solver = OurSolver(arm, continuity=True)
+        spec = arm.spec
+        span = spec.upper - spec.lower  # inf for unlimited joints: they stay unbounded
+        inset = np.where(np.isfinite(span), search.limit_margin * np.nan_to_num(span), 0.0)
+        self.lower, self.upper = spec.lower + inset, spec.upper - inset
+
+    def measure(self, q: np.ndarray) -> tuple[float, float]:
+        """Sigma [m/rad] and the null-space push per waypoint [rad] at q."""
+        values, rows = _row_space(self.arm, q)
+        solver = self.solver
+        push = solver.limit_gain * solver.repulsion(q)
+        null_push = push - rows.T @ (rows @ push)
+        sigma = float(values[-1]) if values.size == 3 else 0.0
+        return sigma, float(np.linalg.norm(null_push)) / solver.seed_gain
+
+    def survey(
+        self, home: np.ndarray, box: tuple[np.ndarray, np.ndarray], floor: float
+    ) -> _Survey | Rejection:
+        """Solve the box's grid from home and walk random segments: the figures, or why not.
+
+        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
+        """
+        search, lower, upper = self.search, *box
+        centre = self.arm.mujoco.position(home)
+        sigmas: list[float] = []
+        pushes: list[float] = []
+
+        def judge(q: np.ndarray, converged: bool) -> Rejection | None:
+            if not converged:
+                return Rejection.UNREACHED
+            if not np.all((q >= self.lower) & (q <= self.upper)):
+                return Rejection.NEAR_LIMIT
+            sigma, push = self.measure(q)
+            sigmas.append(sigma)
+            pushes.append(push)
+            if sigma <= 0 or sigma < floor:
+                return Rejection.ILL_CONDITIONED
+            # Within its share of the largest first-order figure the box can still have.
+            if floor > 0 and push > search.push_share * search.spacing / floor:
+                return Rejection.PUSHED
+            return None
+
+        axes = [np.linspace(lo, hi, search.grid) for lo, hi in zip(lower, upper, strict=True)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
+        solutions = []
+        for point in grid:  # the farthest first: they fail first
+            result = self.solver.solve(point, home)
+            rejection = judge(result.q, result.converged)
+            if rejection is not None:
+                return rejection
+            solutions.append(result.q)
+        # The same unit-cube segments for every box: a survey depends on the box alone.
+        rng = np.random.default_rng(search.seed)
+        for ends in rng.random((search.segments, 2, 3)):
+            start, end = lower + ends * (upper - lower)
+            for result in solve_path(self.solver, straight_line(start, end, search.spacing), home):
+                rejection = judge(result.q, result.converged)
+                if rejection is not None:
+                    return rejection
+        survey = _Survey(min(sigmas), max(pushes), len(sigmas))
+        first_order = search.spacing / survey.floor
+        if survey.push > search.push_share * first_order:
+            return Rejection.PUSHED
+        moved = np.linalg.norm(np.array(solutions) - home, axis=1)
+        if np.any(
+            moved > (1 + search.margin) * np.linalg.norm(grid - centre, axis=1) / survey.floor
+        ):
+            return Rejection.OTHER_BRANCH
+        return survey
+
+
+def measure_region(
+    arm: Arm,
+    lower: npt.ArrayLike,
+    upper: npt.ArrayLike,
+    home: npt.ArrayLike,
+    search: RegionSearch | None = None,
+) -> JumpRegion:
+    """The conditioning floor and bound of a given box on the IK branch of a given home.
+
+    Args:
+        arm: the arm.
+        lower: (3,) lowest corner [m].
+        upper: (3,) highest corner [m].
+        home: (n,) configuration the box is solved from [rad or m], its tool point inside
+            the box (so the straight line from it to any point of the box stays inside).
+        search: spacing, margins, push share, grid, segments and seed of the survey (the
+            fields that rank homes and size cubes are not used).
+
+    Raises:
+        ParameterError: not a box, or home's tool point outside it.
+        JointVectorError: home is not a joint vector of the arm inside its limits.
+        RegionNotFoundError: a point not reached, or a solution near a limit, singular,
+            pushed beyond its share or on another branch.
+    """
+    search = search or RegionSearch()
+    box = _box(lower, upper)
+    q = arm.spec.check_q(home, within_limits=True).reshape(arm.spec.n_joints)
+    tool = arm.mujoco.position(q)
+    if not np.all((tool >= box[0]) & (tool <= box[1])):
+        raise ParameterError(
+            "home", q.tolist(), f"its tool point {tool.tolist()} is not in the box"
+        )
+    found = _Surveyor(arm, search).survey(q, box, 0.0)
+    if isinstance(found, Rejection):
+        raise RegionNotFoundError(arm_label(arm), f"the given box has {found.value}")
+    return JumpRegion(
+        arm_label(arm),
+        *box,
+        q,
+        found.floor,
+        found.push,
+        search.spacing,
+        search.margin,
+        found.samples,
+    )
+
+
+def find_jump_region(arm: Arm, search: RegionSearch | None = None) -> JumpRegion:
+    """Choose the jump check's region for any arm from its own conditioning.
+
+    Args:
+        arm: the arm.
+        search: the search's parameters (defaults: :class:`RegionSearch`).
+
+    Returns:
+        The best-conditioned cube at the largest edge any home passes.
+
+    Raises:
+        RegionNotFoundError: no home passes at any edge (the message names the arm, what
+            was tried and why it failed).
+    """
+    search = search or RegionSearch()
+    spec, label = arm.spec, arm_label(arm)
+    surveyor = _Surveyor(arm, search)
+    lower, upper = spec.finite_bounds()
+    inset = (
+        2 * search.limit_margin * np.where(np.isfinite(spec.upper - spec.lower), upper - lower, 0)
+    )
+    rng = np.random.default_rng(search.seed)
+    draws = rng.uniform(lower + inset, upper - inset, size=(search.draws, spec.n_joints))
+    sigmas = np.array([position_sigma_min(arm, q) for q in draws])
+    points = np.array([arm.mujoco.position(q) for q in draws])
+    base = _Base.of(arm)
+    reach = float(np.max(np.linalg.norm(points - base.anchor, axis=1)))
+    tried = f"{search.draws} configurations drawn (seed {search.seed})"
+    best_sigma = float(sigmas.max())
+    if not best_sigma > 0:
+        raise RegionNotFoundError(
+            label, f"the position Jacobian has rank < 3 at all {tried}: the tool cannot move in 3-D"
+        )
+    needed = search.keep * best_sigma
+    ranked = np.argsort(-sigmas, kind="stable")[: search.homes]
+    rejections: Counter[Rejection] = Counter()
+    edges: list[float] = []
+    edge = search.edge * reach
+    while edge >= search.min_edge * reach * (1 - 1e-9):
+        edges.append(edge)
+        best: tuple[_Survey, int] | None = None
+        for index in ranked:
+            floor = needed if best is None else max(needed, best[0].floor)
+            box = (points[index] - edge / 2, points[index] + edge / 2)
+            found: _Survey | Rejection
+            if sigmas[index] < floor:  # the home itself is below the floor to beat
+                found = Rejection.ILL_CONDITIONED
+            else:
+                found = base.rejects(*box, search.axis_clearance * reach) or surveyor.survey(
+                    draws[index], box, floor
+                )
+            if isinstance(found, Rejection):
+                rejections[found] += 1
+            else:
+                best = (found, int(index))
+        if best is not None:
+            survey, index = best
+            return JumpRegion(
+                label,
+                points[index] - edge / 2,
+                points[index] + edge / 2,
+                draws[index],
+                survey.floor,
+                survey.push,
+                search.spacing,
+                search.margin,
+                survey.samples,
+            )
+        edge *= _EDGE_SHRINK
+    reasons = ", ".join(f"{count} {why.value}" for why, count in rejections.most_common())
+    raise RegionNotFoundError(
+        label,
+        f"tried the {len(ranked)} best-conditioned of {tried} as homes of cubes of edge "
+        f"{', '.join(f'{e:.3f}' for e in edges)} m (reach {reach:.3f} m), needing sigma >= "
+        f"{needed:.4f} m/rad ({search.keep:g} x the best, {best_sigma:.4f}); rejected: "
+        f"{reasons or 'none'}",
+    )
