@@ -1,10 +1,11 @@
 """Development benchmarks (not shipped): where the microseconds of one LM iteration of ours go.
 
-Run with ``pytest benchmarks --benchmark-enable`` (the project's addopts disable timing). Each
-benchmark times one part of an iteration at a mid-range CX4 configuration - MuJoCo's pose, its
-Jacobian, the damped step, the limit pass, the task error - and the whole solve at PICK, for
-ours and pinocchio's CLIK beside it, so a change to ours shows which part it moved. Ratios
-within one run are the figures; the machine's load moves the microseconds.
+Run with ``pytest benchmarks --benchmark-enable -n0`` (the project's addopts disable timing and
+start xdist workers, under which pytest-benchmark does not time). Each benchmark times one part
+of an iteration at a mid-range CX4 configuration - MuJoCo's pose, its Jacobian, the damped step,
+the limit pass, the task error - and the whole solve at PICK, for ours and pinocchio's CLIK
+beside it, so a change to ours shows which part it moved. Ratios within one run are the
+figures; the machine's load moves the microseconds.
 """
 
 from __future__ import annotations

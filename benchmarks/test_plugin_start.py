@@ -1,6 +1,6 @@
 """Development benchmarks (not shipped): what the plugin adds to pytest's start in a host.
 
-Run with ``pytest benchmarks/test_plugin_start.py --benchmark-enable``. The wheel is built and
+Run with ``pytest benchmarks/test_plugin_start.py --benchmark-enable -n0``. The wheel is built and
 installed into a fresh venv, as a user gets it; the host is a repository with one test and no
 arm configured, the run every repository where the wheel is installed pays for. Each round is a
 whole ``python -m pytest`` process with the plugin loaded or blocked
@@ -61,7 +61,7 @@ def test_pytest_start_in_a_host_with_no_arm(
     run = benchmark.pedantic(start, rounds=ROUNDS, warmup_rounds=1)
     assert run.returncode == 0, run.stdout + run.stderr
     if benchmark.stats is None:
-        pytest.skip("timing is disabled (run with --benchmark-enable)")
+        pytest.skip("timing is disabled (run with --benchmark-enable -n0)")
     medians[plugin] = benchmark.stats.stats.median
     if plugin == "on":
         if "off" not in medians:

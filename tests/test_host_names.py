@@ -17,8 +17,6 @@ import re
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,7 +26,6 @@ from tests.arms import OTHER_ARMS
 from tests.user_repos import Installed, install
 
 UR5E = OTHER_ARMS[0]
-DEV = {"HYPOTHESIS_PROFILE": "dev"}
 # The host's own tests, one arm check that needs the gate and one that needs all three FKs.
 SELECTION = "lab or spec_gate or three_ways"
 PYTEST = ("-q", "-rA", "-p", "no:cacheprovider", "-k", SELECTION)
@@ -131,23 +128,25 @@ def arm_host(root: Path, files: dict[str, str]) -> Path:
 
 
 @dataclass(frozen=True)
-class HostRuns:
-    """The hosts' pytest runs, keyed by host and command (``pytest`` or ``python -m pytest``).
+class Hosts:
+    """The venvs and the host repositories, each host's arm initialised.
 
     Attributes:
-        runs: (host, command) -> the completed run.
-        records: distribution name -> [file, hash still matches (None: RECORD has no hash)].
-        modules: "on" / "off" (the plugin loaded or not) -> modules loaded in a no-arm host.
+        ours: a venv holding our wheel alone.
+        both: a venv holding our wheel and a distribution that installs ``kinematics``.
+        arms: host name -> (its venv, its repository), ``kinematics init`` done.
+        bare: a repository with no arm, whose test writes ``sys.modules`` to ``MODULES_OUT``.
     """
 
-    runs: dict[tuple[str, str], subprocess.CompletedProcess[str]]
-    records: dict[str, list[tuple[str, bool | None]]]
-    modules: dict[str, set[str]]
+    ours: Installed
+    both: Installed
+    arms: dict[str, tuple[Installed, Path]]
+    bare: Path
 
 
 @pytest.fixture(scope="module")
-def hosts(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> HostRuns:
-    """Every host, set up and run; the independent runs side by side (each its own process)."""
+def hosts(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> Hosts:
+    """The venvs and hosts, built once for the module."""
     work = tmp_path_factory.mktemp("hosts")
     ours = install([wheel], work / "venv")
     theirs_source = write_files(work / "their-kinematics", THEIR_DISTRIBUTION)
@@ -162,7 +161,7 @@ def hosts(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> HostRuns:
     )
     (their_wheel,) = (work / "dist").glob("kinematics-*.whl")
     both = install([wheel, their_wheel], work / "venv-both")
-    hosts: dict[str, tuple[Installed, Path]] = {
+    arms = {
         # A root conftest.py puts the repository on sys.path, as many robot repositories do.
         "package": (
             ours,
@@ -189,33 +188,13 @@ def hosts(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> HostRuns:
         ),
         "installed": (both, arm_host(work / "installed", {"tests/test_lab.py": THEIR_TEST})),
     }
-    for venv, root in hosts.values():
+    for venv, root in arms.values():
         init = venv.run(["kinematics", "init", "models/ur5e.xml", "--ee", UR5E.end_effector], root)
         assert init.returncode == 0, init.stderr
     bare = write_files(
         work / "no-arm", {"pyproject.toml": '[project]\nname = "x"\n', "test_x.py": MODULES_TEST}
     )
-    jobs: dict[tuple[str, str], Callable[[], subprocess.CompletedProcess[str]]] = {}
-    for host, (venv, root) in hosts.items():
-        jobs[host, "pytest"] = lambda v=venv, r=root: v.run(["pytest", *PYTEST], r, **DEV)
-        jobs[host, "python -m pytest"] = lambda v=venv, r=root: v.run(
-            ["python", "-m", "pytest", *PYTEST], r, **DEV
-        )
-    for plugin in ("on", "off"):
-        off = ["-p", "no:arm_kinematics_gate"] if plugin == "off" else []
-        out = str(work / f"modules-{plugin}.json")
-        jobs["no-arm", plugin] = lambda a=off, o=out: ours.run(
-            ["python", "-m", "pytest", "-q", "-p", "no:cacheprovider", *a], bare, MODULES_OUT=o
-        )
-    with ThreadPoolExecutor(max_workers=3) as pool:
-        done = {key: pool.submit(job) for key, job in jobs.items()}
-        runs = {key: future.result() for key, future in done.items()}
-    records = json.loads(both.run(["python", "-c", RECORDS], work).stdout)
-    modules = {
-        plugin: set(json.loads((work / f"modules-{plugin}.json").read_text(encoding="utf-8")))
-        for plugin in ("on", "off")
-    }
-    return HostRuns(runs, {k: [(f, ok) for f, ok in v] for k, v in records.items()}, modules)
+    return Hosts(ours, both, arms, bare)
 
 
 def _passed(run: subprocess.CompletedProcess[str]) -> list[str]:
@@ -223,13 +202,14 @@ def _passed(run: subprocess.CompletedProcess[str]) -> list[str]:
     return [line.split(" ", 1)[1] for line in run.stdout.splitlines() if line.startswith("PASSED")]
 
 
-@pytest.mark.parametrize("command", ["pytest", "python -m pytest"])
+@pytest.mark.parametrize("command", [["pytest"], ["python", "-m", "pytest"]], ids=" ".join)
 @pytest.mark.parametrize("host", ["package", "module", "installed"])
 def test_a_host_with_its_own_kinematics_module_runs_its_tests_and_the_checks(
-    hosts: HostRuns, host: str, command: str
+    hosts: Hosts, host: str, command: list[str]
 ) -> None:
     """Own `kinematics` package, module or installed library: its test and the checks pass."""
-    run = hosts.runs[host, command]
+    venv, root = hosts.arms[host]
+    run = venv.run([*command, *PYTEST], root, HYPOTHESIS_PROFILE="dev")
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr
     passed = _passed(run)
     assert any(re.fullmatch(r"tests/test_lab\.py::test_lab_\w+", line) for line in passed), passed
@@ -239,26 +219,35 @@ def test_a_host_with_its_own_kinematics_module_runs_its_tests_and_the_checks(
 
 
 def test_a_kinematics_distribution_installs_beside_ours_and_neither_overwrites_the_other(
-    hosts: HostRuns,
+    hosts: Hosts,
 ) -> None:
     """Both RECORDs: no file in common, every hashed file still holds the bytes it installed."""
-    ours, theirs = (
-        {f for f, _ in hosts.records[name]} for name in ("arm-kinematics-gate", "kinematics")
-    )
+    read = hosts.both.run(["python", "-c", RECORDS], hosts.bare)
+    assert read.returncode == 0, read.stderr
+    records: dict[str, list[tuple[str, bool | None]]] = json.loads(read.stdout)
+    ours, theirs = ({f for f, _ in records[name]} for name in ("arm-kinematics-gate", "kinematics"))
     assert any(f.startswith("arm_kinematics_gate/") for f in ours)
+    assert not any(f.startswith("kinematics/") for f in ours)
     assert "kinematics/__init__.py" in theirs
     assert not ours & theirs
-    stale = [f for rows in hosts.records.values() for f, ok in rows if ok is False]
-    assert stale == []
-    assert all(not f.startswith("kinematics/") for f in ours)
+    assert [f for rows in records.values() for f, ok in rows if ok is False] == []
 
 
-def test_with_no_arm_the_plugin_imports_only_its_start_up_modules(hosts: HostRuns) -> None:
+def test_with_no_arm_the_plugin_imports_only_its_start_up_modules(
+    hosts: Hosts, tmp_path: Path
+) -> None:
     """No arm: the plugin adds no third-party module, and of ours only the small start-up ones."""
-    for plugin in ("on", "off"):
-        run = hosts.runs["no-arm", plugin]
+    modules = {}
+    for plugin, blocked in (("on", []), ("off", ["-p", "no:arm_kinematics_gate"])):
+        out = tmp_path / f"modules-{plugin}.json"
+        run = hosts.ours.run(
+            ["python", "-m", "pytest", "-q", "-p", "no:cacheprovider", *blocked],
+            hosts.bare,
+            MODULES_OUT=str(out),
+        )
         assert run.returncode == 0, run.stdout + run.stderr
-    added = hosts.modules["on"] - hosts.modules["off"]
+        modules[plugin] = set(json.loads(out.read_text(encoding="utf-8")))
+    added = modules["on"] - modules["off"]
     ours = {m for m in added if m.split(".")[0] == "arm_kinematics_gate"}
     assert ours == START_MODULES
     assert all(m.split(".")[0] in sys.stdlib_module_names for m in added - ours), added - ours
