@@ -323,6 +323,8 @@ def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
     failures = report[report.index("## Failed checks") : report.index("## Figures")]
     assert "body 'link3' translation: [0, 0, 0.26] -> [0.0001, 0, 0.26]" in failures
     assert f"| checks | only the checks matching `-k {E2E_ARGS[-1]}`, not every check |" in report
+    # The selection held: no IK check ran.
+    assert "test_ik_" not in report
     figures = dict(
         (line.split("|")[1].strip(" `"), float(line.split("|")[2]))
         for line in report.splitlines()

@@ -10,7 +10,9 @@ from pathlib import Path
 # batch), a property test (example counts) and the task paths (the joint-path plot). The
 # checks themselves run at full strength in this very session; `pytest --slow` runs verify
 # with every check on every arm (20-30 s a run here, past the default suite's budget).
-E2E_SELECTION = "gate or hand_fk_batch_agrees or end_effector_pose_agrees or task_paths"
+# -k matches every parent node's name too: "gate" alone would select every check (they live in
+# arm_kinematics_gate), so the gate is named "spec_gate".
+E2E_SELECTION = "spec_gate or hand_fk_batch_agrees or end_effector_pose_agrees or task_paths"
 E2E_ARGS = ("--profile", "dev", "-k", E2E_SELECTION)
 
 
