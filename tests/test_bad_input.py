@@ -103,7 +103,7 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     ),
     "ball joint on the chain": (
         lambda p: ["ik", mjcf(p, BALL), "--ee", "a", "0", "0", "0"],
-        "cannot build a serial chain: joint 'b' in body 'a' is a ball joint; supported: hinge",
+        "cannot build a serial chain: joint 'b' in body 'a' is a ball joint; supported: 'hinge'",
     ),
     "free joint on the chain": (
         lambda p: ["fk", mjcf(p, FREE), "--ee", "a", "0"],
@@ -255,8 +255,8 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     ),
     "unknown solver": (
         lambda p: [*IK, "--solver", "newton"],
-        "unknown solver 'newton'; solvers: ikpy, ikpy-pose, ikpy-regularized, dls-numeric, "
-        "dls-mujoco, ours",
+        "unknown solver 'newton'; solvers: 'analytic', 'dls-mujoco', 'dls-numeric', 'ikpy', "
+        "'ikpy-pose', 'ikpy-regularized', 'mink', 'ours', 'pinocchio'",
     ),
     "output folder that is a file": (
         lambda p: ["verify", CX4_SPEC_ARG, "--output-dir", write(p, "taken", "")],
@@ -392,7 +392,7 @@ def test_bad_solver_parameters_are_solver_parameter_errors(
 
 def test_unknown_solver_name_lists_the_solvers(arm: Arm) -> None:
     """An unknown solver name raises UnknownSolverError with the valid names."""
-    with pytest.raises(UnknownSolverError, match="'levenberg'; solvers: ikpy, ikpy-pose"):
+    with pytest.raises(UnknownSolverError, match="'levenberg'; solvers: 'analytic', 'dls-mujoco'"):
         make_solver("levenberg", arm)
 
 

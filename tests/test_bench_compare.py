@@ -114,7 +114,7 @@ def test_unknown_run_exits_2_listing_the_saved_runs(
     (line,) = capsys.readouterr().err.splitlines()
     assert line == (
         "kinematics: error: benchmark run 'nope': not saved in "
-        f"{str(storage)!r}; saved runs: {MACHINE}/0001_base, {MACHINE}/0002_again"
+        f"{str(storage)!r}; saved runs: '{MACHINE}/0001_base', '{MACHINE}/0002_again'"
     )
 
 

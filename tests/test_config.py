@@ -79,7 +79,7 @@ def test_the_plugins_shortcut_never_hides_an_arm_or_an_error(
         ('tool = "x"\n', "must be a table"),
         ('[tool.kinematics]\nspecs = "a.toml"\n', "must be a list of spec file paths"),
         ("[tool.kinematics]\nspecs = [1]\n", "must be a list of spec file paths"),
-        ('[tool.kinematics]\nspec = ["a.toml"]\n', "unknown key(s) 'spec'; valid: specs"),
+        ('[tool.kinematics]\nspec = ["a.toml"]\n', "unknown key(s) 'spec'; valid: 'specs'"),
         ('[tool.kinematics]\nspecs = ["a.toml", "./a.toml"]\n', "twice"),
     ],
 )

@@ -90,7 +90,7 @@ def test_inserted_frame_does_not_misalign_later_frames() -> None:
 
 def test_tolerances_must_be_positive() -> None:
     """A zero or negative tolerance is refused at construction with a typed error."""
-    with pytest.raises(ParameterError, match=r"tolerance translation=0\.0 is invalid: must be > 0"):
+    with pytest.raises(ParameterError, match=r"tolerance translation=0\.0 is invalid, must be > 0"):
         Tolerances(translation=0.0)
 
 

@@ -155,7 +155,7 @@ def test_ball_and_free_joints_on_the_chain_are_refused_by_name(joint: str) -> No
     """A ball or free joint on the path cannot be a serial chain joint: the error names it."""
     model = compile_mjcf(f'<body name="a">{joint}<geom size=".1"/><site name="tip"/></body>')
     with pytest.raises(
-        UnsupportedChainError, match=r"joint 'bad' in body 'a'.*supported: hinge, slide"
+        UnsupportedChainError, match=r"joint 'bad' in body 'a'.*supported: 'hinge', 'slide'"
     ):
         extract_spec(model, "tip")
 

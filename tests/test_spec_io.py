@@ -140,7 +140,7 @@ def test_minimal_spec_parses() -> None:
         (
             "range = [-1.0, 1.0]",
             "rnage = [-1.0, 1.0]",
-            "unknown field\\(s\\) 'rnage'; valid: anchor",
+            "unknown field\\(s\\) 'rnage'; valid: 'anchor'",
         ),
         ('kind = "body"', 'kind = "body"\ncolour = "red"', "unknown field\\(s\\) 'colour'"),
         ("format = 1", "format = 1\nversion = 2", "top level: unknown field\\(s\\) 'version'"),

@@ -102,7 +102,7 @@ def read_pyproject(path: Path) -> tuple[ArmCase, ...]:
     unknown = sorted(set(table) - {SPECS_KEY})
     if unknown:
         raise ConfigError(
-            path, f"tool.{TABLE}", f"unknown key(s) {', '.join(map(repr, unknown))}; valid: specs"
+            path, f"tool.{TABLE}", f"unknown key(s) {', '.join(map(repr, unknown))}; valid: 'specs'"
         )
     specs = table.get(SPECS_KEY, [])
     if not (isinstance(specs, list) and all(isinstance(s, str) and s.strip() for s in specs)):

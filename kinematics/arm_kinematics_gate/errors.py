@@ -11,9 +11,10 @@ from collections.abc import Iterable
 from pathlib import Path
 
 
-def _choices(names: Iterable[str]) -> str:
-    listed = sorted(set(names))
-    return ", ".join(repr(n) for n in listed) if listed else "(none)"
+def listed(names: Iterable[str]) -> str:
+    """Valid names for a message: sorted, each quoted, ``(none)`` when there are none."""
+    unique = sorted({str(name) for name in names})
+    return ", ".join(map(repr, unique)) if unique else "(none)"
 
 
 def _in_file(source: str | Path | None) -> str:
@@ -47,8 +48,8 @@ class UnknownEndEffectorError(KinematicsError):
         self.sites = sorted(set(sites))
         self.bodies = sorted(set(bodies))
         super().__init__(
-            f"unknown end effector {name!r}; sites: {_choices(self.sites)}; "
-            f"bodies: {_choices(self.bodies)}{_in_file(source)}"
+            f"unknown end effector {name!r}; sites: {listed(self.sites)}; "
+            f"bodies: {listed(self.bodies)}{_in_file(source)}"
         )
 
 
@@ -70,18 +71,64 @@ class UnsupportedChainError(KinematicsError):
     ) -> None:
         self.what = what
         supported = list(supported)
-        tail = f"; supported: {', '.join(supported)}" if supported else ""
+        tail = f"; supported: {listed(supported)}" if supported else ""
         super().__init__(f"cannot build a serial chain: {what}{tail}{_in_file(source)}")
 
 
-class SpecFormatError(KinematicsError):
-    """A kinematic spec file is unreadable, malformed, lacks a field or has a wrong type."""
+class FileFormatError(KinematicsError):
+    """A file of this package's formats is unreadable, malformed, lacks a field or has a wrong one.
+
+    Subclasses name the kind of file in ``kind``; the message names the file and where in it.
+    """
+
+    kind = "file"
 
     def __init__(self, source: str | Path, where: str, problem: str) -> None:
         self.source = str(source)
         self.where = where
         self.problem = problem
-        super().__init__(f"bad kinematic spec {self.source!r} at {where}: {problem}")
+        super().__init__(f"bad {self.kind} {self.source!r} at {where}: {problem}")
+
+
+class SpecFormatError(FileFormatError):
+    """A kinematic spec file is unreadable, malformed, lacks a field or has a wrong type."""
+
+    kind = "kinematic spec"
+
+
+class ConfigError(FileFormatError):
+    """The ``[tool.kinematics]`` table of a repository's ``pyproject.toml`` is malformed."""
+
+    kind = "kinematics configuration"
+
+
+class TaskFormatError(FileFormatError):
+    """An arm's task table is unreadable, malformed, lacks a field or has a wrong value."""
+
+    kind = "task table"
+
+
+class ArgumentError(KinematicsError):
+    """A command line (or the pytest options) names no whole arm, or mixes what does not mix."""
+
+    def __init__(self, problem: str) -> None:
+        self.problem = problem
+        super().__init__(problem)
+
+
+class InvalidValueError(KinematicsError):
+    """A named parameter or option has a value outside its valid range.
+
+    Attributes:
+        parameter: the parameter's name.
+    """
+
+    def __init__(
+        self, parameter: str, value: object, requirement: str, *, owner: str | None = None
+    ) -> None:
+        self.parameter = parameter
+        prefix = "" if owner is None else f"{owner}: "
+        super().__init__(f"{prefix}{parameter}={value!r} is invalid, {requirement}")
 
 
 class JointVectorError(KinematicsError):
@@ -117,12 +164,11 @@ class TargetError(KinematicsError):
         )
 
 
-class SolverParameterError(KinematicsError):
+class SolverParameterError(InvalidValueError):
     """A solver parameter is outside its valid range."""
 
     def __init__(self, solver: str, parameter: str, value: object, requirement: str) -> None:
-        self.parameter = parameter
-        super().__init__(f"solver {str(solver)!r}: {parameter}={value!r} is invalid, {requirement}")
+        super().__init__(parameter, value, requirement, owner=f"solver {str(solver)!r}")
 
 
 class UnknownSolverError(KinematicsError):
@@ -130,7 +176,7 @@ class UnknownSolverError(KinematicsError):
 
     def __init__(self, name: str, valid: Iterable[str]) -> None:
         self.name = name
-        super().__init__(f"unknown solver {name!r}; solvers: {', '.join(valid)}")
+        super().__init__(f"unknown solver {name!r}; solvers: {listed(valid)}")
 
 
 class SolverUnavailableError(KinematicsError):
@@ -180,8 +226,7 @@ class BenchmarkRunError(KinematicsError):
     def __init__(self, ref: str, problem: str, candidates: Iterable[str]) -> None:
         self.ref = ref
         self.candidates = list(candidates)
-        listed = ", ".join(self.candidates) if self.candidates else "(none)"
-        super().__init__(f"benchmark run {ref!r}: {problem}: {listed}")
+        super().__init__(f"benchmark run {ref!r}: {problem}: {listed(self.candidates)}")
 
 
 class BenchmarkFileError(KinematicsError):
@@ -193,40 +238,12 @@ class BenchmarkFileError(KinematicsError):
         super().__init__(f"benchmark file {str(self.path)!r}: {problem}")
 
 
-class BenchmarkOptionError(KinematicsError):
-    """A benchmark option (regression threshold, run name) has an invalid value."""
-
-    def __init__(self, option: str, value: object, requirement: str) -> None:
-        self.option = option
-        super().__init__(f"{option}={value!r} is invalid, {requirement}")
-
-
-class ParameterError(KinematicsError):
+class ParameterError(InvalidValueError):
     """A parameter of a check, path or report is outside its valid range."""
 
-    def __init__(self, parameter: str, value: object, requirement: str) -> None:
-        self.parameter = parameter
-        super().__init__(f"{parameter}={value!r} is invalid: {requirement}")
 
-
-class ConfigError(KinematicsError):
-    """The arms a repository configures (``[tool.kinematics]``, or the options) are malformed."""
-
-    def __init__(self, source: str | Path, where: str, problem: str) -> None:
-        self.source = str(source)
-        self.where = where
-        self.problem = problem
-        super().__init__(f"bad kinematics configuration {self.source!r} at {where}: {problem}")
-
-
-class TaskFormatError(KinematicsError):
-    """An arm's task table is unreadable, malformed, lacks a field or has a wrong value."""
-
-    def __init__(self, source: str | Path, where: str, problem: str) -> None:
-        self.source = str(source)
-        self.where = where
-        self.problem = problem
-        super().__init__(f"bad task table {self.source!r} at {where}: {problem}")
+class BenchmarkOptionError(InvalidValueError):
+    """A benchmark option (regression threshold, run name) has an invalid value."""
 
 
 class ExistingSpecError(KinematicsError):
@@ -259,7 +276,7 @@ class ReaderMismatchError(KinematicsError):
         self.reader = str(reader)
         self.problem = problem
         self.valid = list(valid)
-        tail = f"; its joints and links: {', '.join(map(repr, self.valid))}" if self.valid else ""
+        tail = f"; its joints and links: {listed(self.valid)}" if self.valid else ""
         super().__init__(f"{self.reader} reading of {str(source)!r}: {problem}{tail}")
 
 
@@ -269,7 +286,7 @@ class UrdfError(KinematicsError):
     def __init__(self, path: str | Path, problem: str, valid: Iterable[str] | None = None) -> None:
         self.path = Path(path)
         self.problem = problem
-        tail = "" if valid is None else f"; links: {_choices(valid)}"
+        tail = "" if valid is None else f"; links: {listed(valid)}"
         super().__init__(f"URDF {str(self.path)!r}: {problem}{tail}")
 
 

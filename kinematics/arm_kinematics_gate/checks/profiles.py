@@ -16,7 +16,7 @@ from typing import Any
 
 from hypothesis import HealthCheck, settings
 
-from arm_kinematics_gate.errors import ParameterError
+from arm_kinematics_gate.errors import ParameterError, listed
 
 # The environment variable that picks the profile (the same name the hypothesis docs use).
 PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
@@ -63,7 +63,7 @@ def active_profile() -> Profile:
     try:
         return Profile(name)
     except ValueError:
-        valid = ", ".join(p.value for p in Profile)
+        valid = listed(p.value for p in Profile)
         raise ParameterError(PROFILE_VARIABLE, name, f"the profiles are {valid}") from None
 
 

@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from arm_kinematics_gate.errors import SpecMismatchError
+from arm_kinematics_gate.errors import SpecMismatchError, listed
 from arm_kinematics_gate.model.extract import (
     element_id,
     element_name,
@@ -46,7 +46,7 @@ class MujocoArm:
         for joint in spec.joints:
             jid = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
             if jid < 0:
-                valid = ", ".join(
+                valid = listed(
                     element_name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
                 )
                 raise SpecMismatchError(

@@ -24,9 +24,10 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from arm_kinematics_gate.config import spec_stem
-from arm_kinematics_gate.errors import SpecFormatError
+from arm_kinematics_gate.errors import SpecFormatError, listed
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.canonical import canonical_spec
+from arm_kinematics_gate.model.fields import FieldReader
 from arm_kinematics_gate.model.twin import (
     TWIN_KEYS,
     TwinFields,
@@ -240,7 +241,7 @@ def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None]:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SpecFormatError(source, "file", f"not valid TOML ({exc})") from None
-    r = _Reader(source)
+    r = _Reader(source, SpecFormatError)
     r.known(doc, _TOP_KEYS, "top level")
     version = r.get(doc, "format", int, "top level")
     if version != FORMAT_VERSION:
@@ -271,23 +272,8 @@ _FRAME_KEYS = frozenset({"name", "kind", "translation", "rotation", "joint"})
 _JOINT_KEYS = frozenset({"name", "type", "axis", "anchor", "range", "reference"})
 
 
-@dataclass(frozen=True)
-class _Reader:
-    """Field access with messages that name the source file and field."""
-
-    source: str
-
-    def fail(self, where: str, problem: str) -> SpecFormatError:
-        return SpecFormatError(self.source, where, problem)
-
-    def known(self, table: Any, keys: frozenset[str], where: str) -> None:
-        # A misspelt key would otherwise be dropped silently (a "rnage" makes a joint unlimited).
-        unknown = sorted(set(table) - keys) if isinstance(table, Mapping) else []
-        if unknown:
-            valid = ", ".join(sorted(keys))
-            raise self.fail(
-                where, f"unknown field(s) {', '.join(map(repr, unknown))}; valid: {valid}"
-            )
+class _Reader(FieldReader):
+    """The spec file's fields."""
 
     def get(self, table: Any, key: str, kind: type[_T], where: str) -> _T:
         if not isinstance(table, Mapping):
@@ -320,7 +306,7 @@ class _Reader:
         try:
             return kind(value)
         except ValueError:
-            valid = ", ".join(repr(m.value) for m in kind)
+            valid = listed(m.value for m in kind)
             raise self.fail(f"{where}.{key}", f"{value!r} is not one of {valid}") from None
 
     def unit(self, values: tuple[float, ...], where: str) -> tuple[float, ...]:

@@ -50,7 +50,8 @@ from typing import Any
 import numpy as np
 
 from arm_kinematics_gate.config import spec_stem
-from arm_kinematics_gate.errors import TaskFormatError
+from arm_kinematics_gate.errors import TaskFormatError, listed
+from arm_kinematics_gate.model.fields import FieldReader
 
 FORMAT_VERSION = 1
 TASK_SUFFIX = ".task.toml"
@@ -169,7 +170,7 @@ class TaskTable:
         for target in self.targets:
             if target.name == name:
                 return target
-        valid = ", ".join(repr(t.name) for t in self.targets) or "(none)"
+        valid = listed(t.name for t in self.targets)
         raise TaskFormatError(self.source, "target", f"no target {name!r}; targets: {valid}")
 
 
@@ -215,7 +216,7 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise TaskFormatError(source, "file", f"not valid TOML ({exc})") from None
-    r = _Reader(source)
+    r = _Reader(source, TaskFormatError)
     r.known(doc, {"format", "tolerance", "target", "grid", "path", "region"}, "top level")
     version = doc.get("format")
     if version != FORMAT_VERSION or isinstance(version, bool):
@@ -238,25 +239,8 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
     return TaskTable(source, position_tol, orientation_tol, targets, grids, paths, regions)
 
 
-@dataclass(frozen=True)
-class _Reader:
-    """Field access with messages that name the task file and the field."""
-
-    source: str
-
-    def fail(self, where: str, problem: str) -> TaskFormatError:
-        return TaskFormatError(self.source, where, problem)
-
-    def known(self, table: Any, keys: set[str], where: str) -> None:
-        if not isinstance(table, Mapping):
-            raise self.fail(where, f"expected a table, got {type(table).__name__}")
-        unknown = sorted(set(table) - keys)
-        if unknown:
-            raise self.fail(
-                where,
-                f"unknown field(s) {', '.join(map(repr, unknown))}; valid: "
-                + ", ".join(sorted(keys)),
-            )
+class _Reader(FieldReader):
+    """The task table's fields."""
 
     def tables(self, doc: Mapping[str, Any], key: str) -> list[Any]:
         raw = doc.get(key, [])

@@ -1,0 +1,39 @@
+"""Reading the fields of this package's TOML files (specs, task tables), naming file and field."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from arm_kinematics_gate.errors import FileFormatError, listed
+
+
+@dataclass(frozen=True)
+class FieldReader:
+    """Field access on one parsed TOML document; every refusal is ``error`` naming the field.
+
+    Attributes:
+        source: the file (or ``<string>``), named in every message.
+        error: the file format's error type (a :class:`FileFormatError`).
+    """
+
+    source: str
+    error: type[FileFormatError]
+
+    def fail(self, where: str, problem: str) -> FileFormatError:
+        """The error for ``problem`` at field ``where`` (raise it)."""
+        return self.error(self.source, where, problem)
+
+    def known(self, table: Any, keys: Iterable[str], where: str) -> None:
+        """Refuse anything but a table whose keys are among ``keys``.
+
+        A misspelt key would otherwise be dropped silently (a "rnage" makes a joint unlimited).
+        """
+        if not isinstance(table, Mapping):
+            raise self.fail(where, f"expected a table, got {type(table).__name__}")
+        unknown = sorted(set(table) - set(keys))
+        if unknown:
+            raise self.fail(
+                where, f"unknown field(s) {', '.join(map(repr, unknown))}; valid: {listed(keys)}"
+            )
