@@ -264,16 +264,16 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
     ),
     "MJCF without --ee": (
         lambda p: ["fk", CX4, "0"],
-        f"bad kinematics configuration {CX4!r} at arguments: an MJCF file needs --ee NAME",
+        f"the MJCF file {CX4!r} needs its end effector: --ee NAME (or name the arm by its spec",
     ),
     "spec file and --spec": (
         lambda p: ["verify", CX4_SPEC_ARG, "--spec", CX4_SPEC_ARG],
-        "bad kinematics configuration",
+        f"ARM {CX4_SPEC_ARG!r} is a spec file already: drop --spec",
     ),
     "bench --mjcf without --ee": (
         lambda p: ["bench", "--mjcf", CX4, "--output-dir", str(p)],
-        f"bad kinematics configuration {CX4!r} at arguments: --mjcf needs --ee NAME and --ee "
-        "needs --mjcf (or --spec, which names both)",
+        f"the MJCF file {CX4!r} needs its end effector: --ee NAME (or name the arm by its spec "
+        "file, which names both)",
     ),
     "init over a reviewed spec": (
         lambda p: ["init", copy_with_reviewed_spec(p), *EE],

@@ -15,13 +15,13 @@ import pytest
 from arm_kinematics_gate.bench.compare import compare_runs
 from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.runner import SUITE, Mode, Timing, pytest_command, run_benchmarks
-from arm_kinematics_gate.child_run import ArmOptions
 from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import BenchmarkOptionError
 from tests.arms import CX4_SPEC, OTHER_ARMS
 from tests.bench_runs import MACHINE, TYPICAL, save, slowed, synthetic_run
 
-ARM = ArmOptions(CX4_SPEC)
+ARM = ArmConfig(CX4_SPEC, name="cx4")
 # One round of each benchmark, no warm-up: enough to produce a real JSON file.
 TINY = Timing(min_rounds=1, max_time_s=1e-4, min_time_s=1e-5, warmup=False)
 
@@ -55,7 +55,7 @@ def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) 
     """A real (tiny) run writes md, json and png and saves as 0002 beside an earlier 0001."""
     earlier = save(tmp_path / "benchmarks", "0001_e2e", synthetic_run(TYPICAL))
     before = earlier.read_bytes()
-    outcome = run_benchmarks(ARM, "cx4", tmp_path, TINY, save="e2e", keyword="fk")
+    outcome = run_benchmarks(ARM, tmp_path, TINY, save="e2e", keyword="fk")
     assert outcome.status == 0
     assert {p.name for p in tmp_path.iterdir()} == {
         "benchmark-cx4.md",
@@ -79,20 +79,14 @@ def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) 
 def test_an_mjcf_and_end_effector_alone_are_benchmarked_without_a_spec(tmp_path: Path) -> None:
     """bench --mjcf --ee: no --spec passed on, a real (tiny) run on a Menagerie arm."""
     ur5e = OTHER_ARMS[0]
-    arm = ArmOptions(None, ur5e.mjcf, ur5e.end_effector)
+    arm = ArmConfig(None, ur5e.mjcf, ur5e.end_effector)
     command = pytest_command(arm, tmp_path / "b.json", TINY, tmp_path / "s", tmp_path)
     assert not [a for a in command if a.startswith("--spec")]
     assert f"--mjcf={ur5e.mjcf}" in command
-    outcome = run_benchmarks(arm, ur5e.mjcf.stem, tmp_path, TINY, keyword="fk")
+    outcome = run_benchmarks(arm, tmp_path, TINY, keyword="fk")
     assert outcome.status == 0
     run = load_run(tmp_path / f"benchmark-{ur5e.mjcf.stem}.json")
     assert {r.row for r in run.rows} == {"ikpy", "mujoco", "hand", "hand-batched"}
-
-
-def test_an_arm_without_a_spec_needs_both_its_mjcf_and_its_end_effector() -> None:
-    """ArmOptions refuses an arm that names neither a spec nor both of MJCF and end effector."""
-    with pytest.raises(ValueError, match="needs both"):
-        ArmOptions(None, OTHER_ARMS[0].mjcf)
 
 
 def test_failed_benchmark_writes_no_report_and_keeps_no_partial_save(
@@ -110,7 +104,7 @@ def test_failed_benchmark_writes_no_report_and_keeps_no_partial_save(
         return subprocess.CompletedProcess(command, 1)
 
     monkeypatch.setattr(subprocess, "run", failing_pytest)
-    outcome = run_benchmarks(ARM, "cx4", reports, TINY, save="broken")
+    outcome = run_benchmarks(ARM, reports, TINY, save="broken")
     assert (outcome.status, outcome.markdown, outcome.saved) == (1, None, ())
     assert (reports / "benchmark-cx4.md").read_text() == "previous"
     assert sorted(p.name for p in reports.rglob("*.json")) == [earlier.name]
@@ -123,7 +117,7 @@ def test_save_names_must_be_portable_file_names(
 ) -> None:
     """A --save name that is not a plain file name is one error line and exit 2."""
     with pytest.raises(BenchmarkOptionError, match="--save"):
-        run_benchmarks(ARM, "cx4", tmp_path, TINY, save=name)
+        run_benchmarks(ARM, tmp_path, TINY, save=name)
     argv = ["bench", "--spec", str(CX4_SPEC), "--quick", f"--save={name}"]
     assert main([*argv, "--output-dir", str(tmp_path)]) == 2
     assert capsys.readouterr().err.startswith("kinematics: error: --save=")

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import re
+import shutil
 import tomllib
 from pathlib import Path
 
 import pytest
 
-from arm_kinematics_gate.config import ArmCase, add_spec_to_pyproject, read_pyproject, resolve
-from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.config import ArmConfig, add_spec_to_pyproject, read_pyproject
+from arm_kinematics_gate.errors import ArgumentError, ConfigError
 from arm_kinematics_gate.table import has_arm_table
 from tests.arms import CX4_MJCF, CX4_SPEC
 
@@ -27,8 +30,8 @@ def test_arms_are_the_listed_specs_named_by_their_stems(tmp_path: Path) -> None:
     path = tmp_path / "pyproject.toml"
     path.write_text('[tool.kinematics]\nspecs = ["m/a.kinematics.toml", "b.toml"]\n')
     assert read_pyproject(path) == (
-        ArmCase("a", tmp_path / "m" / "a.kinematics.toml"),
-        ArmCase("b", tmp_path / "b.toml"),
+        ArmConfig(tmp_path / "m" / "a.kinematics.toml", name="a"),
+        ArmConfig(tmp_path / "b.toml", name="b"),
     )
 
 
@@ -94,11 +97,29 @@ def test_a_malformed_table_is_a_config_error_naming_the_key(
 
 
 def test_a_spec_names_its_arm_and_the_options_win(tmp_path: Path) -> None:
-    """resolve() takes MJCF and end effector from the spec unless the case overrides them."""
-    resolved = resolve(ArmCase("cx4", CX4_SPEC))
-    assert (resolved.mjcf.resolve(), resolved.end_effector) == (CX4_MJCF, "end_effector")
-    other = resolve(ArmCase("cx4", CX4_SPEC, tmp_path / "x.xml", "site:end_effector"))
-    assert (other.mjcf, other.end_effector) == (tmp_path / "x.xml", "site:end_effector")
+    """Arm.configured takes MJCF and end effector from the spec unless the config replaces them."""
+    arm = Arm.configured(ArmConfig(CX4_SPEC))
+    assert (arm.mjcf.resolve(), arm.spec.end_effector) == (CX4_MJCF, "end_effector")
+    assert (arm.name, arm.reviewed is not None) == ("cx4_a601c", True)
+    copy = Path(shutil.copy(CX4_MJCF, tmp_path / "x.xml"))
+    other = Arm.configured(ArmConfig(CX4_SPEC, copy, "site:end_effector", name="cx4"))
+    assert (other.mjcf, other.spec.end_effector_kind, other.name) == (copy, "site", "cx4")
+
+
+@pytest.mark.parametrize(
+    ("mjcf", "end_effector", "message"),
+    [
+        (Path("arm.xml"), None, "the MJCF file 'arm.xml' needs its end effector: --ee NAME"),
+        (None, "tcp", "--ee 'tcp' needs the arm's MJCF file"),
+        (None, None, "name an arm: its spec file, or an MJCF file and --ee NAME"),
+    ],
+)
+def test_an_arm_without_a_spec_needs_both_its_mjcf_and_its_end_effector(
+    mjcf: Path | None, end_effector: str | None, message: str
+) -> None:
+    """ArmConfig refuses an arm that names neither a spec nor both of MJCF and end effector."""
+    with pytest.raises(ArgumentError, match=re.escape(message)):
+        ArmConfig(None, mjcf, end_effector)
 
 
 def test_init_creates_the_file_when_there_is_none(tmp_path: Path) -> None:

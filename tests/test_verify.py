@@ -21,9 +21,9 @@ import arm_kinematics_gate.verify.suite
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.plugin import CHECKS_DIR
 from arm_kinematics_gate.checks.profiles import Profile
-from arm_kinematics_gate.child_run import ArmOptions, child_pytest_env
+from arm_kinematics_gate.child_run import child_pytest_env
 from arm_kinematics_gate.cli.main import main
-from arm_kinematics_gate.config import ArmCase
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import SuiteRunError
 from arm_kinematics_gate.model.canonical import canonical_spec
 from arm_kinematics_gate.model.spec_file import read_spec_file
@@ -106,7 +106,7 @@ def test_a_file_that_is_not_pytest_junit_is_a_suite_run_error(tmp_path: Path, te
 def test_the_checks_run_hermetic_on_the_arm_with_absolute_paths(tmp_path: Path) -> None:
     """The command runs the checks package alone, on its own ini, with the arm's options."""
     command = pytest_command(
-        arm=ArmOptions(Path("arm.toml"), Path("models/arm.xml"), "tcp"),
+        arm=ArmConfig(Path("arm.toml"), Path("models/arm.xml"), "tcp"),
         junit=tmp_path / "j.xml",
         options=SuiteOptions(Profile.THOROUGH, workers="auto", select="gate or fk"),
         ini_folder=tmp_path,
@@ -251,7 +251,7 @@ def test_extract_spec_writes_the_spec_beside_the_report_and_gates_against_it(
     out = capsys.readouterr().out
     spec_path = tmp_path / "ur5e_kinematic.extracted.kinematics.toml"
     assert status == 0
-    assert [c["arm"] for c in calls] == [ArmOptions(spec_path)]
+    assert [c["arm"] for c in calls] == [ArmConfig(spec_path, name=case.mjcf.stem)]
     spec_file = read_spec_file(spec_path)
     assert spec_file.spec == canonical_spec(Arm.load(case.mjcf, case.end_effector).spec)
     assert spec_file.mjcf is not None
@@ -305,7 +305,7 @@ def test_pytest_without_a_verdict_is_a_suite_run_error(monkeypatch: pytest.Monke
         lambda *a, **k: (sys.executable, "-c", usage_error),
     )
     with pytest.raises(SuiteRunError, match=r"status 4: ERROR: unrecognized arguments: --x"):
-        run_suite(arm=ArmOptions(CX4_SPEC), options=SuiteOptions())
+        run_suite(arm=ArmConfig(CX4_SPEC), options=SuiteOptions())
 
 
 def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
@@ -349,9 +349,9 @@ def test_verify_passes_every_check_on_every_arm(
     """The CX4 with its committed spec, each Menagerie arm with one extracted: all pass (ci)."""
     monkeypatch.setenv("HYPOTHESIS_STORAGE_DIRECTORY", str(tmp_path / "hypothesis"))
     if case.mjcf == CX4_MJCF:
-        request = VerifyRequest(ArmCase("cx4_a601c", CX4_SPEC), output_dir=tmp_path)
+        request = VerifyRequest(ArmConfig(CX4_SPEC), output_dir=tmp_path)
     else:
-        arm = ArmCase(case.mjcf.stem, None, case.mjcf, case.end_effector)
+        arm = ArmConfig(None, case.mjcf, case.end_effector)
         request = VerifyRequest(arm, extract_spec=True, output_dir=tmp_path)
     outcome = verify(request)
     assert outcome.run.status == 0, [c.nodeid for c in outcome.run.suite.result.failed]
@@ -373,7 +373,7 @@ def test_verify_passes_every_check_on_every_arm(
 def test_parallel_run_gives_the_same_results_as_one_process() -> None:
     """`-n 2` runs the same checks with the same outcomes as one process (ci: derandomised)."""
     runs = [
-        run_suite(arm=ArmOptions(CX4_SPEC), options=SuiteOptions(workers=workers))
+        run_suite(arm=ArmConfig(CX4_SPEC), options=SuiteOptions(workers=workers))
         for workers in (None, "2")
     ]
     serial, parallel = ({c.nodeid: c.outcome for c in run.result.checks} for run in runs)

@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import os
 import sys
-from dataclasses import dataclass
 from pathlib import Path
+
+from arm_kinematics_gate.config import ArmConfig
 
 XDIST_WORKER_VARIABLES = (
     "PYTEST_XDIST_WORKER",
@@ -35,46 +36,13 @@ INI_TEXT = (
 )
 
 
-@dataclass(frozen=True)
-class ArmOptions:
-    """The arm of a child run, as pytest options of the plugin.
-
-    Attributes:
-        spec: the spec file (it names the MJCF and the end effector), or None for an MJCF and
-            end effector alone (a run that gates nothing: the benchmarks).
-        mjcf: the MJCF file, when it is not the one the spec names.
-        end_effector: the end effector, when it is not the spec's.
-    """
-
-    spec: Path | None
-    mjcf: Path | None = None
-    end_effector: str | None = None
-
-    def __post_init__(self) -> None:
-        if self.spec is None and (self.mjcf is None or self.end_effector is None):
-            raise ValueError("an arm without a spec needs both its MJCF and its end effector")
-
-    def pytest_args(self) -> list[str]:
-        """``--spec=...`` (absolute) when set, and ``--mjcf=...`` / ``--ee=...`` when set.
-
-        One token each: a separate value would look like a test path to pytest's first pass
-        over the arguments, before the plugin has declared these options.
-        """
-        args = [] if self.spec is None else [f"--spec={self.spec.resolve()}"]
-        if self.mjcf is not None:
-            args.append(f"--mjcf={self.mjcf.resolve()}")
-        if self.end_effector is not None:
-            args.append(f"--ee={self.end_effector}")
-        return args
-
-
-def child_pytest_command(suite: Path, ini_folder: Path, arm: ArmOptions) -> list[str]:
+def child_pytest_command(suite: Path, ini_folder: Path, arm: ArmConfig) -> list[str]:
     """The start of a hermetic child pytest command running ``suite`` on ``arm``.
 
     Args:
         suite: the folder of the shipped suite to run.
         ini_folder: a folder to write the child's own ini file into (a temporary one).
-        arm: the arm's options.
+        arm: the arm (its plugin options go on the command line).
 
     Returns:
         ``python -m pytest -c INI --rootdir CWD --confcutdir SUITE -p no:cacheprovider SUITE

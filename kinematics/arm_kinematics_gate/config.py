@@ -6,13 +6,11 @@ A repository names its arms by their reviewed spec files, and nothing else::
     specs = ["models/ur5e.kinematics.toml", "models/ur5e_gripper.kinematics.toml"]
 
 Each spec file names the MJCF it belongs to and the end effector (see
-:mod:`arm_kinematics_gate.model.spec_file`), so a spec alone names an arm. Paths are relative to the
-``pyproject.toml``. An :class:`ArmCase` is what the configuration says; reading the spec file
-is deferred to :func:`resolve`, so a missing or broken spec fails the checks of that arm
-(never the collection of somebody else's tests).
-
-The pytest plugin reads the table once :func:`arm_kinematics_gate.table.has_arm_table` finds
-one; the spec file's reader (numpy) is imported when :func:`resolve` needs it.
+:mod:`arm_kinematics_gate.model.spec_file`), so a spec alone names an arm. Paths are relative to
+the ``pyproject.toml``. An :class:`ArmConfig` is an arm as the user names it, here, on the
+command line or in the plugin's options; loading it (reading the spec file, compiling the MJCF)
+is :meth:`arm_kinematics_gate.arm.Arm.configured`, deferred to the checks of that arm, so a
+missing or broken spec fails those checks, never the collection of somebody else's tests.
 """
 
 from __future__ import annotations
@@ -24,54 +22,87 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.errors import ArgumentError, ConfigError
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.table import SPECS_KEY, TABLE
-
-if TYPE_CHECKING:
-    from arm_kinematics_gate.model.spec_file import SpecFile
 
 # The file name ending of a reviewed spec: ``<arm>.kinematics.toml``.
 SPEC_SUFFIX = ".kinematics.toml"
 
 
 @dataclass(frozen=True)
-class ArmCase:
-    """One arm to check, as the configuration or the command line names it.
+class ArmConfig:
+    """An arm as the user names it: its reviewed spec file, or an MJCF file and end effector.
+
+    The spec names its MJCF and end effector; an ``mjcf`` or ``end_effector`` given beside a
+    spec replaces the spec's (``--mjcf`` / ``--ee``). An MJCF without a spec gates nothing.
 
     Attributes:
-        name: short name, unique among the configured arms; every check's test id carries it.
-        spec: the reviewed spec file, or None when only an MJCF was named (the gate then fails).
-        mjcf: the MJCF file, or None to take the one the spec names.
-        end_effector: site or body name, or None to take the spec's.
+        spec: the reviewed spec file, or None.
+        mjcf: the MJCF file, when there is no spec or it replaces the spec's.
+        end_effector: site or body name, when there is no spec or it replaces the spec's.
+        name: short name, unique among the configured arms (every check's test id carries it);
+            by default the spec's file stem, else the MJCF's.
+
+    Raises:
+        ArgumentError: neither a spec nor both an MJCF and an end effector.
     """
 
-    name: str
-    spec: Path | None
+    spec: Path | None = None
     mjcf: Path | None = None
     end_effector: str | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        if self.spec is None and (self.mjcf is None or self.end_effector is None):
+            raise ArgumentError(_incomplete(self.mjcf, self.end_effector))
+        if not self.name:
+            stem = spec_stem(self.spec) if self.spec is not None else (self.mjcf or Path()).stem
+            object.__setattr__(self, "name", stem)
+
+    @classmethod
+    def from_options(
+        cls, spec: Path | None, mjcf: Path | None, end_effector: str | None
+    ) -> ArmConfig | None:
+        """The arm ``--spec`` / ``--mjcf`` / ``--ee`` name, or None when none of them is given.
+
+        Raises:
+            ArgumentError: they name no whole arm (see the class).
+        """
+        if spec is None and mjcf is None and end_effector is None:
+            return None
+        return cls(spec, mjcf, end_effector)
+
+    def pytest_args(self) -> list[str]:
+        """The plugin's options naming this arm in a child pytest run: ``--spec=...`` etc.
+
+        Paths are absolute, and each option is one token: a separate value would look like a
+        test path to pytest's first pass over the arguments, before the plugin declares them.
+        """
+        args = [] if self.spec is None else [f"--spec={self.spec.resolve()}"]
+        if self.mjcf is not None:
+            args.append(f"--mjcf={self.mjcf.resolve()}")
+        if self.end_effector is not None:
+            args.append(f"--ee={self.end_effector}")
+        return args
 
 
-@dataclass(frozen=True)
-class ResolvedArm:
-    """An arm with its spec file read and its MJCF and end effector decided.
-
-    Attributes:
-        name: the arm's short name.
-        mjcf: the MJCF file.
-        end_effector: site or body name.
-        spec_file: the reviewed spec file, or None when there is none.
-    """
-
-    name: str
-    mjcf: Path
-    end_effector: str
-    spec_file: SpecFile | None
+def _incomplete(mjcf: Path | None, end_effector: str | None) -> str:
+    """What an arm without a spec lacks."""
+    if mjcf is not None:
+        return (
+            f"the MJCF file {str(mjcf)!r} needs its end effector: --ee NAME (or name the arm "
+            "by its spec file, which names both)"
+        )
+    if end_effector is not None:
+        return (
+            f"--ee {end_effector!r} needs the arm's MJCF file (or its spec file, which names both)"
+        )
+    return "name an arm: its spec file, or an MJCF file and --ee NAME"
 
 
-def read_pyproject(path: Path) -> tuple[ArmCase, ...]:
+def read_pyproject(path: Path) -> tuple[ArmConfig, ...]:
     """The arms listed in ``[tool.kinematics] specs`` of a ``pyproject.toml``.
 
     Args:
@@ -114,38 +145,7 @@ def read_pyproject(path: Path) -> tuple[ArmCase, ...]:
     if duplicated:
         raise ConfigError(path, f"tool.{TABLE}.{SPECS_KEY}", f"lists {duplicated[0]} twice")
     names = arm_names(paths, path.parent)
-    return tuple(ArmCase(name, spec) for name, spec in zip(names, paths, strict=True))
-
-
-def options_arm(
-    spec: Path | None, mjcf: Path | None, end_effector: str | None, root: Path
-) -> ArmCase | None:
-    """The arm ``--spec`` / ``--mjcf`` / ``--ee`` name (pytest's or ``kinematics bench``'s).
-
-    Args:
-        spec: the spec file given, or None.
-        mjcf: the MJCF file given, or None.
-        end_effector: the end effector given, or None.
-        root: the folder arm names are made relative to (the working directory).
-
-    Returns:
-        The arm, or None when no option names one.
-
-    Raises:
-        ConfigError: ``--mjcf`` without ``--ee`` (and no spec), or ``--ee`` alone.
-    """
-    if spec is None and (mjcf is None) != (end_effector is None):
-        raise ConfigError(
-            mjcf or ".",
-            "arguments",
-            "--mjcf needs --ee NAME and --ee needs --mjcf (or --spec, which names both)",
-        )
-    if spec is not None:
-        return ArmCase(arm_names([spec], root)[0], spec, mjcf, end_effector)
-    if mjcf is not None:
-        # No spec: nothing is gated; the checks that need one say so.
-        return ArmCase(mjcf.stem, None, mjcf, end_effector)
-    return None
+    return tuple(ArmConfig(spec, name=name) for name, spec in zip(names, paths, strict=True))
 
 
 def spec_stem(path: str | Path) -> str:
@@ -177,35 +177,6 @@ def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
             relative = path.resolve().parent.as_posix()
         names.append(f"{relative}/{stem}".replace("/", "-").strip("-"))
     return names
-
-
-def resolve(case: ArmCase) -> ResolvedArm:
-    """Read an arm's spec file and decide its MJCF and end effector.
-
-    The command line's ``--mjcf`` / ``--ee`` win over what the spec names.
-
-    Raises:
-        SpecFormatError: the spec file is missing or malformed.
-        ConfigError: neither the case nor its spec names an MJCF, or an end effector.
-    """
-    # Imported here: numpy and the spec types load only once an arm is resolved.
-    from arm_kinematics_gate.model.spec_file import read_spec_file
-
-    spec_file = None if case.spec is None else read_spec_file(case.spec)
-    mjcf = case.mjcf or (spec_file.mjcf if spec_file is not None else None)
-    if mjcf is None:
-        raise ConfigError(
-            case.spec or Path("."),
-            "mjcf",
-            f"arm {case.name!r}: the spec names no MJCF file; regenerate it with "
-            "`kinematics init MJCF --ee NAME --force` or pass --mjcf",
-        )
-    end_effector = case.end_effector or (
-        spec_file.spec.end_effector if spec_file is not None else None
-    )
-    if end_effector is None:
-        raise ConfigError(mjcf, "end effector", f"arm {case.name!r}: pass --ee NAME")
-    return ResolvedArm(case.name, mjcf, end_effector, spec_file)
 
 
 def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:

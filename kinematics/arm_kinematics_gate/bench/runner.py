@@ -21,7 +21,8 @@ from arm_kinematics_gate.bench.chart import chart_png
 from arm_kinematics_gate.bench.markdown import render_bench_report
 from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.storage import check_save_name, saved_runs
-from arm_kinematics_gate.child_run import ArmOptions, child_pytest_command, child_pytest_env
+from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import OutputError
 from arm_kinematics_gate.files import ensure_dir, write_atomic
 
@@ -119,7 +120,7 @@ class BenchOutcome:
 
 
 def pytest_command(
-    arm: ArmOptions,
+    arm: ArmConfig,
     json_path: Path,
     timing: Timing,
     storage: Path,
@@ -153,8 +154,7 @@ def pytest_command(
 
 
 def run_benchmarks(
-    arm: ArmOptions,
-    name: str,
+    arm: ArmConfig,
     output_dir: Path,
     timing: Timing,
     *,
@@ -164,8 +164,7 @@ def run_benchmarks(
     """Run the benchmark suite on one arm and write its report files into ``output_dir``.
 
     Args:
-        arm: the arm to time.
-        name: the arm's short name (the report files are ``benchmark-<name>.*``).
+        arm: the arm to time (the report files are ``benchmark-<its name>.*``).
         output_dir: the reports folder (saved runs go to its ``benchmarks/`` subfolder).
         timing: timing options (see :meth:`Timing.for_mode`).
         save: also keep the run in pytest-benchmark's storage under this name.
@@ -178,7 +177,7 @@ def run_benchmarks(
     if save is not None:
         check_save_name(save)
     output_dir = ensure_dir(output_dir.resolve())
-    paths = bench_paths(output_dir, name)
+    paths = bench_paths(output_dir, arm.name)
     storage = output_dir / STORAGE_NAME
     before = set(saved_runs(storage))
     try:

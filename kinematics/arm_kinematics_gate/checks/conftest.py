@@ -20,11 +20,10 @@ import pytest
 
 from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
     arm,
-    arm_case,
+    arm_config,
     drop_redundant_task_skips,
     parametrize_arms,
     record_figure,
-    resolved_arm,
     reviewed_spec,
     reviewed_spec_file,
     task_grid,

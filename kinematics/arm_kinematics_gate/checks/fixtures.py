@@ -2,7 +2,7 @@
 
 The conftests of :mod:`arm_kinematics_gate.checks` and :mod:`arm_kinematics_gate.bench.suite` import
 these, so the fixtures reach the checks and benchmarks alone, never the host repository's tests.
-Every test that takes ``arm_case`` runs once per configured arm, its id naming the arm; tests that
+Every test that takes ``arm_config`` runs once per configured arm, its id naming the arm; tests that
 take a task item (``task_target``, ``task_grid``, ``task_path``, ``task_region``) run once per arm
 and item of that arm's task table, the id naming both. Fixtures are session-scoped, so an arm is
 loaded once.
@@ -16,14 +16,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.checks.plugin import configured_arms
-from arm_kinematics_gate.config import ArmCase, ResolvedArm, resolve
+from arm_kinematics_gate.checks.plugin import run_arms
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import KinematicsError
 from arm_kinematics_gate.model.spec_file import SpecFile
 from arm_kinematics_gate.model.task import TaskTable, find_task, task_path_for
@@ -33,7 +34,10 @@ from arm_kinematics_gate.verify.junit import RecordFigure
 
 # Stands in for the arm of a run that configured none, so its checks fail instead of being
 # skipped as an empty parameter set.
-NO_ARM = ArmCase("no-arm", None)
+NO_ARM = ArmConfig(Path("<no arm configured>"), name="no-arm")
+# The task tables of the run's arms by spec file, each read once: the table, None where there is
+# none, or the text of the error that a malformed one raised.
+TASKS = pytest.StashKey[dict[Path, "TaskTable | str | None"]]()
 
 # Task-item fixtures and the TaskTable attribute each one runs over.
 TASK_ITEMS = {
@@ -63,44 +67,60 @@ def parametrize_arms(metafunc: pytest.Metafunc) -> None:
 
     Call it from a ``pytest_generate_tests`` hook.
     """
-    arms = configured_arms(metafunc.config) or (NO_ARM,)
+    arms = run_arms(metafunc.config) or (NO_ARM,)
     kind = next((name for name in TASK_ITEMS if name in metafunc.fixturenames), None)
     if kind is not None:
-        pairs, ids = _task_pairs(arms, TASK_ITEMS[kind])
-        metafunc.parametrize(("arm_case", kind), pairs, ids=ids, indirect=True, scope="session")
-    elif "arm_case" in metafunc.fixturenames:
+        pairs, ids = _task_pairs(metafunc.config, arms, TASK_ITEMS[kind])
+        metafunc.parametrize(("arm_config", kind), pairs, ids=ids, indirect=True, scope="session")
+    elif "arm_config" in metafunc.fixturenames:
         metafunc.parametrize(
-            "arm_case", arms, ids=[a.name for a in arms], indirect=True, scope="session"
+            "arm_config", arms, ids=[a.name for a in arms], indirect=True, scope="session"
         )
 
 
+def arm_task(config: pytest.Config, arm: ArmConfig) -> TaskTable | str | None:
+    """The task table beside an arm's spec, read once per run.
+
+    Returns:
+        The table; None when the arm has no spec or no table beside it; the error's text when
+        the table is malformed.
+    """
+    if arm.spec is None or arm is NO_ARM:
+        return None
+    tables = config.stash.setdefault(TASKS, {})
+    if arm.spec not in tables:
+        try:
+            tables[arm.spec] = find_task(arm.spec)
+        except KinematicsError as exc:
+            tables[arm.spec] = str(exc)
+    return tables[arm.spec]
+
+
 def _task_pairs(
-    arms: Sequence[ArmCase], attribute: str
-) -> tuple[list[tuple[ArmCase, Any]], list[str]]:
+    config: pytest.Config, arms: Sequence[ArmConfig], attribute: str
+) -> tuple[list[tuple[ArmConfig, Any]], list[str]]:
     """Every (arm, task item) pair of one kind, with test ids ``<arm>-<item>``."""
-    pairs: list[tuple[ArmCase, Any]] = []
+    pairs: list[tuple[ArmConfig, Any]] = []
     ids: list[str] = []
     kind = attribute.removesuffix("s")
-    for case in arms:
+    for arm in arms:
+        table = arm_task(config, arm)
         items: Sequence[Any]
-        if case.spec is None:
+        if arm.spec is None or arm is NO_ARM:
             items = [NoTaskItem("no spec file, so no task table beside it", failure=False)]
+        elif isinstance(table, str):
+            items = [NoTaskItem(table, failure=True)]
+        elif table is None:
+            where = task_path_for(arm.spec)
+            items = [NoTaskItem(f"no task table (looked for {where})", failure=False)]
         else:
-            try:
-                table = find_task(case.spec)
-            except KinematicsError as exc:
-                items = [NoTaskItem(str(exc), failure=True)]
-            else:
-                where = task_path_for(case.spec)
-                if table is None:
-                    items = [NoTaskItem(f"no task table (looked for {where})", failure=False)]
-                else:
-                    found = getattr(table, attribute)
-                    items = found or [NoTaskItem(f"{where} lists no {kind}", failure=False)]
+            found = getattr(table, attribute)
+            where = task_path_for(arm.spec)
+            items = found or [NoTaskItem(f"{where} lists no {kind}", failure=False)]
         for item in items:
-            pairs.append((case, item))
+            pairs.append((arm, item))
             label = f"no-{kind}" if isinstance(item, NoTaskItem) else item.name
-            ids.append(f"{case.name}-{label}")
+            ids.append(f"{arm.name}-{label}")
     return pairs, ids
 
 
@@ -123,7 +143,7 @@ def drop_redundant_task_skips(items: list[pytest.Item]) -> None:
         ]
         if not skipped or skipped[0].failure:
             continue
-        key = (getattr(item, "function", None), callspec.params["arm_case"].name)
+        key = (getattr(item, "function", None), callspec.params["arm_config"].name)
         if key in seen:
             dropped.append(item)
         seen.add(key)
@@ -141,47 +161,38 @@ def _task_item(request: pytest.FixtureRequest) -> Any:
 
 
 @pytest.fixture(scope="session")
-def arm_case(request: pytest.FixtureRequest) -> ArmCase:
+def arm_config(request: pytest.FixtureRequest) -> ArmConfig:
     """The arm as configured (one parameter per arm of the run)."""
-    case: ArmCase = request.param
-    if case is NO_ARM:
+    config: ArmConfig = request.param
+    if config is NO_ARM:
         pytest.fail(
             "no arm configured: list its spec in [tool.kinematics] specs of pyproject.toml "
             "(kinematics init MJCF --ee NAME does it) or pass --spec",
             pytrace=False,
         )
-    return case
+    return config
 
 
 @pytest.fixture(scope="session")
-def resolved_arm(arm_case: ArmCase) -> ResolvedArm:
-    """The arm's spec file read, its MJCF and end effector decided."""
+def arm(arm_config: ArmConfig) -> Arm:
+    """The arm, loaded once: its spec file, compiled model and chain (FKs built on first use)."""
     try:
-        return resolve(arm_case)
+        return Arm.configured(arm_config)
     except KinematicsError as exc:
-        pytest.fail(f"arm {arm_case.name!r}: {exc}", pytrace=False)
+        pytest.fail(f"arm {arm_config.name!r}: {exc}", pytrace=False)
 
 
 @pytest.fixture(scope="session")
-def arm(resolved_arm: ResolvedArm) -> Arm:
-    """The arm, loaded once: compiled model, extracted spec and the three FKs."""
-    try:
-        return Arm.load(resolved_arm.mjcf, resolved_arm.end_effector)
-    except KinematicsError as exc:
-        pytest.fail(f"arm {resolved_arm.name!r}: {exc}", pytrace=False)
-
-
-@pytest.fixture(scope="session")
-def reviewed_spec_file(resolved_arm: ResolvedArm) -> SpecFile:
+def reviewed_spec_file(arm: Arm) -> SpecFile:
     """The reviewed spec file the MJCF is gated against (a failure when there is none)."""
-    if resolved_arm.spec_file is None:
+    if arm.reviewed is None:
         pytest.fail(
-            f"arm {resolved_arm.name!r} has no reviewed spec: make one with "
-            f"`kinematics init {resolved_arm.mjcf} --ee {resolved_arm.end_effector}`, review "
+            f"arm {arm.name!r} has no reviewed spec: make one with "
+            f"`kinematics init {arm.mjcf} --ee {arm.spec.end_effector}`, review "
             "and commit it, then pass it with --spec or list it in [tool.kinematics] specs",
             pytrace=False,
         )
-    return resolved_arm.spec_file
+    return arm.reviewed
 
 
 @pytest.fixture(scope="session")
@@ -191,14 +202,12 @@ def reviewed_spec(reviewed_spec_file: SpecFile) -> KinematicSpec:
 
 
 @pytest.fixture(scope="session")
-def task_table(arm_case: ArmCase) -> TaskTable | None:
+def task_table(request: pytest.FixtureRequest, arm_config: ArmConfig) -> TaskTable | None:
     """The arm's task table, or None when it has none (a malformed one fails)."""
-    if arm_case.spec is None:
-        return None
-    try:
-        return find_task(arm_case.spec)
-    except KinematicsError as exc:
-        pytest.fail(f"arm {arm_case.name!r}: {exc}", pytrace=False)
+    table = arm_task(request.config, arm_config)
+    if isinstance(table, str):
+        pytest.fail(f"arm {arm_config.name!r}: {table}", pytrace=False)
+    return table
 
 
 @pytest.fixture(scope="session")

@@ -28,14 +28,14 @@ import pytest
 from arm_kinematics_gate.table import PYPROJECT, has_arm_table
 
 if TYPE_CHECKING:
-    from arm_kinematics_gate.config import ArmCase
+    from arm_kinematics_gate.config import ArmConfig
 
 PACKAGE = "arm_kinematics_gate"
 CHECKS_DIR = Path(__file__).resolve().parent
 # The marker of the shipped checks (`-m "not arm_kinematics_gate"` deselects them).
 MARKER = PACKAGE
 ARM_OPTIONS = ("--spec", "--mjcf", "--ee")
-ARMS = pytest.StashKey[tuple["ArmCase", ...]]()
+ARMS = pytest.StashKey[tuple["ArmConfig", ...]]()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -61,12 +61,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     )
 
 
-def configured_arms(config: pytest.Config) -> tuple[ArmCase, ...]:
+def run_arms(config: pytest.Config) -> tuple[ArmConfig, ...]:
     """The arms of this run: the one the options name, else those of ``[tool.kinematics]``."""
     return config.stash.get(ARMS, ())
 
 
-def _find_arms(config: pytest.Config) -> tuple[ArmCase, ...]:
+def _find_arms(config: pytest.Config) -> tuple[ArmConfig, ...]:
     """The arm the options name, else those of ``[tool.kinematics]`` (none when neither).
 
     Raises:
@@ -77,17 +77,12 @@ def _find_arms(config: pytest.Config) -> tuple[ArmCase, ...]:
     if spec is mjcf is ee is None and not has_arm_table(pyproject):
         return ()
     # Imported only now: a host with no arm configured must not pay for the library.
-    from arm_kinematics_gate.config import options_arm, read_pyproject
-    from arm_kinematics_gate.errors import ConfigError, KinematicsError
+    from arm_kinematics_gate.config import ArmConfig, read_pyproject
+    from arm_kinematics_gate.errors import KinematicsError
 
     try:
-        from_options = options_arm(spec, mjcf, ee, Path.cwd())
-    except ConfigError as exc:
-        raise pytest.UsageError(exc.problem) from None
-    if from_options is not None:
-        return (from_options,)
-    try:
-        return read_pyproject(pyproject)
+        named = ArmConfig.from_options(spec, mjcf, ee)
+        return read_pyproject(pyproject) if named is None else (named,)
     except KinematicsError as exc:
         raise pytest.UsageError(str(exc)) from None
 

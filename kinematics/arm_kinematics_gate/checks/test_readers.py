@@ -24,7 +24,6 @@ from hypothesis import strategies as st
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.profiles import budget, check_settings
 from arm_kinematics_gate.checks.strategies import joint_configs
-from arm_kinematics_gate.config import ResolvedArm
 from arm_kinematics_gate.errors import KinematicsError
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.readers.chain import ReaderName, Reading
@@ -55,14 +54,13 @@ def mujoco_reference(arm: Arm) -> MujocoReference:
 
 
 @pytest.fixture(scope="session", params=list(ReaderName), ids=str)
-def reader_reading(request: pytest.FixtureRequest, arm: Arm, resolved_arm: ResolvedArm) -> Reading:
+def reader_reading(request: pytest.FixtureRequest, arm: Arm) -> Reading:
     """The arm as one independent reader reads it (skips, with the reason, a reader not run)."""
-    spec_file = resolved_arm.spec_file
-    twin = None if spec_file is None else spec_file.urdf
+    twin = None if arm.reviewed is None else arm.reviewed.urdf
     try:
         built = reading(request.param, arm, twin)
     except KinematicsError as exc:
-        pytest.fail(f"arm {resolved_arm.name!r}: {exc}", pytrace=False)
+        pytest.fail(f"arm {arm.name!r}: {exc}", pytrace=False)
     if isinstance(built, NotRun):
         pytest.skip(f"{built.reader} not run: {built.reason}")
     if isinstance(built, Unreadable):

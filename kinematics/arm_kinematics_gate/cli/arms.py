@@ -12,8 +12,8 @@ import argparse
 from pathlib import Path
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.config import ArmCase, arm_names, read_pyproject, resolve
-from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.config import ArmConfig, read_pyproject
+from arm_kinematics_gate.errors import ArgumentError, ConfigError
 from arm_kinematics_gate.table import PYPROJECT
 
 
@@ -22,63 +22,56 @@ def is_spec_file(path: Path) -> bool:
     return path.suffix.lower() == ".toml"
 
 
-def arm_case(args: argparse.Namespace) -> ArmCase:
+def arm_config(args: argparse.Namespace) -> ArmConfig:
     """The one arm the arguments name (``ARM``, ``--ee``, ``--spec`` when the command has it).
 
     Raises:
-        ConfigError: an MJCF without ``--ee`` or a spec, or both a spec ``ARM`` and ``--spec``.
+        ArgumentError: an MJCF without ``--ee`` or a spec, or both a spec ``ARM`` and ``--spec``.
     """
     path = Path(args.arm)
     spec = getattr(args, "spec", None)
-    if is_spec_file(path):
-        if spec is not None:
-            raise ConfigError(path, "arguments", "ARM is a spec file already: drop --spec")
-        return ArmCase(arm_names([path], Path.cwd())[0], path, None, args.ee)
+    if not is_spec_file(path):
+        return ArmConfig(None if spec is None else Path(spec), path, args.ee)
     if spec is not None:
-        return ArmCase(arm_names([Path(spec)], Path.cwd())[0], Path(spec), path, args.ee)
-    if args.ee is None:
-        raise ConfigError(
-            path, "arguments", "an MJCF file needs --ee NAME (or pass its spec file as ARM)"
-        )
-    return ArmCase(path.stem, None, path, args.ee)
+        raise ArgumentError(f"ARM {str(path)!r} is a spec file already: drop --spec")
+    return ArmConfig(path, None, args.ee)
 
 
-def arm_cases(args: argparse.Namespace) -> list[ArmCase]:
+def arm_configs(args: argparse.Namespace) -> list[ArmConfig]:
     """The arm the arguments name, or without ``ARM`` every arm configured in ./pyproject.toml.
 
     Raises:
-        ConfigError: no ``ARM`` and no arm configured, or ``--ee`` / ``--spec`` without ``ARM``.
+        ArgumentError: ``--ee`` / ``--spec`` without ``ARM``.
+        ConfigError: no ``ARM`` and no arm configured.
     """
     if args.arm is not None:
-        return [arm_case(args)]
+        return [arm_config(args)]
     if args.ee is not None or getattr(args, "spec", None) is not None:
-        raise ConfigError(Path("."), "arguments", "--ee and --spec need ARM (an MJCF file)")
-    return configured_arms(Path(PYPROJECT))
+        raise ArgumentError("--ee and --spec need ARM (an MJCF file)")
+    return pyproject_arms(Path(PYPROJECT))
 
 
-def configured_arms(pyproject: Path) -> list[ArmCase]:
+def pyproject_arms(pyproject: Path) -> list[ArmConfig]:
     """Every arm of ``[tool.kinematics] specs`` in a ``pyproject.toml``.
 
     Raises:
         ConfigError: the file lists none (the message says how to configure one).
     """
-    cases = list(read_pyproject(pyproject))
-    if not cases:
+    configs = list(read_pyproject(pyproject))
+    if not configs:
         raise ConfigError(
             pyproject.resolve(),
             "tool.kinematics.specs",
             "no arm configured: name one (a spec file, or an MJCF with --ee), or run "
             "`kinematics init MJCF --ee NAME` to configure it",
         )
-    return cases
+    return configs
 
 
 def load_arm(args: argparse.Namespace) -> Arm:
-    """The arm the arguments name, loaded (for ``fk``, ``ik``, ``spec``, ``trajectories``).
+    """The arm the arguments name, loaded (for ``fk``, ``ik``, ``spec``, ``readers``, ...).
 
     Raises:
-        KinematicsError: see :func:`arm_case`, :func:`~arm_kinematics_gate.config.resolve` and
-            :meth:`Arm.load`.
+        KinematicsError: see :func:`arm_config` and :meth:`Arm.configured`.
     """
-    resolved = resolve(arm_case(args))
-    return Arm.load(resolved.mjcf, resolved.end_effector)
+    return Arm.configured(arm_config(args))

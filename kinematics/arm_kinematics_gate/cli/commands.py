@@ -23,8 +23,7 @@ from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.runner import STORAGE_NAME, Mode, Timing, run_benchmarks
 from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.checks.profiles import Profile
-from arm_kinematics_gate.child_run import ArmOptions
-from arm_kinematics_gate.cli.arms import arm_case, arm_cases, configured_arms, load_arm
+from arm_kinematics_gate.cli.arms import arm_config, arm_configs, load_arm, pyproject_arms
 from arm_kinematics_gate.cli.output import (
     ik_all_fields,
     ik_all_text,
@@ -34,14 +33,9 @@ from arm_kinematics_gate.cli.output import (
     pose_fields,
     pose_text,
 )
-from arm_kinematics_gate.config import (
-    SPEC_SUFFIX,
-    add_spec_to_pyproject,
-    options_arm,
-    resolve,
-)
+from arm_kinematics_gate.config import SPEC_SUFFIX, ArmConfig, add_spec_to_pyproject
 from arm_kinematics_gate.errors import (
-    ConfigError,
+    ArgumentError,
     ExistingSpecError,
     NoDecompositionError,
     SolverParameterError,
@@ -104,20 +98,17 @@ def cmd_init(args: argparse.Namespace) -> int:
 def _check_specs(args: argparse.Namespace) -> int:
     """``kinematics spec --check``: exit 1 when an MJCF lost its reviewed spec's kinematics."""
     status = ExitStatus.OK
-    for case in arm_cases(args):
-        arm = resolve(case)
-        if arm.spec_file is None:
-            raise ConfigError(
-                arm.mjcf,
-                "arguments",
-                "--check needs the reviewed spec: give its spec file as ARM, or --spec SPEC",
+    for config in arm_configs(args):
+        if config.spec is None:
+            raise ArgumentError(
+                "--check needs the reviewed spec: give its spec file as ARM, or --spec SPEC"
             )
-        actual = extract_spec(load_model(arm.mjcf), arm.end_effector, source=arm.mjcf)
-        report = mismatch_report(
-            arm.spec_file.spec, actual, spec_path=arm.spec_file.path, mjcf=arm.mjcf
-        )
+        arm = Arm.configured(config)
+        reviewed = arm.reviewed
+        assert reviewed is not None  # the config names a spec
+        report = mismatch_report(reviewed.spec, arm.spec, spec_path=reviewed.path, mjcf=arm.mjcf)
         if report is None:
-            print(f"ok {arm.spec_file.path}: {arm.mjcf} has its kinematics ({_chain(actual)})")
+            print(f"ok {reviewed.path}: {arm.mjcf} has its kinematics ({_chain(arm.spec)})")
         else:
             print(report)
             status = ExitStatus.FAILED
@@ -128,9 +119,9 @@ def cmd_verify(args: argparse.Namespace) -> int:
     """``kinematics verify``: run the checks on each arm named and write its report."""
     options = SuiteOptions(Profile(args.profile), args.workers, args.select)
     status = ExitStatus.OK
-    for case in arm_cases(args):
+    for config in arm_configs(args):
         request = VerifyRequest(
-            arm=case,
+            arm=config,
             extract_spec=args.extract_spec,
             options=options,
             output_dir=Path(args.output_dir),
@@ -147,7 +138,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         for check in run.suite.result.failed:
             print(f"FAILED {check.nodeid}: {(check.message.splitlines() or [''])[0]}")
         verdict = "PASSED" if run.status == ExitStatus.OK else "FAILED"
-        print(f"{verdict} {case.name} ({run.mjcf.name}): {run.suite.summary}")
+        print(f"{verdict} {config.name} ({run.mjcf.name}): {run.suite.summary}")
         print(f"report: {outcome.report} (plots: {', '.join(p.name for p in outcome.plots)})")
         status = max(status, ExitStatus(run.status))
     return status
@@ -213,10 +204,9 @@ def _default_ik_solver(arm: Arm, target: Target, args: argparse.Namespace) -> So
 
 def cmd_trajectories(args: argparse.Namespace) -> int:
     """``kinematics trajectories``: the wrist-jump cures side by side."""
-    case = arm_case(args)
-    resolved = resolve(case)
-    arm = Arm.load(resolved.mjcf, resolved.end_effector)
-    table = None if case.spec is None else find_task(case.spec)
+    config = arm_config(args)
+    arm = Arm.configured(config)
+    table = None if config.spec is None else find_task(config.spec)
     path, box = args.path, args.box
     if path is None and table is not None and table.paths:
         path = [*table.paths[0].start, *table.paths[0].end]
@@ -225,9 +215,7 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
     needs = [("--path", path)] + ([("--box", box)] if args.segments else [])
     if any(value is None for _, value in needs):
         missing = " and ".join(name for name, value in needs if value is None)
-        raise ConfigError(
-            case.spec or resolved.mjcf, "task", f"give {missing}: the arm's task table has none"
-        )
+        raise ArgumentError(f"give {missing}: the arm's task table has none")
     assert path is not None  # checked above
     sets = cures.path_sets(
         path[:3],
@@ -246,22 +234,20 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     """``kinematics bench``: run the benchmark suite on each arm named and write its reports."""
     timing = Timing.for_mode(Mode.QUICK if args.quick else Mode.FULL)
-    named = options_arm(
+    named = ArmConfig.from_options(
         None if args.spec is None else Path(args.spec),
         None if args.mjcf is None else Path(args.mjcf),
         args.ee,
-        Path.cwd(),
     )
     # With no spec nothing is gated: the benchmarks only need the chain (no task table).
-    cases = [named] if named is not None else list(configured_arms(Path(PYPROJECT)))
-    for case in cases:
-        options = ArmOptions(case.spec, case.mjcf, case.end_effector)
+    configs = [named] if named is not None else pyproject_arms(Path(PYPROJECT))
+    for config in configs:
         outcome = run_benchmarks(
-            options, case.name, Path(args.output_dir), timing, save=args.save, keyword=args.k
+            config, Path(args.output_dir), timing, save=args.save, keyword=args.k
         )
         if outcome.status != 0:
             print(
-                f"kinematics: benchmarks of {case.name} failed (pytest exit status "
+                f"kinematics: benchmarks of {config.name} failed (pytest exit status "
                 f"{outcome.status}); no report written, nothing saved",
                 file=sys.stderr,
             )

@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from arm_kinematics_gate.cli.arms import arm_case, is_spec_file
-from arm_kinematics_gate.config import resolve
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.arms import arm_config, is_spec_file
 from arm_kinematics_gate.errors import ParameterError
 from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
 from arm_kinematics_gate.model.effect import tcp_effect
@@ -28,7 +28,6 @@ from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.spec_file import SpecFile, read_spec_file
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.model.types import KinematicSpec
-from arm_kinematics_gate.readers.chain import ArmFile
 from arm_kinematics_gate.readers.run import NotRun, read_all
 from arm_kinematics_gate.readers.urdf import urdf_path
 from arm_kinematics_gate.status import ExitStatus
@@ -110,11 +109,10 @@ def cmd_readers(args: argparse.Namespace) -> int:
         raise ParameterError("--urdf / --tip", args.urdf or args.tip, "give both or neither")
     if args.samples < 1:
         raise ParameterError("--samples", args.samples, "must be >= 1")
-    resolved = resolve(arm_case(args))
-    twin = _twin(args, resolved.spec_file)
+    arm = Arm.configured(arm_config(args))
+    twin = _twin(args, arm.reviewed)
     if twin is not None:
-        urdf_path(twin.urdf, twin.tip)  # a missing file or tip fails before the MJCF is read
-    arm = ArmFile.load(resolved.mjcf, resolved.end_effector)
+        urdf_path(twin.urdf, twin.tip)  # a missing file or tip fails before any reading
     q = uniform_configs(arm.spec, np.random.default_rng(args.rng_seed), args.samples)
     outcomes = read_all(arm, twin, q)
     # A reader that cannot read the file (a known limitation of its own) agrees no more than

@@ -9,18 +9,19 @@ previous report whole.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.runner import bench_paths
-from arm_kinematics_gate.child_run import ArmOptions
-from arm_kinematics_gate.config import SPEC_SUFFIX, ArmCase, resolve
-from arm_kinematics_gate.errors import ConfigError
+from arm_kinematics_gate.config import SPEC_SUFFIX, ArmConfig
+from arm_kinematics_gate.errors import ArgumentError
 from arm_kinematics_gate.files import ensure_dir, write_atomic
 from arm_kinematics_gate.model.diff import check_same_arm
 from arm_kinematics_gate.model.spec_file import save_spec, spec_header
 from arm_kinematics_gate.model.task import describe_task
+from arm_kinematics_gate.verify.junit import Check
 from arm_kinematics_gate.verify.plots import (
     chain_figure,
     joint_path_figure,
@@ -47,7 +48,7 @@ class VerifyRequest:
         command: the command line that asked for it (the report's "Reproduce").
     """
 
-    arm: ArmCase
+    arm: ArmConfig
     extract_spec: bool = False
     options: SuiteOptions = field(default_factory=SuiteOptions)
     output_dir: Path = Path("reports")
@@ -81,63 +82,78 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
     """Run the checks on one arm; write the report, its plots and (if asked) the spec.
 
     Raises:
-        ConfigError: no reviewed spec and no ``extract_spec`` (or both), or no MJCF / end
-            effector to extract from.
-        KinematicsError: other bad input (see :meth:`Arm.load`, :func:`read_spec_file`,
-            :func:`check_same_arm`), an unwritable output folder, or checks that could not
-            run (:class:`~arm_kinematics_gate.errors.SuiteRunError`).
+        ArgumentError: no reviewed spec and no ``extract_spec``, or both.
+        KinematicsError: other bad input (see :meth:`Arm.configured`, :func:`check_same_arm`),
+            an unwritable output folder, or checks that could not run
+            (:class:`~arm_kinematics_gate.errors.SuiteRunError`).
     """
-    case = request.arm
-    if request.extract_spec == (case.spec is not None):
-        if case.spec is None and case.mjcf is not None and case.end_effector is not None:
-            # A broken MJCF or end effector is the first thing to fix: say that first.
-            Arm.load(case.mjcf, case.end_effector)
-        raise ConfigError(
-            case.spec or case.mjcf or Path("."),
-            "spec",
-            "give a reviewed spec, or --extract-spec with an MJCF and --ee (not both)"
-            if request.extract_spec
-            else f"arm {case.name!r} has no reviewed spec: pass one, or --extract-spec to gate "
-            "against a freshly extracted one (which only proves the extraction round trip)",
-        )
     out = ensure_dir(request.output_dir)
-    if case.spec is None:
-        if case.mjcf is None or case.end_effector is None:
-            raise ConfigError(
-                case.mjcf or Path("."), "arm", "--extract-spec needs an MJCF and --ee"
-            )
-        arm = Arm.load(case.mjcf, case.end_effector)
-        # ".extracted" keeps it from ever replacing a reviewed <stem>.kinematics.toml.
-        spec_path = out / f"{case.mjcf.stem}.extracted{SPEC_SUFFIX}"
-        header = spec_header(case.mjcf, case.end_effector)
-        save_spec(arm.spec, spec_path, header=header, mjcf=case.mjcf)
-        mjcf, options = case.mjcf, ArmOptions(spec_path)
-    else:
-        resolved = resolve(case)
-        assert resolved.spec_file is not None  # the case names a spec
-        arm = Arm.load(resolved.mjcf, resolved.end_effector)
-        spec_path = case.spec
-        check_same_arm(resolved.spec_file.spec, arm.spec, spec_path)
-        mjcf, options = resolved.mjcf, ArmOptions(spec_path, case.mjcf, case.end_effector)
-    stem = report_stem(mjcf)
-    suite = run_suite(arm=options, options=request.options)
+    arm, gated = _gated_arm(request, out)
+    assert gated.spec is not None  # the checks always run against a spec
+    suite = run_suite(arm=gated, options=request.options)
     run = VerifyRun(
-        mjcf=mjcf,
+        mjcf=arm.mjcf,
         spec=arm.spec,
-        spec_path=spec_path,
+        spec_path=gated.spec,
         spec_extracted=request.extract_spec,
-        task=describe_task(spec_path),
+        task=describe_task(gated.spec),
         options=request.options,
         suite=suite,
         reproduce=request.command,
     )
+    stem = report_stem(arm.mjcf)
+    plots = _plots(arm, suite.result.checks, stem)
+    for plot, png in plots:
+        write_atomic(out / plot.file, png)
+    report = out / f"{stem}.md"
+    benchmark = read_benchmark(bench_paths(out, request.arm.name).markdown)
+    write_atomic(report, render_verify_report(run, [p for p, _ in plots], benchmark))
+    return VerifyOutcome(run=run, report=report, plots=tuple(out / p.file for p, _ in plots))
+
+
+def _gated_arm(request: VerifyRequest, out: Path) -> tuple[Arm, ArmConfig]:
+    """The arm loaded, and the arm the checks run on, gated by its reviewed spec.
+
+    Without one, ``extract_spec`` extracts it into ``out`` now (as
+    ``<stem>.extracted.kinematics.toml``) and the checks run against that.
+
+    Raises:
+        ArgumentError: the arm has a reviewed spec and ``extract_spec`` asks for another, or
+            it has none and ``extract_spec`` is not given.
+    """
+    config = request.arm
+    if config.spec is None:
+        # A broken MJCF or end effector is the first thing to fix: it is loaded before any refusal.
+        arm = Arm.configured(config)
+        if not request.extract_spec:
+            raise ArgumentError(
+                f"arm {config.name!r} has no reviewed spec: pass one, or --extract-spec to gate "
+                "against a freshly extracted one (which only proves the extraction round trip)"
+            )
+        # ".extracted" keeps it from ever replacing a reviewed <stem>.kinematics.toml.
+        spec_path = out / f"{arm.mjcf.stem}.extracted{SPEC_SUFFIX}"
+        header = spec_header(arm.mjcf, arm.spec.end_effector)
+        save_spec(arm.spec, spec_path, header=header, mjcf=arm.mjcf)
+        return arm, ArmConfig(spec_path, name=config.name)
+    if request.extract_spec:
+        raise ArgumentError(
+            "give a reviewed spec, or --extract-spec with an MJCF and --ee (not both)"
+        )
+    arm = Arm.configured(config)
+    assert arm.reviewed is not None  # the config names a spec
+    check_same_arm(arm.reviewed.spec, arm.spec, config.spec)
+    return arm, config
+
+
+def _plots(arm: Arm, checks: Sequence[Check], stem: str) -> list[tuple[Plot, bytes]]:
+    """The report's PNGs: the chain, and the joint path the jump test recorded (if any)."""
     plots = [
         (
             Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range"),
             png_bytes(chain_figure(arm, sample_pose(arm.spec))),
         )
     ]
-    path = recorded_path(suite.result.checks, arm.spec.n_joints)
+    path = recorded_path(checks, arm.spec.n_joints)
     if path is not None:
         plots.append(
             (
@@ -145,9 +161,4 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
                 png_bytes(joint_path_figure(path, arm.spec)),
             )
         )
-    for plot, png in plots:
-        write_atomic(out / plot.file, png)
-    report = out / f"{stem}.md"
-    benchmark = read_benchmark(bench_paths(out, case.name).markdown)
-    write_atomic(report, render_verify_report(run, [p for p, _ in plots], benchmark))
-    return VerifyOutcome(run=run, report=report, plots=tuple(out / p.file for p, _ in plots))
+    return plots

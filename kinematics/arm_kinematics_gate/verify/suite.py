@@ -18,7 +18,8 @@ from pathlib import Path
 
 from arm_kinematics_gate.checks.plugin import CHECKS_DIR
 from arm_kinematics_gate.checks.profiles import PROFILE_VARIABLE, Profile
-from arm_kinematics_gate.child_run import ArmOptions, child_pytest_command, child_pytest_env
+from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import SuiteRunError
 from arm_kinematics_gate.verify.junit import SuiteResult, parse_junit
 
@@ -61,7 +62,7 @@ class SuiteRun:
 
 
 def pytest_command(
-    *, arm: ArmOptions, junit: Path, options: SuiteOptions, ini_folder: Path
+    *, arm: ArmConfig, junit: Path, options: SuiteOptions, ini_folder: Path
 ) -> tuple[str, ...]:
     """The command line that runs the checks on one arm.
 
@@ -79,7 +80,7 @@ def pytest_command(
     return tuple(command)
 
 
-def run_suite(*, arm: ArmOptions, options: SuiteOptions) -> SuiteRun:
+def run_suite(*, arm: ArmConfig, options: SuiteOptions) -> SuiteRun:
     """Run the checks on one arm and read their results.
 
     Args:

@@ -25,10 +25,9 @@ from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures:
 )
 from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
     arm,
-    arm_case,
+    arm_config,
     drop_redundant_task_skips,
     parametrize_arms,
-    resolved_arm,
     task_target,
 )
 
