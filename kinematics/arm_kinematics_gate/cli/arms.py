@@ -75,3 +75,19 @@ def load_arm(args: argparse.Namespace) -> Arm:
         KinematicsError: see :func:`arm_config` and :meth:`Arm.configured`.
     """
     return Arm.configured(arm_config(args))
+
+
+def add_arm_arguments(parser: argparse.ArgumentParser, *, optional: bool = False) -> None:
+    """``ARM`` and ``--ee``, the way every command takes its arm."""
+    parser.add_argument(
+        "arm",
+        metavar="ARM",
+        nargs="?" if optional else None,
+        help="a reviewed spec file (*.toml, naming its MJCF and end effector) or an MJCF file "
+        "(with --ee)" + (" (default: the arms of ./pyproject.toml)" if optional else ""),
+    )
+    parser.add_argument(
+        "--ee",
+        help="end-effector site or body name (site:NAME / body:NAME when a name is both); "
+        "needed with an MJCF file",
+    )

@@ -1,15 +1,27 @@
 """Entry point of the ``kinematics`` command (also ``python -m arm_kinematics_gate``).
 
-Commands: ``spec`` (extract the reviewed spec; ``--check`` an MJCF against it), ``verify``
-(run the checks on an arm and write its report), ``fk`` (end-effector pose of a joint vector),
-``ik`` (joint vector for a position), ``trajectories`` (the wrist-jump cures side by side),
-``bench`` (IK and FK timing).
+Commands, each in its own module with its options:
+
+- ``init MJCF --ee NAME``: write the arm's reviewed spec beside the MJCF and list it in
+  ``[tool.kinematics]`` (:mod:`~arm_kinematics_gate.cli.spec_cmd`, as the next two);
+- ``spec ARM``: print or write the extracted spec; ``spec --check``: does the MJCF still have
+  its reviewed kinematics;
+- ``diff OLD NEW``: every kinematic change between two MJCF files or specs, and its TCP effect;
+- ``verify [ARM]``: run the shipped checks and write the report (``verify_cmd``);
+- ``fk ARM Q...`` and ``ik ARM X Y Z``: a pose of a joint vector, a joint vector for a position
+  or pose (``pose_cmd``);
+- ``trajectories ARM``: the wrist-jump cures side by side (``trajectories_cmd``);
+- ``bench``, ``bench compare``, ``bench joints``: IK and FK timing, comparing runs
+  (``bench_cmd``);
+- ``readers ARM``: other tools' reading of the arm against MuJoCo's (``readers_cmd``).
 
 Every :class:`~arm_kinematics_gate.errors.KinematicsError` becomes one line on stderr and exit
 status 2, and so does every argument error; no traceback reaches the user for bad input. ``verify``
-exits 1 when a check failed, ``spec --check`` when an MJCF lost its reviewed kinematics, ``ik``
-exits 3 when the solver did not converge. Output cut short by its reader (``| head``) ends quietly
-with 141, as a process killed by SIGPIPE does.
+exits 1 when a check failed, ``spec --check`` when an MJCF lost its reviewed kinematics, ``diff``
+when something kinematic changed, ``readers`` when a reader disagrees, ``bench`` when a
+benchmark's own check failed and ``bench compare`` on a regression; ``ik`` exits 3 when the
+solver did not converge. Output cut short by its reader (``| head``) ends quietly with 141, as a
+process killed by SIGPIPE does.
 """
 
 from __future__ import annotations

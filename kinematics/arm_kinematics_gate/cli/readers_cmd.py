@@ -1,33 +1,25 @@
-"""The ``readers`` and ``diff`` commands: other tools' reading of the arm, and what a change means.
+"""The ``readers`` command: other tools' reading of the arm against MuJoCo's, explained.
 
 ``kinematics readers ARM [--urdf FILE --tip LINK]`` (ARM: a spec file, or an MJCF with
-``--ee NAME``) compares every independent
-reader with MuJoCo and explains each disagreement (exit 0 all agree, 1 one disagrees, 2 bad
-input). ``kinematics diff OLD NEW --ee NAME`` lists every kinematic change between two MJCF
-files or specs and its effect on the TCP (exit 0 nothing kinematic changed, 1 something did,
-2 bad input).
+``--ee NAME``) compares every independent reader with MuJoCo and explains each disagreement
+(exit 0 all agree, 1 one disagrees, 2 bad input).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.cli.arms import arm_config, is_spec_file
+from arm_kinematics_gate.cli.arms import arm_config
 from arm_kinematics_gate.errors import ParameterError
-from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
-from arm_kinematics_gate.model.effect import tcp_effect
-from arm_kinematics_gate.model.extract import extract_spec, load_model
 from arm_kinematics_gate.model.sampling import uniform_configs
-from arm_kinematics_gate.model.spec_file import SpecFile, read_spec_file
+from arm_kinematics_gate.model.spec_file import SpecFile
 from arm_kinematics_gate.model.twin import UrdfTwin
-from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.readers.run import NotRun, read_all
 from arm_kinematics_gate.readers.urdf import urdf_path
 from arm_kinematics_gate.status import ExitStatus
@@ -35,8 +27,8 @@ from arm_kinematics_gate.status import ExitStatus
 SAMPLES = 1000
 
 
-def add_parsers(subcommands: Any) -> None:
-    """Add the ``readers`` and ``diff`` subcommands to the ``kinematics`` parser."""
+def add_parser(subcommands: Any) -> None:
+    """Add ``readers`` to the ``kinematics`` parser."""
     readers = subcommands.add_parser(
         "readers",
         help="compare other tools' reading of the arm (ikpy, pinocchio, the URDF twin) with "
@@ -86,21 +78,6 @@ def add_parsers(subcommands: Any) -> None:
     readers.add_argument("--rng-seed", type=int, default=0, help="seed of the sample")
     readers.add_argument("--json", action="store_true", help="print JSON instead of text")
     readers.set_defaults(handler=cmd_readers)
-
-    diff = subcommands.add_parser(
-        "diff",
-        help="every kinematic change between two MJCF files or specs, and its TCP effect",
-        description="Compare two revisions of an arm (MJCF files or reviewed .toml specs; for "
-        "git, write the old one with `git show REV:path > old.xml`): every kinematic change "
-        "as the spec gate names it, and its effect on the TCP (largest displacement and turn "
-        "over joint values inside both ranges, where, and which ranges shrank or grew). "
-        "Exit status: 0 nothing kinematic changed, 1 something did, 2 bad input.",
-    )
-    diff.add_argument("old", help="the arm before: MJCF file or .toml spec")
-    diff.add_argument("new", help="the arm after: MJCF file or .toml spec")
-    diff.add_argument("--ee", help="end-effector site or body name (needed for MJCF files)")
-    diff.add_argument("--json", action="store_true", help="print JSON instead of text")
-    diff.set_defaults(handler=cmd_diff)
 
 
 def cmd_readers(args: argparse.Namespace) -> int:
@@ -157,47 +134,3 @@ def _twin(args: argparse.Namespace, spec_file: SpecFile | None) -> UrdfTwin | No
             tool=None if args.tool is None else tuple(args.tool),
         )
     return None if spec_file is None else spec_file.urdf
-
-
-def cmd_diff(args: argparse.Namespace) -> int:
-    """``kinematics diff``: kinematic changes and their TCP effect; exit 1 when any."""
-    old, new = (_spec(path, args.ee) for path in (args.old, args.new))
-    changes = diff_specs(old, new)
-    effect = tcp_effect(old, new) if changes else None
-    if args.json:
-        fields = {
-            "old": args.old,
-            "new": args.new,
-            "changed": bool(changes),
-            "changes": [
-                {
-                    "where": c.where,
-                    "quantity": c.quantity,
-                    "old": c.old,
-                    "new": c.new,
-                    "size": c.size,
-                    "unit": c.unit,
-                }
-                for c in changes
-            ],
-            "tcp_effect": None if effect is None else effect.to_json(),
-        }
-        print(json.dumps(fields))
-    elif not changes:
-        print(f"no kinematic change: {args.old} -> {args.new} (looks and dynamics only, if any)")
-    else:
-        hint = angle_unit_hint(old, new)
-        sys.stdout.write(
-            f"{len(changes)} kinematic change(s) {args.old} -> {args.new}:\n"
-            f"{format_diff(changes)}\n" + (f"{hint}\n" if hint else "") + f"{effect}\n"
-        )
-    return ExitStatus.FAILED if changes else ExitStatus.OK
-
-
-def _spec(path: str, end_effector: str | None) -> KinematicSpec:
-    """The kinematics of an MJCF file (at ``end_effector``) or of a .toml spec file."""
-    if is_spec_file(Path(path)):
-        return read_spec_file(path).spec
-    if end_effector is None:
-        raise ParameterError("--ee", None, f"{path!r} is an MJCF file: name its end effector")
-    return extract_spec(load_model(path), end_effector, source=path)

@@ -1,0 +1,247 @@
+"""The file commands: ``init``, ``spec`` (and ``spec --check``) and ``diff``.
+
+``init MJCF --ee NAME`` writes the reviewed spec beside the MJCF and lists it in
+``./pyproject.toml``; ``spec ARM`` prints (or ``-o`` writes) the spec extracted from an MJCF;
+``spec --check`` exits 1 when an MJCF lost its reviewed kinematics; ``diff OLD NEW`` lists every
+kinematic change between two MJCF files or specs and its effect on the TCP (exit 0 none, 1 some).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs, is_spec_file, load_arm
+from arm_kinematics_gate.config import SPEC_SUFFIX, add_spec_to_pyproject
+from arm_kinematics_gate.errors import ArgumentError, ExistingSpecError, ParameterError
+from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
+from arm_kinematics_gate.model.effect import tcp_effect
+from arm_kinematics_gate.model.extract import extract_spec, load_model
+from arm_kinematics_gate.model.gate import mismatch_report
+from arm_kinematics_gate.model.spec_file import (
+    kept_twin,
+    read_spec_file,
+    save_spec,
+    spec_header,
+    spec_to_toml,
+)
+from arm_kinematics_gate.model.twin import TwinFields
+from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.status import ExitStatus
+from arm_kinematics_gate.table import PYPROJECT
+
+
+def add_parsers(subcommands: Any) -> None:
+    """Add ``spec``, ``init`` and ``diff`` to the ``kinematics`` parser."""
+    _add_spec(subcommands)
+    _add_init(subcommands)
+    _add_diff(subcommands)
+
+
+def _add_spec(subcommands: Any) -> None:
+    spec = subcommands.add_parser(
+        "spec",
+        help="extract the kinematic spec of an arm (to review and commit), or check it",
+        description="Extract the kinematic spec (frames, joint axes, ranges, tool and TCP) "
+        "from the world to an end effector, as canonical TOML: the same kinematics always give "
+        "the same text. With --check, compare the MJCF with its reviewed spec instead, by "
+        "meaning (an equivalent rewrite of the MJCF passes); without ARM, every arm of "
+        "[tool.kinematics] specs in ./pyproject.toml (the pre-commit hook's use). Exit status: "
+        "0 the MJCF has the spec's kinematics, 1 it does not (the changes are printed), 2 bad "
+        "input.",
+        usage="%(prog)s ARM [--ee NAME] [-o OUTPUT]\n"
+        "       %(prog)s --check [ARM] [--spec SPEC] [--ee NAME]",
+    )
+    add_arm_arguments(spec, optional=True)
+    spec.add_argument("-o", "--output", help="spec file to write (default: standard output)")
+    spec.add_argument(
+        "--check",
+        action="store_true",
+        help="check the MJCF against its reviewed spec instead of extracting one",
+    )
+    spec.add_argument(
+        "--spec",
+        help="with --check and ARM an MJCF file: the reviewed spec to check it against",
+    )
+    spec.set_defaults(handler=_spec_handler(spec))
+
+
+def _add_init(subcommands: Any) -> None:
+    init = subcommands.add_parser(
+        "init",
+        help="gate an arm in this repository: write its spec and configure pytest",
+        description="Extract the kinematic spec of MJCF to <MJCF folder>/<MJCF stem>"
+        ".kinematics.toml (it names the MJCF and the end effector) and list it in "
+        "[tool.kinematics] specs of ./pyproject.toml (created if missing; nothing else in it "
+        "changes). Then `pytest` runs the arm checks on it. Review and commit both files.",
+    )
+    init.add_argument("mjcf", metavar="MJCF", help="MJCF file of the arm")
+    init.add_argument(
+        "--ee",
+        required=True,
+        help="end-effector site or body name (site:NAME / body:NAME when a name is both)",
+    )
+    init.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing spec file (after an intended kinematic change)",
+    )
+    init.set_defaults(handler=cmd_init)
+
+
+def _add_diff(subcommands: Any) -> None:
+    diff = subcommands.add_parser(
+        "diff",
+        help="every kinematic change between two MJCF files or specs, and its TCP effect",
+        description="Compare two revisions of an arm (MJCF files or reviewed .toml specs; for "
+        "git, write the old one with `git show REV:path > old.xml`): every kinematic change "
+        "as the spec gate names it, and its effect on the TCP (largest displacement and turn "
+        "over joint values inside both ranges, where, and which ranges shrank or grew). "
+        "Exit status: 0 nothing kinematic changed, 1 something did, 2 bad input.",
+    )
+    diff.add_argument("old", help="the arm before: MJCF file or .toml spec")
+    diff.add_argument("new", help="the arm after: MJCF file or .toml spec")
+    diff.add_argument("--ee", help="end-effector site or body name (needed for MJCF files)")
+    diff.add_argument("--json", action="store_true", help="print JSON instead of text")
+    diff.set_defaults(handler=cmd_diff)
+
+
+def _spec_usage_problem(args: argparse.Namespace) -> str | None:
+    """What is wrong with a ``spec`` command line's combination of arguments, if anything."""
+    if not args.check:
+        if args.arm is None:
+            return "extracting a spec needs ARM (or give --check)"
+        if args.spec is not None:
+            return "--spec goes with --check"
+        return None
+    if args.output is not None:
+        return "--check writes nothing; -o goes without it"
+    return None
+
+
+def _spec_handler(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int]:
+    """``cmd_spec`` behind the checks argparse cannot express (which arguments go together)."""
+
+    def handle(args: argparse.Namespace) -> int:
+        problem = _spec_usage_problem(args)
+        if problem is not None:
+            parser.error(problem)
+        return cmd_spec(args)
+
+    return handle
+
+
+def cmd_spec(args: argparse.Namespace) -> int:
+    """``kinematics spec``: print or write the extracted spec of an arm, or check it."""
+    if args.check:
+        return _check_specs(args)
+    arm = load_arm(args)
+    mjcf, spec = arm.mjcf, arm.spec
+    header = spec_header(mjcf, spec.end_effector)
+    if args.output is None:
+        sys.stdout.write(spec_to_toml(spec, header=header))
+    else:
+        twin = kept_twin(args.output)
+        save_spec(spec, args.output, header=header, mjcf=mjcf, twin=twin)
+        print(f"wrote {args.output}: {_chain(spec)}{_kept(twin)}")
+    return ExitStatus.OK
+
+
+def cmd_init(args: argparse.Namespace) -> int:
+    """``kinematics init``: write the arm's spec beside its MJCF and list it in pyproject.toml."""
+    mjcf = Path(args.mjcf)
+    spec = extract_spec(load_model(mjcf), args.ee, source=mjcf)
+    path = mjcf.with_name(mjcf.stem + SPEC_SUFFIX)
+    if path.exists() and not args.force:
+        raise ExistingSpecError(path)
+    twin = kept_twin(path)
+    save_spec(spec, path, header=spec_header(mjcf, args.ee), mjcf=mjcf, twin=twin)
+    print(f"wrote {path}: {_chain(spec)}{_kept(twin)}")
+    pyproject = Path(PYPROJECT)
+    if add_spec_to_pyproject(pyproject, path):
+        print(f"listed it in [tool.kinematics] specs of {pyproject}")
+    else:
+        print(f"{pyproject} lists it already")
+    print("review and commit both; `pytest` now runs the arm checks on it")
+    return ExitStatus.OK
+
+
+def _check_specs(args: argparse.Namespace) -> int:
+    """``kinematics spec --check``: exit 1 when an MJCF lost its reviewed spec's kinematics."""
+    status = ExitStatus.OK
+    for config in arm_configs(args):
+        if config.spec is None:
+            raise ArgumentError(
+                "--check needs the reviewed spec: give its spec file as ARM, or --spec SPEC"
+            )
+        arm = Arm.configured(config)
+        reviewed = arm.reviewed
+        assert reviewed is not None  # the config names a spec
+        report = mismatch_report(reviewed.spec, arm.spec, spec_path=reviewed.path, mjcf=arm.mjcf)
+        if report is None:
+            print(f"ok {reviewed.path}: {arm.mjcf} has its kinematics ({_chain(arm.spec)})")
+        else:
+            print(report)
+            status = ExitStatus.FAILED
+    return status
+
+
+def cmd_diff(args: argparse.Namespace) -> int:
+    """``kinematics diff``: kinematic changes and their TCP effect; exit 1 when any."""
+    old, new = (_spec(path, args.ee) for path in (args.old, args.new))
+    changes = diff_specs(old, new)
+    effect = tcp_effect(old, new) if changes else None
+    if args.json:
+        fields = {
+            "old": args.old,
+            "new": args.new,
+            "changed": bool(changes),
+            "changes": [
+                {
+                    "where": c.where,
+                    "quantity": c.quantity,
+                    "old": c.old,
+                    "new": c.new,
+                    "size": c.size,
+                    "unit": c.unit,
+                }
+                for c in changes
+            ],
+            "tcp_effect": None if effect is None else effect.to_json(),
+        }
+        print(json.dumps(fields))
+    elif not changes:
+        print(f"no kinematic change: {args.old} -> {args.new} (looks and dynamics only, if any)")
+    else:
+        hint = angle_unit_hint(old, new)
+        sys.stdout.write(
+            f"{len(changes)} kinematic change(s) {args.old} -> {args.new}:\n"
+            f"{format_diff(changes)}\n" + (f"{hint}\n" if hint else "") + f"{effect}\n"
+        )
+    return ExitStatus.FAILED if changes else ExitStatus.OK
+
+
+def _spec(path: str, end_effector: str | None) -> KinematicSpec:
+    """The kinematics of an MJCF file (at ``end_effector``) or of a .toml spec file."""
+    if is_spec_file(Path(path)):
+        return read_spec_file(path).spec
+    if end_effector is None:
+        raise ParameterError("--ee", None, f"{path!r} is an MJCF file: name its end effector")
+    return extract_spec(load_model(path), end_effector, source=path)
+
+
+def _kept(twin: TwinFields | None) -> str:
+    """What a regenerated spec kept of the file it replaced."""
+    return "" if twin is None else f"; kept its URDF twin (urdf = {twin.urdf!r})"
+
+
+def _chain(spec: KinematicSpec) -> str:
+    return (
+        f"{spec.n_joints} joints {', '.join(spec.joint_names)} -> {spec.end_effector_kind} "
+        f"{spec.end_effector!r}"
+    )
