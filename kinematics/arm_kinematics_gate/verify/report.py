@@ -93,6 +93,35 @@ def render_verify_report(
     result = run.suite.result
     # By test id: the same order for one process and for xdist's completion order.
     checks = sorted(result.checks, key=lambda c: (c.file, c.name))
+    lines = _head(run)
+    failed = [c for c in checks if c in result.failed]
+    if failed:
+        lines += ["", "## Failed checks"]
+        for check in failed:
+            lines += ["", *_failure(check)]
+    lines += ["", "## Figures", "", *_figures(checks, run.options.profile)]
+    if plots:
+        lines += ["", "## Plots"]
+        for plot in plots:
+            lines += ["", f"![{plot.caption}]({plot.file})", "", f"*{plot.caption}*"]
+    if benchmark is not None:
+        lines += [
+            "",
+            "## Benchmark",
+            "",
+            "From this folder's benchmark report (written by `kinematics bench`, not by this run):",
+            "",
+            *_demote_headings(benchmark),
+        ]
+    lines += ["", "## All checks"]
+    for file in dict.fromkeys(c.file for c in checks):
+        lines += ["", *_check_table(file, [c for c in checks if c.file == file])]
+    return "\n".join(lines) + "\n"
+
+
+def _head(run: VerifyRun) -> list[str]:
+    """The title, the verdict with the counts, the summary table and how to reproduce."""
+    result = run.suite.result
     verdict = "PASSED" if run.status == ExitStatus.OK else "FAILED"
     counts = ", ".join(
         f"{result.count(o)} {word}"
@@ -118,29 +147,7 @@ def render_verify_report(
     ]
     if run.spec_extracted:
         lines += ["", _extracted_note(run.spec_path)]
-    failed = [c for c in checks if c in result.failed]
-    if failed:
-        lines += ["", "## Failed checks"]
-        for check in failed:
-            lines += ["", *_failure(check)]
-    lines += ["", "## Figures", "", *_figures(checks, run.options.profile)]
-    if plots:
-        lines += ["", "## Plots"]
-        for plot in plots:
-            lines += ["", f"![{plot.caption}]({plot.file})", "", f"*{plot.caption}*"]
-    if benchmark is not None:
-        lines += [
-            "",
-            "## Benchmark",
-            "",
-            "From this folder's benchmark report (written by `kinematics bench`, not by this run):",
-            "",
-            *_demote_headings(benchmark),
-        ]
-    lines += ["", "## All checks"]
-    for file in dict.fromkeys(c.file for c in checks):
-        lines += ["", *_check_table(file, [c for c in checks if c.file == file])]
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 def read_benchmark(path: Path) -> str | None:
