@@ -57,13 +57,6 @@ def analytic_or_skip(arm: Arm, **params: Any) -> AnalyticSolver:
         pytest.skip(str(exc))
 
 
-def required_tolerance(name: SolverName) -> float:
-    """Position accuracy [m] the suite requires of a solver."""
-    if name is SolverName.ANALYTIC:
-        return ANALYTIC_TOLERANCE
-    return OURS_TOLERANCE if name is SolverName.OURS else SUITE_TOLERANCE
-
-
 def target_for(name: SolverName, position: npt.ArrayLike, rotation: npt.ArrayLike) -> Target:
     """The target a solver is given: pose solvers get the orientation too."""
     p = np.asarray(position, float)

@@ -23,7 +23,6 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any, TypeVar
 
-from arm_kinematics_gate.config import spec_stem
 from arm_kinematics_gate.errors import SpecFormatError, listed
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.canonical import canonical_spec
@@ -66,11 +65,6 @@ class SpecFile:
     spec: KinematicSpec
     mjcf: Path | None
     urdf: UrdfTwin | None = None
-
-    @property
-    def arm_name(self) -> str:
-        """The arm's short name: the file name without ``.kinematics.toml`` (or ``.toml``)."""
-        return spec_stem(self.path)
 
 
 def spec_to_toml(
