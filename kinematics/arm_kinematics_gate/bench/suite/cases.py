@@ -17,6 +17,7 @@ from arm_kinematics_gate.ik import (
     IKResult,
     PeerName,
     Solver,
+    SolverName,
     Target,
     make_solver,
     solver_name,
@@ -126,3 +127,14 @@ def solve_rounds(
         solve_all, (solver, targets, seed), rounds=rounds
     )
     return results
+
+
+def assert_ours_solves_all(solver: str, results: Sequence[IKResult]) -> None:
+    """Ours must solve every target: its own floor.
+
+    Any other solver's count is its success column in the report, never a failure: a peer or
+    baseline that solves few targets of an arm is a finding about it.
+    """
+    if solver == SolverName.OURS:
+        missed = [r.position_error for r in results if not r.converged]
+        assert not missed, f"ours missed {len(missed)} of {len(results)} targets: {missed}"

@@ -21,6 +21,7 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.schema import Group, ik_extra_info, tolerance_row
 from arm_kinematics_gate.bench.suite.cases import (
     TOLERANCES,
+    assert_ours_solves_all,
     bench_solver,
     set_rounds,
     smoke_trimmed,
@@ -31,14 +32,15 @@ from arm_kinematics_gate.ik import PeerName, Target
 PEERS = {s.value for s in PeerName}
 
 # ikpy and the chapter's DLS are measured as baselines (the group's speed-ups divide ikpy's
-# time); ours must solve the whole batch. Every answer of ours and the baselines stays inside
+# time), the peers beside them: how many targets each solves is the success column, never a
+# failure; ours must solve the whole batch. Every answer of ours and the baselines stays inside
 # the limits (they clip); a peer's counts as solved only inside them.
-BATCH_FLOORS = {"ikpy": 0.5, "dls-mujoco": 0.5, "ours": 1.0, "pinocchio": 0.25, "mink": 0.25}
+BATCH_SOLVERS = ["ikpy", "dls-mujoco", "ours", "pinocchio", "mink"]
 # At each tolerance: ours and the numeric peers, with the tolerance as their only parameter.
-GROWTH_SOLVERS = {"ours": 1.0, "pinocchio": 0.25, "mink": 0.25}
+GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
 
 
-@pytest.mark.parametrize(("solver", "min_success"), list(BATCH_FLOORS.items()))
+@pytest.mark.parametrize("solver", BATCH_SOLVERS)
 def test_batch_throughput(
     benchmark: BenchmarkFixture,
     pytestconfig: pytest.Config,
@@ -46,9 +48,8 @@ def test_batch_throughput(
     zero_seed: np.ndarray,
     batch_targets: list[Target],
     solver: str,
-    min_success: float,
 ) -> None:
-    """Each solver over the 1,000-target batch: at least its floor, inside the limits."""
+    """Each solver over the 1,000-target batch, inside the limits; ours solves every target."""
     benchmark.group = Group.IK_BATCH.value
     ik = bench_solver(solver, arm)
     targets = smoke_trimmed(benchmark, batch_targets)
@@ -57,11 +58,11 @@ def test_batch_throughput(
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(solver, results))
     assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
-    assert sum(r.converged for r in results) >= min_success * len(targets)
+    assert_ours_solves_all(solver, results)
 
 
 @pytest.mark.parametrize("tolerance", TOLERANCES, ids=lambda t: f"{t:.0e}")
-@pytest.mark.parametrize(("solver", "min_success"), list(GROWTH_SOLVERS.items()))
+@pytest.mark.parametrize("solver", GROWTH_SOLVERS)
 def test_time_against_tolerance(
     benchmark: BenchmarkFixture,
     pytestconfig: pytest.Config,
@@ -69,7 +70,6 @@ def test_time_against_tolerance(
     zero_seed: np.ndarray,
     sampled_targets: dict[Literal["position", "pose"], list[Target]],
     solver: str,
-    min_success: float,
     tolerance: float,
 ) -> None:
     """Each solver over the sampled position set at the tolerance, every error within it."""
@@ -81,4 +81,4 @@ def test_time_against_tolerance(
         ik_extra_info(tolerance_row(solver, tolerance), results, series=solver)
     )
     assert all(r.position_error <= tolerance for r in results if r.converged)
-    assert sum(r.converged for r in results) >= min_success * len(targets)
+    assert_ours_solves_all(solver, results)

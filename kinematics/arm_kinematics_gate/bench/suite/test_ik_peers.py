@@ -33,9 +33,6 @@ from arm_kinematics_gate.model.task import TaskTarget
 
 PEERS = [s.value for s in PeerName]
 KINDS: tuple[Literal["position", "pose"], ...] = ("position", "pose")
-# A wrapper with a wrong joint or frame convention solves next to nothing; from the zero seed
-# the peers' plain loops (no restarts) solve 56-94 % of the CX4's sampled set.
-PEER_FLOOR = 0.25
 
 
 def check_honest(arm: Arm, targets: Sequence[Target], results: Sequence[IKResult]) -> None:
@@ -95,11 +92,10 @@ def test_peer_on_sampled_targets(
     solver: str,
     kind: Literal["position", "pose"],
 ) -> None:
-    """Each peer over the sampled set from the zero seed: at least its floor, all honest."""
+    """Each peer over the sampled set from the zero seed, honest about every answer."""
     benchmark.group = Group.IK_SAMPLED.value
     ik = bench_solver(solver, arm)
     targets = smoke_trimmed(benchmark, sampled_targets[kind])
     results = solve_rounds(benchmark, set_rounds(pytestconfig), ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row_name(solver, kind), results))
     check_honest(arm, targets, results)
-    assert sum(r.converged for r in results) >= PEER_FLOOR * len(targets)

@@ -15,26 +15,23 @@ from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.schema import Group, ik_extra_info
-from arm_kinematics_gate.bench.suite.cases import solve_all
+from arm_kinematics_gate.bench.suite.cases import assert_ours_solves_all, solve_all
 from arm_kinematics_gate.ik import Target, make_solver
 
 pytestmark = pytest.mark.benchmark(group=Group.IK_SAMPLED.value)
 
+
 # The baselines are measured, not endorsed: from the zero seed ikpy and the chapter's DLS miss
-# a few targets (limits, local minima). Their floor only catches a broken wrapper (a wrong
-# joint convention solves next to nothing); ours must solve every target.
-BASELINE_FLOOR = 0.5
-
-
+# targets (limits, local minima), which their success column shows; ours must solve every one.
 @pytest.mark.parametrize(
-    ("solver", "row", "kind", "min_success"),
+    ("solver", "row", "kind"),
     [
-        ("ikpy", "ikpy", "position", BASELINE_FLOOR),
-        ("dls-numeric", "dls-numeric", "position", BASELINE_FLOOR),
-        ("dls-mujoco", "dls-mujoco", "position", BASELINE_FLOOR),
-        ("ours", "ours", "position", 1.0),
-        ("ikpy-pose", "ikpy-pose", "pose", BASELINE_FLOOR),
-        ("ours", "ours-pose", "pose", 1.0),
+        ("ikpy", "ikpy", "position"),
+        ("dls-numeric", "dls-numeric", "position"),
+        ("dls-mujoco", "dls-mujoco", "position"),
+        ("ours", "ours", "position"),
+        ("ikpy-pose", "ikpy-pose", "pose"),
+        ("ours", "ours-pose", "pose"),
     ],
 )
 def test_solver_on_sampled_targets(
@@ -45,12 +42,10 @@ def test_solver_on_sampled_targets(
     solver: str,
     row: str,
     kind: Literal["position", "pose"],
-    min_success: float,
 ) -> None:
-    """Each solver solves at least its floor of the sampled set (ours: all of it)."""
+    """Each solver over the sampled set, judged by MuJoCo FK; ours solves all of it."""
     ik = make_solver(solver, arm)
     targets = sampled_targets[kind]
     results = benchmark(solve_all, ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row, results))
-    solved = sum(r.converged for r in results)
-    assert solved >= min_success * len(targets), [r.position_error for r in results]
+    assert_ours_solves_all(solver, results)

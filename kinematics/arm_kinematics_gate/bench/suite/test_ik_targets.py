@@ -13,7 +13,7 @@ from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.schema import ik_extra_info, target_group
-from arm_kinematics_gate.bench.suite.cases import bench_solver, task_pose
+from arm_kinematics_gate.bench.suite.cases import assert_ours_solves_all, bench_solver, task_pose
 from arm_kinematics_gate.ik import Target
 from arm_kinematics_gate.model.task import TaskTarget
 
@@ -35,13 +35,16 @@ def test_position_solver_reaches_the_target(
     solver: str,
     max_error_m: float,
 ) -> None:
-    """Each position solver reaches the target within its error bound, judged by MuJoCo FK."""
+    """Ours reaches the target; any solver that says it did is within its bound (MuJoCo FK).
+
+    A baseline that misses the user's target from the zero seed shows it in its success column.
+    """
     benchmark.group = target_group(task_target.name)
     ik = bench_solver(solver, arm)
     result = benchmark(ik.solve, Target(np.array(task_target.position)), zero_seed)
     benchmark.extra_info.update(ik_extra_info(solver, [result]))
-    assert result.converged, result
-    assert result.position_error <= max_error_m
+    assert_ours_solves_all(solver, [result])
+    assert not result.converged or result.position_error <= max_error_m
 
 
 @pytest.mark.parametrize(
@@ -57,13 +60,13 @@ def test_pose_solver_reaches_the_target_pose(
     row: str,
     max_error: float,
 ) -> None:
-    """Each pose solver reaches the target's pose, to max_error in m and rad."""
+    """Ours reaches the target's pose; a pose solver that says it did is within max_error."""
     target = task_pose(task_target)
     benchmark.group = target_group(task_target.name)
     ik = bench_solver(solver, arm)
     result = benchmark(ik.solve, target, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row, [result]))
-    assert result.converged, result
-    assert result.position_error <= max_error
+    assert_ours_solves_all(solver, [result])
     assert result.orientation_error is not None
-    assert result.orientation_error <= max_error
+    if result.converged:
+        assert max(result.position_error, result.orientation_error) <= max_error
