@@ -55,6 +55,17 @@ def test_two_configured_arms_are_both_checked_with_distinct_ids(repo: pytest.Pyt
     result.assert_outcomes(passed=2)
 
 
+def test_the_spec_gate_of_every_arm_runs_before_any_other_check(repo: pytest.Pytester) -> None:
+    """Both arms' gates come first among the checks (-x stops at an edit); host tests keep place."""
+    init(repo, UR5E.mjcf, UR5E.end_effector)
+    init(repo, LITE6.mjcf, LITE6.end_effector)
+    repo.makepyfile(test_aaa="def test_host():\n    pass\n")
+    ids = collected(repo.runpytest_inprocess("--collect-only", "-q", "-p", "no:cacheprovider"))
+    assert ids[0] == "test_aaa.py::test_host"
+    assert [i.split("[")[0] for i in ids[1:3]] == [GATE, GATE]
+    assert not any(i.startswith(GATE) for i in ids[3:])
+
+
 def test_explicit_test_paths_run_without_the_checks(repo: pytest.Pytester) -> None:
     """`pytest tests/x.py` in a configured repository runs that file alone."""
     init(repo, UR5E.mjcf, UR5E.end_effector)

@@ -38,6 +38,8 @@ from arm_kinematics_gate.verify.junit import DESCRIPTION, EXAMPLES
 
 # Warnings the checks turn into errors: this package's own, and numpy's overflow / invalid
 # value (a real numerical fault). Third-party deprecations stay warnings in a host repository.
+# The module of the spec gate, the check that runs first.
+GATE_MODULE = "test_spec_gate.py"
 STRICT_WARNINGS = (rf"error:::{PACKAGE}\b", "error::RuntimeWarning")
 
 
@@ -45,18 +47,33 @@ def _is_check(item: pytest.Item) -> bool:
     return CHECKS_DIR in Path(item.path).resolve().parents
 
 
+def _gate_first(items: list[pytest.Item]) -> None:
+    """Put the spec gate of every arm before any other check, each in the checks' own slots.
+
+    A kinematic edit is then the first failure a user sees, with ``-x`` too; the host's own
+    tests keep their places.
+    """
+    slots = [i for i, item in enumerate(items) if _is_check(item)]
+    checks = sorted((items[i] for i in slots), key=lambda item: item.path.name != GATE_MODULE)
+    for slot, item in zip(slots, checks, strict=True):
+        items[slot] = item
+
+
 def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
     """Run every check once per configured arm (and task item), named by the arm."""
     parametrize_arms(metafunc)
 
 
+# Last: pytest groups the items by the arm (a session-scoped parameter) before this runs.
+@pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Mark the checks, record their docstrings, make their own warnings errors.
+    """Gate first; mark the checks, record their docstrings, make their own warnings errors.
 
     A task check of an arm with nothing of that kind to check is kept once (its skip says
     why), not once per solver.
     """
     drop_redundant_task_skips(items)
+    _gate_first(items)
     for item in items:
         if not (isinstance(item, pytest.Function) and _is_check(item)):
             continue
