@@ -22,10 +22,10 @@ from arm_kinematics_gate.transforms import rotation_angle
 
 SAMPLES = 4096
 REFINE_STEPS = 30
-# Below this a TCP difference is float round-off of two FK evaluations, not a displacement.
-ROUND_OFF = 1e-12
-# A range moved when the gate says it changed (arm_kinematics_gate.model.diff).
-RANGE_TOLERANCE = Tolerances().range
+# The TCP moves, turns, or a range moved, when the gate would call that much a change
+# (arm_kinematics_gate.model.diff): below it the words are "does not move / turn" (a pure
+# translation edit turns the TCP by 1e-12 rad of FK round-off).
+GATE = Tolerances()
 
 
 @dataclass(frozen=True)
@@ -85,20 +85,20 @@ class TcpEffect:
 
     @property
     def moves_tcp(self) -> bool:
-        """Whether the TCP pose changes beyond float round-off anywhere in the sample."""
-        return self.position > ROUND_OFF or self.rotation > ROUND_OFF
+        """Whether the TCP pose changes by more than the gate's tolerance anywhere in the sample."""
+        return self.position > GATE.translation or self.rotation > GATE.rotation
 
     def __str__(self) -> str:
         if not self.comparable:
             return "TCP effect: not computed, the two chains have different joints"
         moves = (
             f"moves up to {self.position:.3g} m (at q = {_fmt(self.position_q)})"
-            if self.position > ROUND_OFF
+            if self.position > GATE.translation
             else "does not move"
         )
         turns = (
             f"turns up to {self.rotation:.3g} rad (at q = {_fmt(self.rotation_q)})"
-            if self.rotation > ROUND_OFF
+            if self.rotation > GATE.rotation
             else "does not turn"
         )
         lines = [
@@ -214,7 +214,7 @@ def _range_changes(old: KinematicSpec, new: KinematicSpec) -> tuple[RangeChange,
         after = (float(new.lower[m]), float(new.upper[m]))
         with np.errstate(invalid="ignore"):
             gaps = [0.0 if a == b else abs(a - b) for a, b in zip(before, after, strict=True)]
-        if max(gaps) > RANGE_TOLERANCE:
+        if max(gaps) > GATE.range:
             unit = "rad" if joint.type is JointType.HINGE else "m"
             out.append(RangeChange(joint.name, before, after, unit))
     return tuple(out)
