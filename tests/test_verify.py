@@ -9,6 +9,7 @@ Menagerie arm, and compares -n 2 with one process.
 from __future__ import annotations
 
 import itertools
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -260,6 +261,21 @@ def test_extract_spec_writes_the_spec_beside_the_report_and_gates_against_it(
     report = (tmp_path / "verify-ur5e_kinematic.md").read_text()
     assert "(extracted spec: the gate only proved the extraction round trip)" in report
     assert (tmp_path / "verify-ur5e_kinematic-chain.png").read_bytes().startswith(PNG_SIGNATURE)
+
+
+def test_an_mjcf_whose_spec_the_repository_lists_is_gated_by_that_spec(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`verify MJCF --ee NAME` where pyproject.toml lists its spec: that spec gates the MJCF."""
+    calls: list[dict[str, Any]] = []
+    monkeypatch.setattr(arm_kinematics_gate.verify.run, "run_suite", fake_suite(calls))
+    monkeypatch.chdir(tmp_path)
+    case: MenagerieArm = OTHER_ARMS[0]
+    mjcf = Path(shutil.copy(case.mjcf, tmp_path / "arm.xml")).relative_to(tmp_path)
+    assert main(["init", str(mjcf), "--ee", case.end_effector]) == 0
+    assert main(["verify", str(mjcf), "--ee", case.end_effector, "--output-dir", "out"]) == 0
+    (config,) = [c["arm"] for c in calls]
+    assert (config.spec, config.mjcf, config.name) == (Path("arm.kinematics.toml"), mjcf, "arm")
 
 
 def test_without_a_reviewed_spec_verify_refuses_to_run(

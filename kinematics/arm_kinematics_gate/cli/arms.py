@@ -13,7 +13,8 @@ from pathlib import Path
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.config import ArmConfig, read_pyproject
-from arm_kinematics_gate.errors import ArgumentError, ConfigError
+from arm_kinematics_gate.errors import ArgumentError, ConfigError, KinematicsError
+from arm_kinematics_gate.model.spec_file import read_spec_file
 from arm_kinematics_gate.table import PYPROJECT
 
 
@@ -25,16 +26,40 @@ def is_spec_file(path: Path) -> bool:
 def arm_config(args: argparse.Namespace) -> ArmConfig:
     """The one arm the arguments name (``ARM``, ``--ee``, ``--spec`` when the command has it).
 
+    An MJCF and end effector that ./pyproject.toml lists a reviewed spec for are that spec's
+    arm (unless ``--spec`` names another, or ``--extract-spec`` asks for a fresh one).
+
     Raises:
         ArgumentError: an MJCF without ``--ee`` or a spec, or both a spec ``ARM`` and ``--spec``.
     """
     path = Path(args.arm)
     spec = getattr(args, "spec", None)
     if not is_spec_file(path):
+        if spec is None and args.ee is not None and not getattr(args, "extract_spec", False):
+            spec = listed_spec(path, args.ee)
         return ArmConfig(None if spec is None else Path(spec), path, args.ee)
     if spec is not None:
         raise ArgumentError(f"ARM {str(path)!r} is a spec file already: drop --spec")
     return ArmConfig(path, None, args.ee)
+
+
+def listed_spec(mjcf: Path, end_effector: str) -> Path | None:
+    """The reviewed spec ./pyproject.toml lists for this MJCF and end effector, if any.
+
+    Raises:
+        ConfigError: ./pyproject.toml is malformed.
+    """
+    name = end_effector.partition(":")[2] or end_effector
+    for config in read_pyproject(Path(PYPROJECT)):
+        assert config.spec is not None  # the table lists spec files
+        try:
+            listed = read_spec_file(config.spec)
+        except KinematicsError:
+            continue  # a broken spec names no arm; its own checks report it
+        same_file = listed.mjcf is not None and listed.mjcf.resolve() == mjcf.resolve()
+        if same_file and listed.spec.end_effector == name:
+            return config.spec
+    return None
 
 
 def arm_configs(args: argparse.Namespace) -> list[ArmConfig]:
