@@ -66,6 +66,49 @@ def test_the_spec_gate_of_every_arm_runs_before_any_other_check(repo: pytest.Pyt
     assert not any(i.startswith(GATE) for i in ids[3:])
 
 
+TWO_ARMS = """<mujoco model="bimanual">
+  <worldbody>
+    <body name="box" pos="0 0.5 0.1"><freejoint/><geom type="box" size="0.02 0.02 0.02"/></body>
+    <body name="arm_left/base" pos="-0.3 0 0">
+      <joint name="arm_left/j1" axis="0 0 1" range="-3 3"/>
+      <geom type="capsule" fromto="0 0 0 0 0 0.3" size="0.02"/>
+      <body name="arm_left/link" pos="0 0 0.3">
+        <joint name="arm_left/j2" axis="0 1 0" range="-2 2"/>
+        <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02"/>
+        <site name="arm_left/tcp" pos="0.3 0 0"/>
+      </body>
+    </body>
+    <body name="arm_right/base" pos="0.3 0 0">
+      <joint name="arm_right/j1" axis="0 0 1" range="-3 3"/>
+      <geom type="capsule" fromto="0 0 0 0 0 0.3" size="0.02"/>
+      <body name="arm_right/link" pos="0 0 0.3">
+        <joint name="arm_right/j2" axis="0 1 0" range="-2 2"/>
+        <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02"/>
+        <site name="arm_right/tcp" pos="0.3 0 0"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+def test_two_arms_of_one_mjcf_each_get_a_spec_and_are_both_gated(
+    repo: pytest.Pytester,
+) -> None:
+    """init per end effector of a bimanual file: a spec each, both gated with distinct ids."""
+    (repo.path / "models").mkdir()
+    (repo.path / "models" / "scene.xml").write_text(TWO_ARMS, encoding="utf-8")
+    for side in ("left", "right"):
+        assert main(["init", "models/scene.xml", "--ee", f"arm_{side}/tcp"]) == 0
+    specs = sorted(p.name for p in (repo.path / "models").glob("*.kinematics.toml"))
+    assert specs == ["scene.arm_right-tcp.kinematics.toml", "scene.kinematics.toml"]
+    assert main(["init", "models/scene.xml", "--ee", "arm_right/tcp"]) == 2  # reviewed: kept
+    result = repo.runpytest_inprocess("-q", "-rA", "-p", "no:cacheprovider", "-k", "spec_gate")
+    result.assert_outcomes(passed=2)
+    passed = set(result.outlines)
+    assert {f"PASSED {GATE}[scene]", f"PASSED {GATE}[scene.arm_right-tcp]"} <= passed
+
+
 def test_explicit_test_paths_run_without_the_checks(repo: pytest.Pytester) -> None:
     """`pytest tests/x.py` in a configured repository runs that file alone."""
     init(repo, UR5E.mjcf, UR5E.end_effector)

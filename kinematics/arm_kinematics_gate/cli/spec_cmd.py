@@ -1,15 +1,17 @@
 """The file commands: ``init``, ``spec`` (and ``spec --check``) and ``diff``.
 
-``init MJCF --ee NAME`` writes the reviewed spec beside the MJCF and lists it in
-``./pyproject.toml``; ``spec ARM`` prints (or ``-o`` writes) the spec extracted from an MJCF;
-``spec --check`` exits 1 when an MJCF lost its reviewed kinematics; ``diff OLD NEW`` lists every
-kinematic change between two MJCF files or specs and its effect on the TCP (exit 0 none, 1 some).
+``init MJCF --ee NAME`` writes the reviewed spec beside the MJCF (a second arm of the same file
+gets a spec of its own) and lists it in ``./pyproject.toml``; ``spec ARM`` prints (or ``-o``
+writes) the spec extracted from an MJCF; ``spec --check`` exits 1 when an MJCF lost its reviewed
+kinematics; ``diff OLD NEW`` lists every kinematic change between two MJCF files or specs and
+its effect on the TCP (exit 0 none, 1 some).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -18,7 +20,12 @@ from typing import Any
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs, is_spec_file, load_arm
 from arm_kinematics_gate.config import SPEC_SUFFIX, add_spec_to_pyproject
-from arm_kinematics_gate.errors import ArgumentError, ExistingSpecError, ParameterError
+from arm_kinematics_gate.errors import (
+    ArgumentError,
+    ExistingSpecError,
+    KinematicsError,
+    ParameterError,
+)
 from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
 from arm_kinematics_gate.model.effect import tcp_effect
 from arm_kinematics_gate.model.extract import extract_spec, load_model
@@ -156,7 +163,7 @@ def cmd_init(args: argparse.Namespace) -> int:
     """``kinematics init``: write the arm's spec beside its MJCF and list it in pyproject.toml."""
     mjcf = Path(args.mjcf)
     spec = extract_spec(load_model(mjcf), args.ee, source=mjcf)
-    path = mjcf.with_name(mjcf.stem + SPEC_SUFFIX)
+    path = init_spec_path(mjcf, spec.end_effector)
     if path.exists() and not args.force:
         raise ExistingSpecError(path)
     twin = kept_twin(path)
@@ -169,6 +176,23 @@ def cmd_init(args: argparse.Namespace) -> int:
         print(f"{pyproject} lists it already")
     print("review and commit both; `pytest` now runs the arm checks on it")
     return ExitStatus.OK
+
+
+def init_spec_path(mjcf: Path, end_effector: str) -> Path:
+    """Where ``init`` writes the spec of the arm of ``mjcf`` that ends at ``end_effector``.
+
+    ``<MJCF stem>.kinematics.toml`` beside the MJCF; when that file is the spec of another arm
+    of the same MJCF (a bimanual scene), ``<MJCF stem>.<end effector>.kinematics.toml``.
+    """
+    first = mjcf.with_name(mjcf.stem + SPEC_SUFFIX)
+    try:
+        other_arm = first.exists() and read_spec_file(first).spec.end_effector != end_effector
+    except KinematicsError:
+        other_arm = False  # a broken spec there is replaced only with --force, as any other
+    if not other_arm:
+        return first
+    arm = re.sub(r"[^A-Za-z0-9_-]+", "-", end_effector).strip("-")
+    return mjcf.with_name(f"{mjcf.stem}.{arm}{SPEC_SUFFIX}")
 
 
 def _check_specs(args: argparse.Namespace) -> int:
