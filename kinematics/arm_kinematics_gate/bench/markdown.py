@@ -112,63 +112,60 @@ def floors(run: BenchRun) -> list[Floor]:
     full-pose IK and the bare EAIK call; on the sampled set and the batch: ours against the
     numeric peers, and ours solving every sampled target, position and pose.
     """
-    out: list[Floor] = []
-    chapter = CHAPTER_IKPY_S / CHAPTER_DLS_MUJOCO_S
     targets = [(g, name) for g in run.groups() if (name := target_of(g)) is not None]
-    if not targets:
-        out.append(
-            Floor("IK at the task targets (the arm has no task table)", Verdict.NOT_MEASURED)
-        )
+    absent = Floor("IK at the task targets (the arm has no task table)", Verdict.NOT_MEASURED)
+    out = [] if targets else [absent]
     for group, name in targets:
-        dls = run.find(group, "dls-mujoco")
-        if dls is None or (dls_speed := speed_up(run, dls)) is None:
-            out.append(Floor(f"DLS with mj_jacSite vs ikpy at {name!r}", Verdict.NOT_MEASURED))
-        else:
-            out.append(
-                Floor(
-                    f"DLS with mj_jacSite vs ikpy at {name!r}: {factor(dls_speed)} at "
-                    f"{scientific(dls.error_m, 'm')} (the chapter, at the CX4's PICK: "
-                    f"{chapter:.0f}x, {duration(CHAPTER_DLS_MUJOCO_S)} vs "
-                    f"{duration(CHAPTER_IKPY_S)}, at {scientific(CHAPTER_DLS_ERROR_M, 'm')})",
-                    Verdict.MET if dls_speed > chapter else Verdict.MISSED,
-                )
-            )
-        ours = run.find(group, "ours")
-        if ours is None or (ours_speed := speed_up(run, ours)) is None:
-            out.append(Floor(f"ours vs ikpy position-only at {name!r}", Verdict.NOT_MEASURED))
-            continue
-        accurate = ours.error_m is not None and ours.error_m <= OURS_ERROR_M
-        goal = "goal met" if ours_speed >= OURS_GOAL else f"goal {OURS_GOAL:.0f}x missed"
-        out.append(
-            Floor(
-                f"ours vs ikpy position-only at {name!r}: {factor(ours_speed)} at "
-                f"{scientific(ours.error_m, 'm')} (floor {OURS_FLOOR:.0f}x at <= "
-                f"{scientific(OURS_ERROR_M, 'm')}; {goal})",
-                Verdict.MET if accurate and ours_speed >= OURS_FLOOR else Verdict.MISSED,
-            )
-        )
-        out += [_ahead_of(run, ours, peer, f"at {name!r}") for peer in NUMERIC_PEERS]
+        out += [_dls_floor(run, group, name), *_ours_floors(run, group, name)]
     for group, name in targets:
         out += _analytic_floors(run, group, name)
     for group in PEER_SETS:
-        ours = run.find(group, "ours")
-        if ours is not None:
-            out += [
-                _ahead_of(run, ours, peer, f"per target in `{group}`") for peer in NUMERIC_PEERS
-            ]
-    for row_name in ("ours", "ours-pose"):
-        row = run.find(Group.IK_SAMPLED, row_name)
-        if row is None or row.success_rate is None:
-            out.append(Floor(f"{row_name} on the sampled targets", Verdict.NOT_MEASURED))
-            continue
-        out.append(
-            Floor(
-                f"{row_name} on the {row.units} sampled targets: {percent(row.success_rate)} "
-                f"solved to {scientific(row.tolerance_m, 'm')} (floor 100 %)",
-                Verdict.MET if row.solved == row.units else Verdict.MISSED,
-            )
-        )
-    return out
+        if (ours := run.find(group, "ours")) is not None:
+            out += [_ahead_of(run, ours, p, f"per target in `{group}`") for p in NUMERIC_PEERS]
+    return out + [_sampled_floor(run, row_name) for row_name in ("ours", "ours-pose")]
+
+
+def _dls_floor(run: BenchRun, group: str, name: str) -> Floor:
+    """At one task target: DLS with mj_jacSite against ikpy, beside the chapter's figure."""
+    dls = run.find(group, "dls-mujoco")
+    if dls is None or (speed := speed_up(run, dls)) is None:
+        return Floor(f"DLS with mj_jacSite vs ikpy at {name!r}", Verdict.NOT_MEASURED)
+    chapter = CHAPTER_IKPY_S / CHAPTER_DLS_MUJOCO_S
+    return Floor(
+        f"DLS with mj_jacSite vs ikpy at {name!r}: {factor(speed)} at "
+        f"{scientific(dls.error_m, 'm')} (the chapter, at the CX4's PICK: "
+        f"{chapter:.0f}x, {duration(CHAPTER_DLS_MUJOCO_S)} vs "
+        f"{duration(CHAPTER_IKPY_S)}, at {scientific(CHAPTER_DLS_ERROR_M, 'm')})",
+        Verdict.MET if speed > chapter else Verdict.MISSED,
+    )
+
+
+def _ours_floors(run: BenchRun, group: str, name: str) -> list[Floor]:
+    """At one task target: ours against ikpy's position-only IK, then against each peer."""
+    ours = run.find(group, "ours")
+    if ours is None or (speed := speed_up(run, ours)) is None:
+        return [Floor(f"ours vs ikpy position-only at {name!r}", Verdict.NOT_MEASURED)]
+    accurate = ours.error_m is not None and ours.error_m <= OURS_ERROR_M
+    goal = "goal met" if speed >= OURS_GOAL else f"goal {OURS_GOAL:.0f}x missed"
+    against_ikpy = Floor(
+        f"ours vs ikpy position-only at {name!r}: {factor(speed)} at "
+        f"{scientific(ours.error_m, 'm')} (floor {OURS_FLOOR:.0f}x at <= "
+        f"{scientific(OURS_ERROR_M, 'm')}; {goal})",
+        Verdict.MET if accurate and speed >= OURS_FLOOR else Verdict.MISSED,
+    )
+    return [against_ikpy, *(_ahead_of(run, ours, p, f"at {name!r}") for p in NUMERIC_PEERS)]
+
+
+def _sampled_floor(run: BenchRun, row_name: str) -> Floor:
+    """A row of ours solving every sampled target."""
+    row = run.find(Group.IK_SAMPLED, row_name)
+    if row is None or row.success_rate is None:
+        return Floor(f"{row_name} on the sampled targets", Verdict.NOT_MEASURED)
+    return Floor(
+        f"{row_name} on the {row.units} sampled targets: {percent(row.success_rate)} "
+        f"solved to {scientific(row.tolerance_m, 'm')} (floor 100 %)",
+        Verdict.MET if row.solved == row.units else Verdict.MISSED,
+    )
 
 
 def _ahead_of(run: BenchRun, ours: BenchRow, peer: str, where: str) -> Floor:
