@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -58,11 +58,14 @@ from scipy.optimize import lsq_linear
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ParameterError, RegionNotFoundError
 from arm_kinematics_gate.ik import OurSolver
-from arm_kinematics_gate.model.types import JointType
+from arm_kinematics_gate.ik.result import IKResult
+from arm_kinematics_gate.model.types import JointType, KinematicSpec
 from arm_kinematics_gate.trajectory.path import solve_path, straight_line
 
 # Each smaller cube edge tried is this fraction of the previous one.
 _EDGE_SHRINK = 0.8
+# A box's (3,) lowest and highest corners [m].
+_Box = tuple[np.ndarray, np.ndarray]
 
 
 class Rejection(StrEnum):
@@ -77,16 +80,19 @@ class Rejection(StrEnum):
     OTHER_BRANCH = "a solution on another branch"
 
 
-def _require(name: str, value: object, ok: Callable[[float], bool], requirement: str) -> None:
-    """Raise ParameterError unless value is a finite number (not a bool) for which ok holds."""
+def _require(owner: object, name: str, ok: Callable[[float], bool], requirement: str) -> None:
+    """Raise ParameterError unless the owner's field is a finite number (not a bool), ok."""
+    value = getattr(owner, name)
     number = isinstance(value, int | float) and not isinstance(value, bool)
-    if not (number and math.isfinite(value) and ok(value)):  # type: ignore[arg-type]
+    if not (number and math.isfinite(value) and ok(value)):
         raise ParameterError(name, value, requirement)
 
 
-def _require_count(name: str, value: object, minimum: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ParameterError(name, value, f"must be an integer >= {minimum}")
+def _require_count(owner: object, minimum: int, *names: str) -> None:
+    for name in names:
+        value = getattr(owner, name)
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            raise ParameterError(name, value, f"must be an integer >= {minimum}")
 
 
 @dataclass(frozen=True)
@@ -129,41 +135,23 @@ class RegionSearch:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        _require("spacing", self.spacing, lambda v: v > 0, "must be > 0 [m]")
-        _require("margin", self.margin, lambda v: v >= 0, "must be >= 0")
-        _require(
-            "push_share",
-            self.push_share,
-            lambda v: v >= 0 and math.hypot(1, v) <= 1 + self.margin,
-            f"must be >= 0 with sqrt(1 + push_share^2) <= 1 + margin={self.margin}",
-        )
-        _require("edge", self.edge, lambda v: 0 < v <= 1, "must be in (0, 1] (of the reach)")
-        _require(
-            "min_edge",
-            self.min_edge,
-            lambda v: 0 < v <= self.edge,
-            f"must be in (0, edge={self.edge}] (of the reach)",
-        )
-        _require(
-            "limit_margin",
-            self.limit_margin,
-            lambda v: 0 <= v < 0.25,
-            "must be in [0, 0.25) (homes are drawn twice as far from the limits)",
-        )
-        _require(
-            "axis_clearance",
-            self.axis_clearance,
-            lambda v: v >= 0,
-            "must be >= 0 (of the reach)",
-        )
-        _require("keep", self.keep, lambda v: 0 < v <= 1, "must be in (0, 1]")
-        _require_count("draws", self.draws, 1)
-        _require_count("homes", self.homes, 1)
+        margin, edge = self.margin, self.edge
+        _require(self, "spacing", lambda v: v > 0, "must be > 0 [m]")
+        _require(self, "margin", lambda v: v >= 0, "must be >= 0")
+        share = f"must be >= 0 with sqrt(1 + push_share^2) <= 1 + margin={margin}"
+        _require(self, "push_share", lambda v: v >= 0 and math.hypot(1, v) <= 1 + margin, share)
+        _require(self, "edge", lambda v: 0 < v <= 1, "must be in (0, 1] (of the reach)")
+        below_edge = f"must be in (0, edge={edge}] (of the reach)"
+        _require(self, "min_edge", lambda v: 0 < v <= edge, below_edge)
+        inside = "must be in [0, 0.25) (homes are drawn twice as far from the limits)"
+        _require(self, "limit_margin", lambda v: 0 <= v < 0.25, inside)
+        _require(self, "axis_clearance", lambda v: v >= 0, "must be >= 0 (of the reach)")
+        _require(self, "keep", lambda v: 0 < v <= 1, "must be in (0, 1]")
+        _require_count(self, 1, "draws", "homes")
         if self.homes > self.draws:
             raise ParameterError("homes", self.homes, f"must be <= draws={self.draws}")
-        _require_count("grid", self.grid, 2)
-        _require_count("segments", self.segments, 0)
-        _require_count("seed", self.seed, 0)
+        _require_count(self, 2, "grid")
+        _require_count(self, 0, "segments", "seed")
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,14 +189,13 @@ class JumpRegion:
 
     def __post_init__(self) -> None:
         lower, upper = _box(self.lower, self.upper)
-        _require("sigma_min", self.sigma_min, lambda v: v > 0, "must be > 0 [m/rad]")
-        _require("push", self.push, lambda v: v >= 0, "must be >= 0 [rad]")
-        _require("spacing", self.spacing, lambda v: v > 0, "must be > 0 [m]")
-        _require("margin", self.margin, lambda v: v >= 0, "must be >= 0")
-        object.__setattr__(self, "lower", lower)
-        object.__setattr__(self, "upper", upper)
-        object.__setattr__(self, "home", np.asarray(self.home, float))
-        object.__setattr__(self, "size", upper - lower)
+        _require(self, "sigma_min", lambda v: v > 0, "must be > 0 [m/rad]")
+        _require(self, "push", lambda v: v >= 0, "must be >= 0 [rad]")
+        _require(self, "spacing", lambda v: v > 0, "must be > 0 [m]")
+        _require(self, "margin", lambda v: v >= 0, "must be >= 0")
+        home, size = np.asarray(self.home, float), upper - lower
+        for name, value in (("lower", lower), ("upper", upper), ("home", home), ("size", size)):
+            object.__setattr__(self, name, value)
 
     @property
     def first_order_deg(self) -> float:
@@ -244,29 +231,18 @@ class JumpRegion:
         )
 
 
-def _box(lower: npt.ArrayLike, upper: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+def _box(lower: npt.ArrayLike, upper: npt.ArrayLike) -> _Box:
     lo, hi = np.asarray(lower, float), np.asarray(upper, float)
     if lo.shape != (3,) or hi.shape != (3,) or not np.all(lo < hi):
         raise ParameterError("lower, upper", (lower, upper), "need (3,) corners, lower < upper")
     return lo, hi
 
 
-def _row_space(arm: Arm, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """Singular values (k,) and right singular vectors (k, n) of the position Jacobian at q."""
+def _row_space(arm: Arm, q: npt.ArrayLike) -> tuple[float, np.ndarray]:
+    """Sigma [m/rad] (0 when n < 3) and the (k, n) right singular vectors at q (n,)."""
     _, jac = arm.mujoco.jacobian(q)
     _, values, rows = np.linalg.svd(jac[:3], full_matrices=False)
-    return values, rows
-
-
-def position_sigma_min(arm: Arm, q: npt.ArrayLike) -> float:
-    """Smallest singular value of the (3, n) position Jacobian at q [m/rad] (0 when n < 3).
-
-    Args:
-        arm: the arm (MuJoCo's Jacobian at its end effector).
-        q: (n,) joint values [rad or m].
-    """
-    values, _ = _row_space(arm, q)
-    return float(values[-1]) if values.size == 3 else 0.0
+    return (float(values[-1]) if values.size == 3 else 0.0), rows
 
 
 def arm_label(arm: Arm) -> str:
@@ -274,11 +250,28 @@ def arm_label(arm: Arm) -> str:
     return f"{arm.mjcf.name} ({arm.spec.end_effector_kind.value} {arm.spec.end_effector!r})"
 
 
-@dataclass(frozen=True)
-class _Survey:
-    floor: float
-    push: float
-    samples: int
+def _inset(spec: KinematicSpec, fraction: float) -> np.ndarray:
+    """(n,) that fraction of each limited joint's range [rad or m]; 0 for unlimited joints."""
+    span = spec.upper - spec.lower  # inf for unlimited joints: they stay unbounded
+    return np.where(np.isfinite(span), fraction * np.nan_to_num(span), 0.0)
+
+
+def _unreached(result: IKResult) -> Rejection | None:
+    """UNREACHED when the solver did not converge."""
+    return None if result.converged else Rejection.UNREACHED
+
+
+def _ill_conditioned(sigma: float, floor: float) -> Rejection | None:
+    """ILL_CONDITIONED when sigma [m/rad] is not positive or is below the floor."""
+    return Rejection.ILL_CONDITIONED if sigma <= 0 or sigma < floor else None
+
+
+def _grid(box: _Box, centre: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(k, 3) grid points of the box [m] and (k,) distances from centre [m], farthest first."""
+    axes = [np.linspace(lo, hi, count) for lo, hi in zip(*box, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
+    return grid, np.linalg.norm(grid - centre, axis=1)
 
 
 @dataclass(frozen=True)
@@ -310,97 +303,134 @@ class _Base:
         axis = axes[0] if height >= 0 else -axes[0]
         return cls(anchors[0], axis, spec.joints[0].type is JointType.HINGE, abs(height))
 
-    def rejects(self, lower: np.ndarray, upper: np.ndarray, clearance: float) -> Rejection | None:
-        """Why the box cannot be a region (below the mounting face, near the axis), or None."""
+    def below_face(self, lower: np.ndarray, upper: np.ndarray) -> Rejection | None:
+        """BELOW_BASE when the box reaches below the mounting face (when there is one)."""
         # The box's lowest point along the axis is a corner; the face is `height` below the anchor.
         lowest = np.minimum(self.axis * lower, self.axis * upper).sum() - self.axis @ self.anchor
-        if self.height > 1e-9 and lowest < -self.height:
-            return Rejection.BELOW_BASE
-        if self.hinge:
-            project = np.eye(3) - np.outer(self.axis, self.axis)  # onto the plane normal to it
-            nearest = lsq_linear(project, project @ self.anchor, bounds=(lower, upper)).x
-            if np.linalg.norm(project @ (nearest - self.anchor)) < clearance:
-                return Rejection.BASE_AXIS
-        return None
+        return Rejection.BELOW_BASE if self.height > 1e-9 and lowest < -self.height else None
+
+    def near_axis(self, lower: np.ndarray, upper: np.ndarray, clearance: float) -> Rejection | None:
+        """BASE_AXIS when a hinge base's axis passes within clearance [m] of the box."""
+        if not self.hinge:
+            return None
+        project = np.eye(3) - np.outer(self.axis, self.axis)  # onto the plane normal to it
+        nearest = lsq_linear(project, project @ self.anchor, bounds=(lower, upper)).x
+        gap = np.linalg.norm(project @ (nearest - self.anchor))
+        return Rejection.BASE_AXIS if gap < clearance else None
 
 
 class _Surveyor:
-    """Solves boxes from a home and measures sigma, the limit push and the limit margin."""
+    """Solves boxes from a home and judges every solution by the survey's rules."""
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
-        self.arm = arm
-        self.search = search
+        self.arm, self.search, self.label = arm, search, arm_label(arm)
         # The check's solver: the push is measured for the gains it uses.
         self.solver = OurSolver(arm, continuity=True)
-        spec = arm.spec
-        span = spec.upper - spec.lower  # inf for unlimited joints: they stay unbounded
-        inset = np.where(np.isfinite(span), search.limit_margin * np.nan_to_num(span), 0.0)
-        self.lower, self.upper = spec.lower + inset, spec.upper - inset
+        inset = _inset(arm.spec, search.limit_margin)
+        self.lower, self.upper = arm.spec.lower + inset, arm.spec.upper - inset
 
     def measure(self, q: np.ndarray) -> tuple[float, float]:
         """Sigma [m/rad] and the null-space push per waypoint [rad] at q."""
-        values, rows = _row_space(self.arm, q)
+        sigma, rows = _row_space(self.arm, q)
         solver = self.solver
         push = solver.limit_gain * solver.repulsion(q)
         null_push = push - rows.T @ (rows @ push)
-        sigma = float(values[-1]) if values.size == 3 else 0.0
         return sigma, float(np.linalg.norm(null_push)) / solver.seed_gain
 
-    def survey(
-        self, home: np.ndarray, box: tuple[np.ndarray, np.ndarray], floor: float
-    ) -> _Survey | Rejection:
-        """Solve the box's grid from home and walk random segments: the figures, or why not.
+    def near_limit(self, q: np.ndarray) -> Rejection | None:
+        """NEAR_LIMIT when a joint of q (n,) is within the limit margin of a limit."""
+        return None if np.all((q >= self.lower) & (q <= self.upper)) else Rejection.NEAR_LIMIT
 
-        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
+    def pushed(self, push: float, floor: float) -> Rejection | None:
+        """PUSHED when a push [rad] is above its share of ``spacing / floor`` (0: not judged)."""
+        too_far = floor > 0 and push > self.search.push_share * self.search.spacing / floor
+        return Rejection.PUSHED if too_far else None
+
+    def overpushed(self, region: JumpRegion) -> Rejection | None:
+        """PUSHED when the region's largest push is above its share of its first-order figure."""
+        first_order = self.search.spacing / region.sigma_min
+        return Rejection.PUSHED if region.push > self.search.push_share * first_order else None
+
+    def off_branch(self, region: JumpRegion, qs: np.ndarray, far: np.ndarray) -> Rejection | None:
+        """OTHER_BRANCH when a grid solution is farther from home than the bound allows.
+
+        ``qs``: (k, n) the grid's solutions; ``far``: (k,) its points' distances from home's
+        tool point [m].
         """
+        moved = np.linalg.norm(qs - region.home, axis=1)
+        allowed = (1 + self.search.margin) * far / region.sigma_min
+        return Rejection.OTHER_BRANCH if np.any(moved > allowed) else None
+
+    def judge(self, result: IKResult, floor: float) -> Rejection | tuple[float, float]:
+        """One solution by the rules in turn: why it fails, or its sigma and push."""
+        if rejection := _unreached(result) or self.near_limit(result.q):
+            return rejection
+        sigma, push = self.measure(result.q)
+        return _ill_conditioned(sigma, floor) or self.pushed(push, floor) or (sigma, push)
+
+    def solutions(self, home: np.ndarray, box: _Box, grid: np.ndarray) -> Iterator[IKResult]:
+        """The grid's points solved from home, then random segments walked from home."""
         search, lower, upper = self.search, *box
-        centre = self.arm.mujoco.position(home)
-        sigmas: list[float] = []
-        pushes: list[float] = []
-
-        def judge(q: np.ndarray, converged: bool) -> Rejection | None:
-            if not converged:
-                return Rejection.UNREACHED
-            if not np.all((q >= self.lower) & (q <= self.upper)):
-                return Rejection.NEAR_LIMIT
-            sigma, push = self.measure(q)
-            sigmas.append(sigma)
-            pushes.append(push)
-            if sigma <= 0 or sigma < floor:
-                return Rejection.ILL_CONDITIONED
-            # Within its share of the largest first-order figure the box can still have.
-            if floor > 0 and push > search.push_share * search.spacing / floor:
-                return Rejection.PUSHED
-            return None
-
-        axes = [np.linspace(lo, hi, search.grid) for lo, hi in zip(lower, upper, strict=True)]
-        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-        grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
-        solutions = []
-        for point in grid:  # the farthest first: they fail first
-            result = self.solver.solve(point, home)
-            rejection = judge(result.q, result.converged)
-            if rejection is not None:
-                return rejection
-            solutions.append(result.q)
+        for point in grid:
+            yield self.solver.solve(point, home)
         # The same unit-cube segments for every box: a survey depends on the box alone.
         rng = np.random.default_rng(search.seed)
         for ends in rng.random((search.segments, 2, 3)):
             start, end = lower + ends * (upper - lower)
-            for result in solve_path(self.solver, straight_line(start, end, search.spacing), home):
-                rejection = judge(result.q, result.converged)
-                if rejection is not None:
-                    return rejection
-        survey = _Survey(min(sigmas), max(pushes), len(sigmas))
-        first_order = search.spacing / survey.floor
-        if survey.push > search.push_share * first_order:
-            return Rejection.PUSHED
-        moved = np.linalg.norm(np.array(solutions) - home, axis=1)
-        if np.any(
-            moved > (1 + search.margin) * np.linalg.norm(grid - centre, axis=1) / survey.floor
-        ):
-            return Rejection.OTHER_BRANCH
-        return survey
+            yield from solve_path(self.solver, straight_line(start, end, search.spacing), home)
+
+    def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | Rejection:
+        """Solve the box's grid from home and walk random segments: the region, or why not.
+
+        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
+        """
+        grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
+        accepted = []
+        for result in self.solutions(home, box, grid):
+            if isinstance(judged := self.judge(result, floor), Rejection):
+                return judged
+            accepted.append((result.q, *judged))
+        solutions, sigmas, pushes = zip(*accepted, strict=True)
+        region = JumpRegion(
+            arm=self.label,
+            lower=box[0],
+            upper=box[1],
+            home=home,
+            sigma_min=min(sigmas),
+            push=max(pushes),
+            spacing=self.search.spacing,
+            margin=self.search.margin,
+            samples=len(solutions),
+        )
+        on_grid = np.array(solutions[: len(grid)])
+        return self.overpushed(region) or self.off_branch(region, on_grid, distance) or region
+
+
+@dataclass(frozen=True, eq=False)
+class _Draws:
+    """The configurations drawn to rank homes by, and the best-conditioned, best first."""
+
+    q: np.ndarray  # (k, n) the homes [rad or m]
+    points: np.ndarray  # (k, 3) their tool points [m]
+    sigmas: np.ndarray  # (k,) their sigma [m/rad]
+    best: float  # the best sigma of all the draws [m/rad]
+    reach: float  # the arm's scale: the draws' farthest tool point from the base anchor [m]
+    tried: str  # what was drawn, as messages say it
+
+    @classmethod
+    def of(cls, arm: Arm, search: RegionSearch, anchor: np.ndarray) -> _Draws:
+        """Draw inside the joint ranges, clear of each limit by twice the limit margin."""
+        spec = arm.spec
+        lower, upper = spec.finite_bounds()
+        inset = _inset(spec, 2 * search.limit_margin)
+        rng = np.random.default_rng(search.seed)
+        draws = rng.uniform(lower + inset, upper - inset, size=(search.draws, spec.n_joints))
+        sigmas = np.array([_row_space(arm, q)[0] for q in draws])
+        points = np.array([arm.mujoco.position(q) for q in draws])
+        ranked = np.argsort(-sigmas, kind="stable")[: search.homes]
+        reach = float(np.max(np.linalg.norm(points - anchor, axis=1)))
+        tried = f"{search.draws} configurations drawn (seed {search.seed})"
+        return cls(draws[ranked], points[ranked], sigmas[ranked], float(sigmas.max()), reach, tried)
 
 
 def measure_region(
@@ -438,16 +468,7 @@ def measure_region(
     found = _Surveyor(arm, search).survey(q, box, 0.0)
     if isinstance(found, Rejection):
         raise RegionNotFoundError(arm_label(arm), f"the given box has {found.value}")
-    return JumpRegion(
-        arm_label(arm),
-        *box,
-        q,
-        found.floor,
-        found.push,
-        search.spacing,
-        search.margin,
-        found.samples,
-    )
+    return found
 
 
 def find_jump_region(arm: Arm, search: RegionSearch | None = None) -> JumpRegion:
@@ -461,69 +482,70 @@ def find_jump_region(arm: Arm, search: RegionSearch | None = None) -> JumpRegion
         The best-conditioned cube at the largest edge any home passes.
 
     Raises:
-        RegionNotFoundError: no home passes at any edge (the message names the arm, what
-            was tried and why it failed).
+        RegionNotFoundError: the tool cannot move in 3-D, or no home passes at any edge (the
+            message names the arm, what was tried and why it failed).
     """
-    search = search or RegionSearch()
-    spec, label = arm.spec, arm_label(arm)
-    surveyor = _Surveyor(arm, search)
-    lower, upper = spec.finite_bounds()
-    inset = (
-        2 * search.limit_margin * np.where(np.isfinite(spec.upper - spec.lower), upper - lower, 0)
-    )
-    rng = np.random.default_rng(search.seed)
-    draws = rng.uniform(lower + inset, upper - inset, size=(search.draws, spec.n_joints))
-    sigmas = np.array([position_sigma_min(arm, q) for q in draws])
-    points = np.array([arm.mujoco.position(q) for q in draws])
-    base = _Base.of(arm)
-    reach = float(np.max(np.linalg.norm(points - base.anchor, axis=1)))
-    tried = f"{search.draws} configurations drawn (seed {search.seed})"
-    best_sigma = float(sigmas.max())
-    if not best_sigma > 0:
-        raise RegionNotFoundError(
-            label, f"the position Jacobian has rank < 3 at all {tried}: the tool cannot move in 3-D"
-        )
-    needed = search.keep * best_sigma
-    ranked = np.argsort(-sigmas, kind="stable")[: search.homes]
-    rejections: Counter[Rejection] = Counter()
-    edges: list[float] = []
-    edge = search.edge * reach
-    while edge >= search.min_edge * reach * (1 - 1e-9):
-        edges.append(edge)
-        best: tuple[_Survey, int] | None = None
-        for index in ranked:
-            floor = needed if best is None else max(needed, best[0].floor)
-            box = (points[index] - edge / 2, points[index] + edge / 2)
-            found: _Survey | Rejection
-            if sigmas[index] < floor:  # the home itself is below the floor to beat
-                found = Rejection.ILL_CONDITIONED
-            else:
-                found = base.rejects(*box, search.axis_clearance * reach) or surveyor.survey(
-                    draws[index], box, floor
-                )
-            if isinstance(found, Rejection):
-                rejections[found] += 1
-            else:
-                best = (found, int(index))
-        if best is not None:
-            survey, index = best
-            return JumpRegion(
-                label,
-                points[index] - edge / 2,
-                points[index] + edge / 2,
-                draws[index],
-                survey.floor,
-                survey.push,
-                search.spacing,
-                search.margin,
-                survey.samples,
+    finder = _Finder(arm, search or RegionSearch())
+    for edge in finder.edges:
+        if (chosen := finder.choose(edge)) is not None:
+            return chosen
+    raise finder.not_found()
+
+
+class _Finder:
+    """One search: its base, surveyor, draws and edges, and the rejections counted so far."""
+
+    def __init__(self, arm: Arm, search: RegionSearch) -> None:
+        self.search, self.base, self.surveyor = search, _Base.of(arm), _Surveyor(arm, search)
+        self.draws = _Draws.of(arm, search, self.base.anchor)
+        if not self.draws.best > 0:
+            raise RegionNotFoundError(
+                self.surveyor.label,
+                f"the position Jacobian has rank < 3 at all {self.draws.tried}: "
+                "the tool cannot move in 3-D",
             )
-        edge *= _EDGE_SHRINK
-    reasons = ", ".join(f"{count} {why.value}" for why, count in rejections.most_common())
-    raise RegionNotFoundError(
-        label,
-        f"tried the {len(ranked)} best-conditioned of {tried} as homes of cubes of edge "
-        f"{', '.join(f'{e:.3f}' for e in edges)} m (reach {reach:.3f} m), needing sigma >= "
-        f"{needed:.4f} m/rad ({search.keep:g} x the best, {best_sigma:.4f}); rejected: "
-        f"{reasons or 'none'}",
-    )
+        self.needed = search.keep * self.draws.best
+        self.rejections: Counter[Rejection] = Counter()
+        # The cube edges to try [m], from `edge` down to `min_edge` of the reach.
+        self.edges, edge = [], search.edge * self.draws.reach
+        while edge >= search.min_edge * self.draws.reach * (1 - 1e-9):
+            self.edges.append(edge)
+            edge *= _EDGE_SHRINK
+
+    def judge(self, home: int, edge: float, floor: float) -> JumpRegion | Rejection:
+        """The cube of this edge on a home by the rules in turn, the costly survey last."""
+        draws, base = self.draws, self.base
+        box = (draws.points[home] - edge / 2, draws.points[home] + edge / 2)
+        return (
+            _ill_conditioned(draws.sigmas[home], floor)  # the home is below the floor to beat
+            or base.below_face(*box)
+            or base.near_axis(*box, self.search.axis_clearance * draws.reach)
+            or self.surveyor.survey(draws.q[home], box, floor)
+        )
+
+    def choose(self, edge: float) -> JumpRegion | None:
+        """The region with the highest floor at this edge, or None; rejections are counted.
+
+        Each home must beat the floor of the last one passed.
+        """
+        best: JumpRegion | None = None
+        for home in range(len(self.draws.q)):
+            floor = self.needed if best is None else max(self.needed, best.sigma_min)
+            found = self.judge(home, edge, floor)
+            if isinstance(found, Rejection):
+                self.rejections[found] += 1
+            else:
+                best = found
+        return best
+
+    def not_found(self) -> RegionNotFoundError:
+        """The error when no home passed at any edge: what was tried, every rejection."""
+        search, draws = self.search, self.draws
+        reasons = ", ".join(f"{n} {why.value}" for why, n in self.rejections.most_common())
+        return RegionNotFoundError(
+            self.surveyor.label,
+            f"tried the {len(draws.q)} best-conditioned of {draws.tried} as homes of cubes "
+            f"of edge {', '.join(f'{e:.3f}' for e in self.edges)} m (reach {draws.reach:.3f} m), "
+            f"needing sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, "
+            f"{draws.best:.4f}); rejected: {reasons or 'none'}",
+        )
