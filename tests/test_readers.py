@@ -15,8 +15,9 @@ import pytest
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
-from arm_kinematics_gate.readers.compare import Quantity, ReaderReport, compare, describe_transform
+from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading
+from arm_kinematics_gate.readers.measure import Quantity, ReaderReport
 from arm_kinematics_gate.readers.pinocchio_reader import (
     MISSING,
     PinocchioReading,
@@ -24,6 +25,7 @@ from arm_kinematics_gate.readers.pinocchio_reader import (
 )
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.run import NotRun, reading
+from arm_kinematics_gate.readers.text import describe_transform
 from arm_kinematics_gate.transforms import rotation_angle
 from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
 from tests.nested_runs import run_shipped_check

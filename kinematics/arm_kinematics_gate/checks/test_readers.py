@@ -27,7 +27,8 @@ from arm_kinematics_gate.checks.strategies import joint_configs
 from arm_kinematics_gate.errors import KinematicsError
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.readers.chain import ReaderName, Reading
-from arm_kinematics_gate.readers.compare import ReaderReport, compare
+from arm_kinematics_gate.readers.compare import compare
+from arm_kinematics_gate.readers.measure import ReaderReport
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.run import NotRun, Unreadable, reading
 from arm_kinematics_gate.verify.junit import RecordFigure

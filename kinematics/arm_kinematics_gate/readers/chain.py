@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -214,11 +214,4 @@ class Reading(Protocol):
 
     def raw_poses(self, q: np.ndarray) -> Poses:
         """The reader's poses at MuJoCo joint values q (N, n), in the reader's own root frame."""
-        ...
-
-    def explain(self, report: Any, q: np.ndarray) -> str | None:
-        """What is known about this reader that explains a disagreement report, if anything.
-
-        ``q`` (N, n) are the configurations the report compared [rad or m].
-        """
         ...

@@ -1,225 +1,22 @@
-"""A reader compared with MuJoCo, and the disagreement explained frame by frame.
+"""A reader compared with MuJoCo, then its disagreement explained: the pipeline callers run.
 
-The comparison walks MuJoCo's chain from the base to the tip. At each body it compares first
-the body's joints, as lines in space (direction, and distance of the reader's anchor from
-MuJoCo's axis line: independent of how either names its link frames), then the body's own frame
-where the reader has one of that name, and last the tip. The first element beyond the reader's
-tolerance is where the two readings part; what differs there is named (axis sign, axis
-direction, axis position, translation, rotation) with its size. Joint ranges are compared bound
-by bound. When the poses differ, two explanations are tried: a zero offset of the joint just
-before the divergence (the reader's q equals MuJoCo's shifted by a constant), and a constant
-base and tool transform (``base @ reader(q) == mujoco(q) @ tool``, fitted to the joint lines
-and the tip), reported as the transforms that fit and what they leave unexplained.
+:func:`compare` measures the reader frame by frame (:mod:`~arm_kinematics_gate.readers.measure`),
+then asks :func:`known_limitation` whether a known limitation of the reader explains a
+disagreement. That proof measures the reader on a rewritten arm
+(:mod:`~arm_kinematics_gate.readers.limits`) and never explains again: no loop.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, replace
-from enum import StrEnum
-from typing import Any
+from dataclasses import replace
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from arm_kinematics_gate.model.types import JointType, KinematicSpec
-from arm_kinematics_gate.readers.chain import Declared, Poses, Reading, Tolerance, xyz_rpy
+from arm_kinematics_gate.readers.chain import ReaderName, Reading
+from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading, explain_ikpy
+from arm_kinematics_gate.readers.measure import ReaderReport, measure
+from arm_kinematics_gate.readers.pinocchio_reader import PinocchioReading, explain_pinocchio
 from arm_kinematics_gate.readers.reference import MujocoReference
-from arm_kinematics_gate.transforms import rotation_angle
-
-# Differences listed in the text form (the JSON form has them all): the first is where the
-# readings part, the rest mostly follow from it.
-SHOWN = 4
-
-
-class Quantity(StrEnum):
-    """What differs between a reader and MuJoCo."""
-
-    AXIS_SIGN = "axis sign"
-    AXIS_DIRECTION = "axis direction"
-    AXIS_POSITION = "axis position"
-    TRANSLATION = "translation"
-    ROTATION = "rotation"
-    RANGE = "range"
-    ZERO_OFFSET = "zero offset"
-
-
-@dataclass(frozen=True)
-class Difference:
-    """One quantity in which the reader differs from MuJoCo, at its worst sample.
-
-    Attributes:
-        where: the element, e.g. ``joint 'j2' (body 'link2')``, ``body 'base'``, ``tip``.
-        quantity: what differs.
-        mujoco: MuJoCo's value (text; world frame at the worst sample for poses).
-        reader: the reader's value.
-        size: the size of the difference (inf: limited against unlimited).
-        unit: unit of ``size``.
-        joint: the MuJoCo joint it concerns, if it is a joint's axis or range.
-    """
-
-    where: str
-    quantity: Quantity
-    mujoco: str
-    reader: str
-    size: float
-    unit: str
-    joint: str | None = None
-
-    def __str__(self) -> str:
-        size = (
-            f"differs by {self.size:.3g} {self.unit}"
-            if np.isfinite(self.size)
-            else "limited against unlimited"
-        )
-        return f"{self.where} {self.quantity}: MuJoCo {self.mujoco}, reader {self.reader} ({size})"
-
-    def to_json(self) -> dict[str, Any]:
-        """The difference as JSON-ready fields."""
-        return {
-            "where": self.where,
-            "quantity": self.quantity.value,
-            "mujoco": self.mujoco,
-            "reader": self.reader,
-            "size": _finite(self.size),
-            "unit": self.unit,
-            "joint": self.joint,
-        }
-
-
-@dataclass(frozen=True)
-class Fit:
-    """The constant base and tool transforms that best explain a pose disagreement.
-
-    ``base @ reader(q) == mujoco(q) @ tool`` for every sampled q, up to the residuals.
-
-    Attributes:
-        base: (4, 4) best base transform (pose of the reader's root in MuJoCo's world).
-        tool: (4, 4) best tool transform (pose of the reader's tip in MuJoCo's end effector).
-        position: largest position residual left after applying both [m].
-        rotation: largest rotation residual left [rad].
-        fits: whether the residuals are within the reader's tolerance.
-    """
-
-    base: np.ndarray
-    tool: np.ndarray
-    position: float
-    rotation: float
-    fits: bool
-
-    def __str__(self) -> str:
-        verdict = "fits" if self.fits else "does not fit"
-        return (
-            f"a constant base {describe_transform(self.base)} and tool "
-            f"{describe_transform(self.tool)} {verdict} (leaves {self.position:.3g} m, "
-            f"{self.rotation:.3g} rad)"
-        )
-
-    def to_json(self) -> dict[str, Any]:
-        """The fit as JSON-ready fields (transforms as x y z roll pitch yaw [m, rad])."""
-        return {
-            "base_xyz_rpy": list(xyz_rpy(self.base)),
-            "tool_xyz_rpy": list(xyz_rpy(self.tool)),
-            "residual_position_m": self.position,
-            "residual_rotation_rad": self.rotation,
-            "fits": self.fits,
-        }
-
-
-@dataclass(frozen=True)
-class ReaderReport:
-    """One reader compared with MuJoCo over a sample of joint values.
-
-    Attributes:
-        reader: the reader's name.
-        source: the file it read.
-        tip: what is compared as the tip (MuJoCo's frame and the reader's).
-        tolerance: the reader's tolerance.
-        samples: number of configurations compared.
-        worst_position: largest tip position difference, declared transforms applied [m].
-        worst_rotation: largest tip rotation difference [rad].
-        worst_q: (n,) the configuration of the worst position difference [rad or m].
-        differences: every pose quantity beyond tolerance, base to tip (the first is where the
-            readings part).
-        ranges: joint ranges that differ.
-        zero_offset: the zero offset that explains the poses, if one does.
-        fit: the best constant base/tool transform, when the poses differ.
-        note: the reader's own known limitation that explains the differences, if one does
-            (then the disagreement is the reader's, not the file's).
-    """
-
-    reader: str
-    source: str
-    tip: str
-    tolerance: Tolerance
-    samples: int
-    worst_position: float
-    worst_rotation: float
-    worst_q: np.ndarray
-    differences: tuple[Difference, ...]
-    ranges: tuple[Difference, ...]
-    zero_offset: Difference | None = None
-    fit: Fit | None = None
-    note: str | None = None
-
-    @property
-    def agrees(self) -> bool:
-        """Whether poses and ranges agree within the tolerance."""
-        return not (self.differences or self.ranges)
-
-    @property
-    def first(self) -> Difference | None:
-        """The first element, base to tip, where the reader and MuJoCo part."""
-        return self.differences[0] if self.differences else None
-
-    def text(self) -> str:
-        """The comparison and its explanation as lines for a terminal or a failure message."""
-        tol = self.tolerance
-        verdict = "agrees with MuJoCo" if self.agrees else "DISAGREES with MuJoCo"
-        lines = [
-            f"{self.reader} ({self.source}): {verdict} on {self.samples} configurations",
-            f"  tip {self.tip}: worst {self.worst_position:.3g} m, {self.worst_rotation:.3g} rad "
-            f"(tolerance {tol.position:g} m, {tol.rotation:g} rad, ranges {tol.range:g})",
-        ]
-        if self.differences:
-            lines.append(f"  first divergence: {self.differences[0]}")
-            lines += [f"  then: {d}" for d in self.differences[1:SHOWN]]
-            hidden = len(self.differences) - SHOWN
-            if hidden > 0:
-                lines.append(f"  and {hidden} more quantities down the chain to the tip")
-            lines.append(f"  worst tip position difference at q = {fmt_vec(self.worst_q)}")
-        lines += [f"  {d}" for d in self.ranges]
-        if self.zero_offset is not None:
-            lines.append(f"  explained by a {self.zero_offset}")
-        if self.fit is not None:
-            lines.append(f"  {self.fit}")
-        if self.note:
-            lines.append(f"  why: {self.note}")
-        return "\n".join(lines)
-
-    def to_json(self) -> dict[str, Any]:
-        """The report as JSON-ready fields."""
-        return {
-            "reader": self.reader,
-            "source": self.source,
-            "agrees": self.agrees,
-            "tip": self.tip,
-            "samples": self.samples,
-            "tolerance": {
-                "position_m": self.tolerance.position,
-                "rotation_rad": self.tolerance.rotation,
-                "range": self.tolerance.range,
-                "reason": self.tolerance.reason,
-            },
-            "worst_position_m": self.worst_position,
-            "worst_rotation_rad": self.worst_rotation,
-            "worst_q": [float(v) for v in self.worst_q],
-            "differences": [d.to_json() for d in self.differences],
-            "ranges": [d.to_json() for d in self.ranges],
-            "zero_offset": None if self.zero_offset is None else self.zero_offset.to_json(),
-            "fit": None if self.fit is None else self.fit.to_json(),
-            "note": self.note,
-        }
 
 
 def compare(
@@ -235,288 +32,37 @@ def compare(
         reading: the reader's arm.
         reference: MuJoCo's poses of the same arm.
         q: (N, n) joint values [rad or m], inside the joint ranges.
-        explain: ask the reader for a known limitation that explains a disagreement
-            (:mod:`arm_kinematics_gate.readers.limits` compares rewritten arms without).
+        explain: ask for the reader's known limitation that explains a disagreement (False:
+            the comparison alone).
 
     Returns:
-        The report (``agrees`` tells the verdict).
+        The report (``agrees`` tells the verdict, ``note`` the reader's limitation, if any).
     """
-    spec = reference.arm.spec
-    batch = np.atleast_2d(spec.check_q(q))
-    raw = reading.raw_poses(batch)
-    seen = reading.declared.apply(raw)
-    mj = reference.poses(batch, reading.frame_names, reading.tip_frame)
-    tol = reading.tolerance
-    dp = np.linalg.norm(seen.tip[:, :3, 3] - mj.tip[:, :3, 3], axis=-1)
-    dr = rotation_angle(seen.tip[:, :3, :3], mj.tip[:, :3, :3])
-    worst = int(np.argmax(dp))
-    differences = _walk(reading, reference, seen, mj)
-    report = ReaderReport(
-        reader=str(reading.reader),
-        source=str(reading.source),
-        tip=f"(MuJoCo {reading.tip_frame!r}, reader {reading.tip_name!r})",
-        tolerance=tol,
-        samples=batch.shape[0],
-        worst_position=float(dp.max()),
-        worst_rotation=float(dr.max()),
-        worst_q=batch[worst],
-        differences=differences,
-        ranges=_ranges(reading, reference),
-    )
-    if differences:
-        report = replace(
-            report,
-            zero_offset=_zero_offset(reading, reference, batch, seen, differences[0]),
-            fit=_fit(raw, mj, tol),
-        )
-    if explain and not report.agrees:
-        report = replace(report, note=reading.explain(report, batch))
-    return report
+    report = measure(reading, reference, q)
+    if not explain or report.agrees:
+        return report
+    return replace(report, note=known_limitation(reading, report, q))
 
 
-def _walk(
-    reading: Reading, reference: MujocoReference, seen: Poses, mj: Poses
-) -> tuple[Difference, ...]:
-    """Every pose quantity beyond tolerance, in chain order (joints, then their body, then tip)."""
-    tol = reading.tolerance
-    out: list[Difference] = []
-    column = 0
-    for frame in reference.arm.spec.frames:
-        for joint in frame.joints:
-            where = f"joint {joint.name!r} (body {frame.name!r})"
-            out += [
-                replace(d, joint=joint.name)
-                for d in _axis(where, joint.type, seen, mj, column, tol)
-            ]
-            column += 1
-        if frame.name in seen.frames:
-            out += _pose(
-                f"{frame.kind} {frame.name!r}", seen.frames[frame.name], mj.frames[frame.name], tol
-            )
-    out += _pose("tip", seen.tip, mj.tip, tol)
-    return tuple(out)
+def known_limitation(reading: Reading, report: ReaderReport, q: np.ndarray) -> str | None:
+    """The reader's own known limitation that explains a disagreement, proven; else None.
 
+    ikpy's and pinocchio's MJCF readers: their known gaps found in the file, proven by a
+    rewrite; pinocchio's dropped root body pose (no rewrite removes it) by the fit. A URDF
+    twin's differences are the two files' own, never a reader's.
 
-def _axis(
-    where: str, kind: JointType, seen: Poses, mj: Poses, k: int, tol: Tolerance
-) -> list[Difference]:
-    u, u_r = mj.axes[:, k], seen.axes[:, k]
-    angle = np.arctan2(np.linalg.norm(np.cross(u, u_r), axis=-1), np.sum(u * u_r, axis=-1))
-    flipped = bool(np.all(angle > np.pi - tol.rotation))
-    out = _worst(
-        where,
-        Quantity.AXIS_SIGN if flipped else Quantity.AXIS_DIRECTION,
-        angle,
-        tol.rotation,
-        "rad",
-        lambda i: (fmt_vec(u[i]), fmt_vec(u_r[i])),
-    )
-    if kind is JointType.HINGE:
-        offset = seen.anchors[:, k] - mj.anchors[:, k]
-        across = offset - np.sum(offset * u, axis=-1)[:, None] * u
-        out += _worst(
-            where,
-            Quantity.AXIS_POSITION,
-            np.linalg.norm(across, axis=-1),
-            tol.position,
-            "m",
-            lambda i: (
-                f"through {fmt_vec(mj.anchors[i, k])}",
-                f"through {fmt_vec(seen.anchors[i, k])}",
-            ),
-        )
-    return out
-
-
-def _pose(where: str, seen: np.ndarray, mj: np.ndarray, tol: Tolerance) -> list[Difference]:
-    distance = np.linalg.norm(seen[:, :3, 3] - mj[:, :3, 3], axis=-1)
-    angle = rotation_angle(seen[:, :3, :3], mj[:, :3, :3])
-    return _worst(
-        where,
-        Quantity.TRANSLATION,
-        distance,
-        tol.position,
-        "m",
-        lambda i: (fmt_vec(mj[i, :3, 3]), fmt_vec(seen[i, :3, 3])),
-    ) + _worst(
-        where,
-        Quantity.ROTATION,
-        angle,
-        tol.rotation,
-        "rad",
-        lambda i: (_quat(mj[i]), _quat(seen[i])),
-    )
-
-
-def _worst(
-    where: str,
-    quantity: Quantity,
-    sizes: np.ndarray,
-    tolerance: float,
-    unit: str,
-    values: Callable[[int], tuple[str, str]],
-) -> list[Difference]:
-    """The difference at the worst sample if beyond tolerance; ``values`` formats both sides."""
-    i = int(np.argmax(sizes))
-    if not sizes[i] > tolerance:
-        return []
-    mujoco, reader = values(i)
-    return [Difference(where, quantity, mujoco, reader, float(sizes[i]), unit)]
-
-
-def _ranges(reading: Reading, reference: MujocoReference) -> tuple[Difference, ...]:
-    out = []
-    spec = reference.arm.spec
-    for k, joint in enumerate(spec.joints):
-        mine = (spec.lower[k], spec.upper[k])
-        theirs = (reading.lower[k], reading.upper[k])
-        with np.errstate(invalid="ignore"):
-            gaps = [0.0 if a == b else abs(a - b) for a, b in zip(mine, theirs, strict=True)]
-        size = float(max(gaps))
-        if size > reading.tolerance.range:
-            unit = "rad" if joint.type is JointType.HINGE else "m"
-            out.append(
-                Difference(
-                    f"joint {joint.name!r}",
-                    Quantity.RANGE,
-                    _fmt_range(mine),
-                    _fmt_range(theirs),
-                    size,
-                    unit,
-                    joint.name,
-                )
-            )
-    return tuple(out)
-
-
-def _zero_offset(
-    reading: Reading,
-    reference: MujocoReference,
-    q: np.ndarray,
-    seen: Poses,
-    first: Difference,
-) -> Difference | None:
-    """A constant shift of the joint before the divergence that makes every pose agree."""
-    spec = reference.arm.spec
-    before = _joints_before(first, spec)
-    if before == 0:
-        return None
-    k = before - 1
-    joint = spec.joints[k]
-    mj = reference.poses(q[:1], reading.frame_names, reading.tip_frame)
-    if not is_rotation(seen.tip[0, :3, :3]):
-        return None  # a reader's matrix that is no rotation: no shift of q explains it
-    if joint.type is JointType.HINGE:
-        turn = Rotation.from_matrix(seen.tip[0, :3, :3] @ mj.tip[0, :3, :3].T).as_rotvec()
-        delta = float(np.dot(turn, mj.axes[0, k]))
+    Args:
+        reading: the reader's arm.
+        report: its comparison with MuJoCo.
+        q: (N, n) the configurations the report compared [rad or m].
+    """
+    if isinstance(reading, PinocchioReading):
+        root = reading.root_note(report)
+        if root is not None or reading.reader is not ReaderName.PINOCCHIO_MJCF:
+            return root
+        found = explain_pinocchio(reading.arm, q)
+    elif isinstance(reading, IkpyMjcfReading):
+        found = explain_ikpy(reading.arm, q)
     else:
-        delta = float(np.dot(seen.tip[0, :3, 3] - mj.tip[0, :3, 3], mj.axes[0, k]))
-    shifted = q.copy()
-    shifted[:, k] += delta
-    moved = reference.poses(shifted, reading.frame_names, reading.tip_frame)
-    if _walk(reading, reference, seen, moved):
         return None
-    unit = "rad" if joint.type is JointType.HINGE else "m"
-    return Difference(
-        f"joint {joint.name!r}",
-        Quantity.ZERO_OFFSET,
-        "q",
-        f"q + {delta:.12g}",
-        abs(delta),
-        unit,
-    )
-
-
-def _joints_before(first: Difference, spec: KinematicSpec) -> int:
-    """How many joints come before the element where the readings part."""
-    count = 0
-    for frame in spec.frames:
-        for joint in frame.joints:
-            if first.where == f"joint {joint.name!r} (body {frame.name!r})":
-                return count
-            count += 1
-        if first.where == f"{frame.kind} {frame.name!r}":
-            return count
-    return count
-
-
-def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
-    """The base and tool transforms that best map the reader's raw poses onto MuJoCo's."""
-    u_raw = raw.axes.reshape(-1, 3)
-    u_mj = mj.axes.reshape(-1, 3)
-    turn, _ = Rotation.align_vectors(u_mj, u_raw)
-    rot = turn.as_matrix()
-    # Translation: the reader's anchors, turned, must lie on MuJoCo's axis lines.
-    projectors = np.eye(3) - u_mj[:, :, None] * u_mj[:, None, :]
-    target = mj.anchors.reshape(-1, 3) - raw.anchors.reshape(-1, 3) @ rot.T
-    lhs = projectors.sum(axis=0)
-    rhs = np.einsum("kij,kj->i", projectors, target)
-    shift = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
-    base = np.eye(4)
-    base[:3, :3] = rot
-    base[:3, 3] = shift
-    tool = np.linalg.inv(mj.tip[0]) @ base @ raw.tip[0]
-    seen = Declared(base=base, tool=tool).apply(raw)
-    lines = _walk_lines(seen, mj)
-    position = max(
-        lines[0], float(np.max(np.linalg.norm(seen.tip[:, :3, 3] - mj.tip[:, :3, 3], axis=-1)))
-    )
-    rotation = max(lines[1], float(np.max(rotation_angle(seen.tip[:, :3, :3], mj.tip[:, :3, :3]))))
-    return Fit(
-        base=base,
-        tool=tool,
-        position=position,
-        rotation=rotation,
-        fits=position <= tol.position and rotation <= tol.rotation,
-    )
-
-
-def _walk_lines(seen: Poses, mj: Poses) -> tuple[float, float]:
-    """Largest axis-line distance [m] and axis angle [rad] between two sets of joint lines."""
-    u = mj.axes
-    cross = np.linalg.norm(np.cross(u, seen.axes), axis=-1)
-    angle = np.arctan2(cross, np.sum(u * seen.axes, axis=-1))
-    offset = seen.anchors - mj.anchors
-    across = offset - np.sum(offset * u, axis=-1)[..., None] * u
-    return float(np.max(np.linalg.norm(across, axis=-1))), float(np.max(angle))
-
-
-def describe_transform(pose: np.ndarray) -> str:
-    """A transform as ``xyz [..] rpy [..] (turn A rad about [..])`` for people."""
-    if not is_rotation(pose[:3, :3]):  # a misread axis can shear it: no angles to give
-        return f"xyz {fmt_vec(pose[:3, 3])}, {_quat(pose)}"
-    x, y, z, roll, pitch, yaw = xyz_rpy(pose)
-    rotvec = Rotation.from_matrix(pose[:3, :3]).as_rotvec()
-    angle = float(np.linalg.norm(rotvec))
-    about = f" about {fmt_vec(rotvec / angle)}" if angle > 0 else ""
-    return (
-        f"xyz {fmt_vec((x, y, z))} rpy {fmt_vec((roll, pitch, yaw))} (turn {angle:.6g} rad{about})"
-    )
-
-
-def fmt_vec(values: Any) -> str:
-    """Values as ``[a, b, ...]``, six significant digits (the readers' reports)."""
-    return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
-
-
-def is_rotation(matrix: np.ndarray) -> bool:
-    """Whether a (3, 3) matrix is a rotation to 1e-9 (a misread axis can make one that is not)."""
-    return bool(np.allclose(matrix @ matrix.T, np.eye(3), atol=1e-9) and np.linalg.det(matrix) > 0)
-
-
-def _quat(pose: np.ndarray) -> str:
-    matrix = pose[:3, :3]
-    if not is_rotation(matrix):
-        return f"no rotation (det {np.linalg.det(matrix):.6g}) {fmt_vec(matrix.ravel())}"
-    x, y, z, w = Rotation.from_matrix(matrix).as_quat()
-    return f"quat (w x y z) {fmt_vec((w, x, y, z))}"
-
-
-def _fmt_range(limits: tuple[float, float]) -> str:
-    if not np.isfinite(limits[0]) and not np.isfinite(limits[1]):
-        return "unlimited"
-    return fmt_vec(limits)
-
-
-def _finite(value: float) -> float | None:
-    return value if np.isfinite(value) else None
+    return None if found is None else found.text()

@@ -43,7 +43,6 @@ from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
 from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
-from arm_kinematics_gate.readers.compare import ReaderReport, fmt_vec
 from arm_kinematics_gate.readers.ikpy_links import LinkPoses
 from arm_kinematics_gate.readers.limits import (
     EULER_RULE,
@@ -59,6 +58,7 @@ from arm_kinematics_gate.readers.limits import (
     moving_axes_euler,
     quat_matrix,
 )
+from arm_kinematics_gate.readers.text import fmt_vec
 from arm_kinematics_gate.transforms import rotation_angle, vector_angle
 
 TOLERANCE = Tolerance(
@@ -135,11 +135,6 @@ class IkpyMjcfReading:
         self.tip_frame = self.frame_names[-1]
         self.tip_name = self.tip_frame
         self._links = LinkPoses(self.chain, joint_links, frame_links, frame_links[self.tip_frame])
-
-    def explain(self, report: ReaderReport, q: np.ndarray) -> str | None:
-        """ikpy's known limitations that explain the report, proven by a rewrite; else None."""
-        found = explain_ikpy(self.arm, q)
-        return None if found is None else found.text()
 
     def raw_poses(self, q: np.ndarray) -> Poses:
         """ikpy's poses at MuJoCo joint values q (N, n) (ikpy ignores MJCF ``ref``)."""

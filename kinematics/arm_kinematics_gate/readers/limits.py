@@ -36,7 +36,7 @@ from arm_kinematics_gate.model.diff import Tolerances, diff_specs
 from arm_kinematics_gate.model.extract import extract_spec
 from arm_kinematics_gate.model.types import FrameKind
 from arm_kinematics_gate.readers.chain import ArmFile, ArmModel, Reading
-from arm_kinematics_gate.readers.compare import ReaderReport, compare
+from arm_kinematics_gate.readers.measure import ReaderReport, measure
 from arm_kinematics_gate.readers.reference import MujocoReference
 
 # A rewrite may move no compiled value by more than round-off (the suite's FK tolerance).
@@ -186,7 +186,7 @@ def explain_by_rewriting(
             reference = as_read(candidate, [f for f in final if f.fix is Fix.AS_READ])
             if reference is None:
                 return None
-            report = compare(reading, MujocoReference(reference), q, explain=False)
+            report = measure(reading, MujocoReference(reference), q)
             rest = None if report.agrees or residual is None else residual(reading, report)
             if not report.agrees and rest is None:
                 return None

@@ -38,7 +38,6 @@ from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.model.types import FrameKind, JointType
 from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
-from arm_kinematics_gate.readers.compare import ReaderReport
 from arm_kinematics_gate.readers.limits import (
     EULER_RULE,
     FRAME_RULE,
@@ -54,6 +53,7 @@ from arm_kinematics_gate.readers.limits import (
     orientation,
     quat_matrix,
 )
+from arm_kinematics_gate.readers.measure import ReaderReport
 from arm_kinematics_gate.readers.urdf import TOLERANCE as URDF_TOLERANCE
 from arm_kinematics_gate.readers.urdf import declared, match_joints, urdf_path
 from arm_kinematics_gate.transforms import rotation_angle
@@ -224,14 +224,6 @@ class PinocchioReading:
             declared(twin),
             URDF_TOLERANCE,
         )
-
-    def explain(self, report: ReaderReport, q: np.ndarray) -> str | None:
-        """pinocchio's known limitations that explain the report, proven; else None."""
-        root = self.root_note(report)
-        if root is not None or self.reader is not ReaderName.PINOCCHIO_MJCF:
-            return root
-        found = explain_pinocchio(self.arm, q)
-        return None if found is None else found.text()
 
     def root_note(self, report: ReaderReport) -> str | None:
         """Why pinocchio's MJCF reading is off as a whole: the root body's pose it dropped."""

@@ -18,9 +18,10 @@ from arm_kinematics_gate.errors import ReaderMismatchError
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.chain import ArmModel, ReaderName, Reading
-from arm_kinematics_gate.readers.compare import ReaderReport, compare
+from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading, explain_ikpy
 from arm_kinematics_gate.readers.limits import Explanation
+from arm_kinematics_gate.readers.measure import ReaderReport
 from arm_kinematics_gate.readers.pinocchio_reader import (
     MISSING,
     PinocchioReading,

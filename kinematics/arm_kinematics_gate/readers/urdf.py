@@ -185,10 +185,6 @@ class IkpyUrdfReading:
         self.upper = np.array([_bound(links[i].bounds[1], np.inf) for i in joint_links])
         self._links = LinkPoses(self.chain, joint_links, {}, names.index(chain_path.elements[-2]))
 
-    def explain(self, report: object, q: np.ndarray) -> str | None:
-        """Nothing reader-specific: a URDF twin's differences are the files' own."""
-        return None
-
     def raw_poses(self, q: np.ndarray) -> Poses:
         """ikpy's poses of the URDF at joint values q (N, n), in the URDF root link's frame."""
         return self._links.poses(q)
