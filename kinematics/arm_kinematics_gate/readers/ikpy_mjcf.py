@@ -45,9 +45,6 @@ from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
 from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
 from arm_kinematics_gate.readers.ikpy_links import LinkPoses
 from arm_kinematics_gate.readers.limits import (
-    EULER_RULE,
-    FRAME_RULE,
-    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -192,13 +189,11 @@ def _frame_limitation(arm: ArmModel, frame: Frame) -> Limitation:
     joints = arm.spec.joint_names
     index = joints.index(frame.joints[0].name) if frame.joints else None
     lost = list(joints[index:]) if index is not None else []
-    return Limitation(
+    return Limitation.in_frame(
         "body",
         frame.name,
-        FRAME_RULE,
         f"ikpy follows only <body> children of a <body>, so its chain ends before body "
         f"{frame.name!r}" + (f" and has no link for joint(s) {lost}" if lost else ""),
-        Fix.UNFRAME,
     )
 
 
@@ -207,68 +202,70 @@ _GIMBAL = 1e-10
 
 
 def _rotation(arm: ArmModel, spec: mujoco.MjSpec, frame: Frame, link: Any) -> list[Limitation]:
-    from ikpy.mjcf.utils import rotation_matrix_to_rpy
+    """ikpy's known gaps that account for its rotation of a body, where it is not MuJoCo's."""
     from ikpy.utils.geometry import rpy_matrix
 
     ikpy = np.asarray(rpy_matrix(*link.origin_orientation), dtype=float)
     mj = quat_matrix(arm.model.body(frame.name).quat)
     if rotation_angle(ikpy, mj) <= TOLERANCE.rotation:
         return []
-    out = []
-    body = spec.body(frame.name)
-    seq = eulerseq(spec)
-    meant = mj  # the rotation ikpy means to store, before its roll-pitch-yaw conversion
-    if body.alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not seq.islower():
-        meant = moving_axes_euler(spec, body)
-        out.append(
-            Limitation(
-                "body",
-                frame.name,
-                EULER_RULE.format(seq=seq),
-                f"ikpy turns about the moving axes for every letter, reading a rotation "
-                f"{float(rotation_angle(meant, mj)):.6g} rad away from MuJoCo's",
-                Fix.QUAT,
-            )
-        )
-    elif body.alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
-        from ikpy.mjcf.utils import zaxis_to_rotation_matrix
-
-        # ikpy's own conversion of the axis MuJoCo parsed from the file.
-        meant = np.asarray(zaxis_to_rotation_matrix(np.asarray(body.alt.zaxis)), dtype=float)
-        turn = float(rotation_angle(meant, mj))
-        if turn > TOLERANCE.rotation:
-            out.append(
-                Limitation(
-                    "body",
-                    frame.name,
-                    ZAXIS_RULE,
-                    "ikpy turns z onto the zaxis by arccos of their dot product, and takes one "
-                    "within 1e-10 of -z as exactly 180 degrees about x (of +z as no turn), "
-                    f"reading a rotation {turn:.6g} rad away from MuJoCo's",
-                    Fix.QUAT,
-                )
-            )
+    meant, out = _meant_rotation(spec, frame.name, mj)
     if rotation_angle(meant, ikpy) <= TOLERANCE.rotation:
         return out
+    snapped = _gimbal_snap(frame.name, meant, ikpy)
+    return [] if snapped is None else [*out, snapped]  # None: no known gap explains it
+
+
+def _meant_rotation(
+    spec: mujoco.MjSpec, name: str, mj: np.ndarray
+) -> tuple[np.ndarray, list[Limitation]]:
+    """The (3, 3) rotation ikpy means to store for a body, and the gap that makes it not ``mj``.
+
+    ikpy converts a written ``euler`` or ``zaxis`` itself, before it stores it as roll-pitch-yaw.
+    """
+    body = spec.body(name)
+    if body.alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not eulerseq(spec).islower():
+        meant = moving_axes_euler(spec, body)
+        turn = float(rotation_angle(meant, mj))
+        return meant, [Limitation.moving_euler("ikpy", spec, "body", name, turn)]
+    if body.alt.type != mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
+        return mj, []
+    from ikpy.mjcf.utils import zaxis_to_rotation_matrix
+
+    # ikpy's own conversion of the axis MuJoCo parsed from the file.
+    meant = np.asarray(zaxis_to_rotation_matrix(np.asarray(body.alt.zaxis)), dtype=float)
+    turn = float(rotation_angle(meant, mj))
+    if turn <= TOLERANCE.rotation:
+        return meant, []
+    reads = (
+        "ikpy turns z onto the zaxis by arccos of their dot product, and takes one within 1e-10 "
+        f"of -z as exactly 180 degrees about x (of +z as no turn), reading a rotation {turn:.6g} "
+        "rad away from MuJoCo's"
+    )
+    return meant, [Limitation.zaxis("body", name, reads)]
+
+
+def _gimbal_snap(name: str, meant: np.ndarray, ikpy: np.ndarray) -> Limitation | None:
+    """ikpy's roll-pitch-yaw snap at gimbal lock, if it turns the (3, 3) ``meant`` into ``ikpy``."""
+    from ikpy.mjcf.utils import rotation_matrix_to_rpy
+    from ikpy.utils.geometry import rpy_matrix
+
     stored = np.asarray(rpy_matrix(*rotation_matrix_to_rpy(meant)), dtype=float)
     if abs(meant[2, 0]) < 1 - _GIMBAL or rotation_angle(stored, ikpy) > TOLERANCE.rotation:
-        return []  # not what ikpy's gaps make of it: unexplained
+        return None
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, ikpy.ravel())
-    out.append(
-        Limitation(
-            "body",
-            frame.name,
-            "MJCF keeps a body's orientation as written (MuJoCo compiles it to a quaternion)",
-            "ikpy stores it as roll-pitch-yaw and, with the pitch within 1.5e-5 rad of +-90 "
-            "degrees (|R[2, 0]| >= 1 - 1e-10), sets the pitch to exactly +-90 degrees: it reads "
-            f"the body turned {float(rotation_angle(meant, ikpy)):.3g} rad from that; no form "
-            "of the file avoids it",
-            Fix.AS_READ,
-            tuple(float(v) for v in quat),
-        )
+    return Limitation(
+        "body",
+        name,
+        "MJCF keeps a body's orientation as written (MuJoCo compiles it to a quaternion)",
+        "ikpy stores it as roll-pitch-yaw and, with the pitch within 1.5e-5 rad of +-90 "
+        "degrees (|R[2, 0]| >= 1 - 1e-10), sets the pitch to exactly +-90 degrees: it reads "
+        f"the body turned {float(rotation_angle(meant, ikpy)):.3g} rad from that; no form "
+        "of the file avoids it",
+        Fix.AS_READ,
+        tuple(float(v) for v in quat),
     )
-    return out
 
 
 def _joint(arm: ArmModel, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitation]:

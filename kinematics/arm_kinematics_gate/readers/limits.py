@@ -44,6 +44,11 @@ EQUIVALENT = Tolerances(translation=FK_POSITION_M, rotation=FK_ROTATION_RAD, ran
 _QUAT = mujoco.mjtOrientation.mjORIENTATION_QUAT
 _HINGE = mujoco.mjtJoint.mjJNT_HINGE
 _SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
+_FRAME_RULE = (
+    "MJCF places a <frame>'s children in the enclosing body, offset by the frame's pos and "
+    "orientation"
+)
+_ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"
 
 
 class Fix(StrEnum):
@@ -88,6 +93,34 @@ class Limitation:
 
     def __str__(self) -> str:
         return f"{self.element}: {self.rule}; {self.reads}"
+
+    @classmethod
+    def in_frame(cls, kind: str, name: str, reads: str) -> Limitation:
+        """An element inside a ``<frame>`` that the reader ``reads`` otherwise."""
+        return cls(kind, name, _FRAME_RULE, reads, Fix.UNFRAME)
+
+    @classmethod
+    def zaxis(cls, kind: str, name: str, reads: str) -> Limitation:
+        """An element's ``zaxis`` that the reader ``reads`` as another rotation."""
+        return cls(kind, name, _ZAXIS_RULE, reads, Fix.QUAT)
+
+    @classmethod
+    def moving_euler(
+        cls, reader: str, spec: mujoco.MjSpec, kind: str, name: str, turn: float
+    ) -> Limitation:
+        """An ``euler`` the reader turns about the moving axes for every letter of ``eulerseq``.
+
+        ``turn`` is how far the rotation it reads is from MuJoCo's [rad].
+        """
+        return cls(
+            kind,
+            name,
+            f"MJCF's eulerseq {eulerseq(spec)!r} turns about the moving axes for a lower-case "
+            "letter and about the fixed axes for an upper-case one",
+            f"{reader} turns about the moving axes for every letter, reading a rotation "
+            f"{turn:.6g} rad away from MuJoCo's",
+            Fix.QUAT,
+        )
 
 
 Detect = Callable[[ArmModel], list[Limitation]]
@@ -397,14 +430,3 @@ def framed(spec: mujoco.MjSpec, kind: str, name: str) -> bool:
     """Whether the body or site sits inside a ``<frame>``."""
     item = element(spec, kind, name)
     return item is not None and item.frame is not None
-
-
-FRAME_RULE = (
-    "MJCF places a <frame>'s children in the enclosing body, offset by the frame's pos and "
-    "orientation"
-)
-EULER_RULE = (
-    "MJCF's eulerseq {seq!r} turns about the moving axes for a lower-case letter and about "
-    "the fixed axes for an upper-case one"
-)
-ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"

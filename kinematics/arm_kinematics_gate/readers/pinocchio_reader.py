@@ -39,9 +39,6 @@ from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.model.types import FrameKind, JointType
 from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
 from arm_kinematics_gate.readers.limits import (
-    EULER_RULE,
-    FRAME_RULE,
-    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -313,7 +310,7 @@ def pinocchio_limitations(arm: ArmModel) -> list[Limitation]:
                 if failure is None
                 else f"pinocchio's parse fails: {failure}"
             )
-            out.append(Limitation(kind, frame.name, FRAME_RULE, reads, Fix.UNFRAME))
+            out.append(Limitation.in_frame(kind, frame.name, reads))
         out += _orientation_limitations(spec, kind, frame.name, item)
     if model is not None:
         out += _class_ref_limitations(spec, arm, model)
@@ -327,30 +324,16 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
             rotation_angle(moving_axes_euler(spec, item), quat_matrix(orientation(spec, item)))
         )
         if turn > MJCF_TOLERANCE.rotation:
-            return [
-                Limitation(
-                    kind,
-                    name,
-                    EULER_RULE.format(seq=eulerseq(spec)),
-                    f"pinocchio turns about the moving axes for every letter, reading a rotation "
-                    f"{turn:.6g} rad away from MuJoCo's",
-                    Fix.QUAT,
-                )
-            ]
+            return [Limitation.moving_euler("pinocchio", spec, kind, name, turn)]
     if alt.type == mujoco.mjtOrientation.mjORIENTATION_ZAXIS:
         axis = np.asarray(alt.zaxis, dtype=float)
         gap = 1.0 + float(axis[2] / np.linalg.norm(axis))  # 1 + cos of the angle to z
         if gap < _ZAXIS_HALF_TURN:
-            return [
-                Limitation(
-                    kind,
-                    name,
-                    ZAXIS_RULE,
-                    f"pinocchio's conversion of a zaxis this near -z (1 + cos = {gap:.3g}) "
-                    "loses precision: the matrix it builds is no rotation to 1e-12",
-                    Fix.QUAT,
-                )
-            ]
+            reads = (
+                f"pinocchio's conversion of a zaxis this near -z (1 + cos = {gap:.3g}) loses "
+                "precision: the matrix it builds is no rotation to 1e-12"
+            )
+            return [Limitation.zaxis(kind, name, reads)]
     if alt.type == mujoco.mjtOrientation.mjORIENTATION_AXISANGLE:
         values = np.asarray(alt.axisangle, dtype=float)
         length = float(np.linalg.norm(values[:3]))
