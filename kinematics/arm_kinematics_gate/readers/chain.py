@@ -177,11 +177,6 @@ class Declared:
             tip=b @ raw.tip @ np.linalg.inv(self.tool),
         )
 
-    @property
-    def is_identity(self) -> bool:
-        """Whether nothing is declared (both transforms are the identity)."""
-        return bool(np.array_equal(self.base, np.eye(4)) and np.array_equal(self.tool, np.eye(4)))
-
 
 class Reading(Protocol):
     """An arm as one independent reader reads it, matched to MuJoCo's chain.

@@ -187,8 +187,7 @@ def ikpy_limitations(arm: ArmModel) -> list[Limitation]:
 
 def _frame_limitation(arm: ArmModel, frame: Frame) -> Limitation:
     joints = arm.spec.joint_names
-    index = joints.index(frame.joints[0].name) if frame.joints else None
-    lost = list(joints[index:]) if index is not None else []
+    lost = list(joints[joints.index(frame.joints[0].name) :]) if frame.joints else []
     return Limitation.in_frame(
         "body",
         frame.name,

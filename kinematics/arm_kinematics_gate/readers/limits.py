@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import mujoco
 import numpy as np
@@ -124,8 +124,7 @@ class Limitation:
 
 
 Detect = Callable[[ArmModel], list[Limitation]]
-Read = Callable[[ArmModel], Reading]
-Residual = Callable[[Reading, ReaderReport], str | None]
+_R = TypeVar("_R", bound=Reading)
 
 
 @dataclass(frozen=True)
@@ -174,8 +173,8 @@ def explain_by_rewriting(
     arm: ArmModel,
     q: np.ndarray,
     detect: Detect,
-    read: Read,
-    residual: Residual | None = None,
+    read: Callable[[ArmModel], _R],
+    residual: Callable[[_R, ReaderReport], str | None] | None = None,
 ) -> Explanation | None:
     """The known limitations that explain a reader's disagreement with MuJoCo, proven; or None.
 

@@ -274,17 +274,13 @@ def build_from_mjcf(arm: ArmModel) -> Any:
 
 def explain_pinocchio(arm: ArmModel, q: np.ndarray) -> Explanation | None:
     """Why pinocchio misreads or cannot read the arm's MJCF, proven by a rewrite; else None."""
-
-    def residual(reading: Any, report: ReaderReport) -> str | None:
-        return reading.root_note(report) if isinstance(reading, PinocchioReading) else None
-
     return explain_by_rewriting(
         str(ReaderName.PINOCCHIO_MJCF),
         arm,
         q,
         pinocchio_limitations,
         PinocchioReading.from_mjcf,
-        residual,
+        PinocchioReading.root_note,
     )
 
 
