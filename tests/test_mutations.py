@@ -16,6 +16,7 @@ from pathlib import Path
 import mujoco
 import pytest
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks import test_spec_gate as spec_gate
 from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.errors import UnknownEndEffectorError
@@ -23,7 +24,6 @@ from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_d
 from arm_kinematics_gate.model.effect import tcp_effect
 from arm_kinematics_gate.model.extract import extract_spec
 from arm_kinematics_gate.model.spec_file import load_spec, read_spec_file
-from arm_kinematics_gate.readers.chain import ArmFile
 from tests.arms import CX4_SPEC, ROOT
 from tests.model_edits import (
     add_visual_geom,
@@ -249,6 +249,6 @@ def test_gate_failure_carries_the_tcp_effect() -> None:
     """The spec gate's failure message says how far the edit moves the TCP."""
     model = edited(shift_body("link3", (1e-4, 0, 0))).compile()
     # The gate reads only the arm's file name and spec: no FK back end needs building.
-    arm = ArmFile(Path("edited.xml"), model, extract_spec(model, "end_effector"))
+    arm = Arm(Path("edited.xml"), model, extract_spec(model, "end_effector"))
     with pytest.raises(pytest.fail.Exception, match=r"TCP effect: the TCP moves up to 0.0001 m"):
         spec_gate.test_mjcf_kinematics_match_the_reviewed_spec(arm, read_spec_file(CX4_SPEC))

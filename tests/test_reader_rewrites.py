@@ -28,7 +28,7 @@ from hypothesis import strategies as st
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.profiles import budget
 from arm_kinematics_gate.model.sampling import uniform_configs
-from arm_kinematics_gate.readers.chain import ArmFile, ReaderName
+from arm_kinematics_gate.readers.chain import ReaderName
 from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import explain_ikpy
 from arm_kinematics_gate.readers.limits import Explanation, Fix, authored_spec
@@ -106,7 +106,7 @@ class Outcome:
         return frozenset() if self.explanation is None else self.explanation.fixes
 
 
-def outcome(name: ReaderName, arm: ArmFile) -> Outcome:
+def outcome(name: ReaderName, arm: Arm) -> Outcome:
     """What the reader makes of the arm's file: agreement, or its proven limitations.
 
     Fails the test on an unexplained disagreement; an error propagates (never expected).
@@ -121,7 +121,7 @@ def outcome(name: ReaderName, arm: ArmFile) -> Outcome:
         return Outcome(None)
     if isinstance(built, PinocchioReading) and built.root_note(report) is not None:
         return Outcome(None)  # pinocchio's dropped root body pose: no rewrite removes it
-    explain: Callable[[ArmFile, np.ndarray], Explanation | None] = (
+    explain: Callable[[Arm, np.ndarray], Explanation | None] = (
         explain_ikpy if name is ReaderName.IKPY_MJCF else explain_pinocchio
     )
     why = explain(arm, q)
@@ -139,14 +139,14 @@ class Bench:
     folder: Path
     unedited: dict[ReaderName, Outcome]
 
-    def saved(self, steps: list[Step]) -> ArmFile:
+    def saved(self, steps: list[Step]) -> Arm:
         """The steps applied to a copy of the arm, saved by MuJoCo's writer and loaded."""
         spec = self.base.copy()
         for step in steps:
             step.apply(spec)
         path = self.folder / "arm.xml"
         path.write_text(spec.to_xml(), encoding="utf-8")
-        return ArmFile.load(path, self.arm.end_effector)
+        return Arm.load(path, self.arm.end_effector)
 
 
 # Each rewrite kind alone on the CX4 in every profile, on every arm in the thorough one.
@@ -164,7 +164,7 @@ def bench(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFacto
     return Bench(arm, partial.base, folder, {r: outcome(r, unedited) for r in READERS})
 
 
-def assert_known(bench: Bench, kinds: set[str], arm: ArmFile) -> None:
+def assert_known(bench: Bench, kinds: set[str], arm: Arm) -> None:
     """Each reader agrees, or misreads only as the unedited file and the kinds allow."""
     for name in READERS:
         found = outcome(name, arm)
@@ -203,7 +203,7 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
     """MuJoCo's writer leaves out j1's axis (0 0 1, its default): ikpy reads 0 1 0 there only."""
     mjcf = tmp_path / "cx4.xml"
     mjcf.write_text(authored_spec(CX4_MJCF).to_xml(), encoding="utf-8")
-    arm = ArmFile.load(mjcf, CX4_EE)
+    arm = Arm.load(mjcf, CX4_EE)
     why = outcome(ReaderName.IKPY_MJCF, arm).explanation
     assert why is not None
     (only,) = why.limitations
@@ -215,14 +215,14 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
         assert outcome(ReaderName.PINOCCHIO_MJCF, arm).explanation is None
 
 
-def saved_with(tmp_path: Path, mjcf: Path, end_effector: str, steps: list[Step]) -> ArmFile:
+def saved_with(tmp_path: Path, mjcf: Path, end_effector: str, steps: list[Step]) -> Arm:
     """The arm's file with the steps applied, as MuJoCo's writer saves it, loaded."""
     spec = authored_spec(mjcf)
     for step in steps:
         step.apply(spec)
     path = tmp_path / "arm.xml"
     path.write_text(spec.to_xml(), encoding="utf-8")
-    return ArmFile.load(path, end_effector)
+    return Arm.load(path, end_effector)
 
 
 def test_a_zaxis_7e_6_rad_short_of_a_half_turn_is_a_proven_misread_of_both_readers(

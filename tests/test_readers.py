@@ -12,9 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.twin import UrdfTwin
-from arm_kinematics_gate.readers.chain import ArmFile, ReaderName, Reading, xyz_rpy
+from arm_kinematics_gate.readers.chain import ReaderName, Reading, xyz_rpy
 from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading
 from arm_kinematics_gate.readers.measure import Quantity, ReaderReport
@@ -48,7 +49,7 @@ TWO_PI_DIGITS = abs(2 * math.pi - 6.28319)
 PI_DIGITS = abs(math.pi - 3.1415)
 
 
-def measured(reader: Reading, arm: ArmFile, samples: int = SAMPLES) -> ReaderReport:
+def measured(reader: Reading, arm: Arm, samples: int = SAMPLES) -> ReaderReport:
     """The reader compared with MuJoCo on a fixed uniform sample of the ranges."""
     q = uniform_configs(arm.spec, np.random.default_rng(1), samples)
     return compare(reader, MujocoReference(arm), q)
@@ -71,14 +72,14 @@ ARM_IDS = ["cx4", *(a.id for a in OTHER_ARMS)]
 
 
 @pytest.fixture(scope="module", params=ARMS, ids=ARM_IDS)
-def any_arm(request: pytest.FixtureRequest) -> ArmFile:
+def any_arm(request: pytest.FixtureRequest) -> Arm:
     """The CX4 and each Menagerie arm."""
     mjcf, ee = request.param
-    return ArmFile.load(mjcf, ee)
+    return Arm.load(mjcf, ee)
 
 
 def test_ikpy_mjcf_reader_matches_mujoco_poses_where_joints_name_their_class(
-    any_arm: ArmFile,
+    any_arm: Arm,
 ) -> None:
     """ikpy's MJCF reader agrees on the CX4, UR5e, vx300s; Panda and Lite 6 part at joint1."""
     # Their joints take axis 0 0 1 from a childclass set on the root body, which ikpy skips.
@@ -103,7 +104,7 @@ def test_ikpy_mjcf_reader_matches_mujoco_poses_where_joints_name_their_class(
 
 def test_ikpy_mjcf_reader_drops_ranges_inherited_from_a_parent_default_class() -> None:
     """On the UR5e ikpy reads the five joints whose range comes from class ur5e as unlimited."""
-    arm = ArmFile.load(UR5E.mjcf, UR5E.end_effector)
+    arm = Arm.load(UR5E.mjcf, UR5E.end_effector)
     report = measured(IkpyMjcfReading(arm), arm)
     unlimited = [d.where for d in report.ranges if d.reader == "unlimited"]
     assert unlimited == [
@@ -121,7 +122,7 @@ def test_ikpy_mjcf_reader_drops_ranges_inherited_from_a_parent_default_class() -
 
 
 @needs_pinocchio
-def test_pinocchio_mjcf_reader_matches_mujoco_except_a_turned_root_body(any_arm: ArmFile) -> None:
+def test_pinocchio_mjcf_reader_matches_mujoco_except_a_turned_root_body(any_arm: Arm) -> None:
     """pinocchio agrees on every arm but the UR5e, whose root body's turn of pi it drops."""
     report = measured(PinocchioReading.from_mjcf(any_arm), any_arm)
     if any_arm.mjcf.stem != "ur5e_kinematic":
@@ -151,7 +152,7 @@ def test_pinocchio_drops_the_offset_of_a_jointless_root_body(tmp_path: Path) -> 
         '<site name="tcp" pos="0.1 0 0"/></body></body></body></worldbody></mujoco>',
         encoding="utf-8",
     )
-    arm = ArmFile.load(mjcf, "tcp")
+    arm = Arm.load(mjcf, "tcp")
     report = measured(PinocchioReading.from_mjcf(arm), arm)
     first, fit = report.first, report.fit
     assert first is not None
@@ -170,7 +171,7 @@ URDF_READERS = [
 
 
 def twin_report(name: ReaderName, mjcf: Path, ee: str, twin: UrdfTwin) -> ReaderReport:
-    arm = ArmFile.load(mjcf, ee)
+    arm = Arm.load(mjcf, ee)
     built = reading(name, arm, twin)
     assert not isinstance(built, NotRun), built
     return measured(built, arm)

@@ -16,62 +16,10 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Protocol
 
-import mujoco
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from arm_kinematics_gate.errors import ParameterError
-from arm_kinematics_gate.model.extract import extract_spec, load_model
-from arm_kinematics_gate.model.types import KinematicSpec
-
-
-class ArmModel(Protocol):
-    """What the readers need of an arm: its MJCF, MuJoCo's compiled model and the chain.
-
-    :class:`~arm_kinematics_gate.arm.Arm` is one; :class:`ArmFile` is the light one (no FK built).
-    """
-
-    @property
-    def mjcf(self) -> Path:
-        """The MJCF file."""
-        ...
-
-    @property
-    def model(self) -> mujoco.MjModel:
-        """MuJoCo's compiled model."""
-        ...
-
-    @property
-    def spec(self) -> KinematicSpec:
-        """The chain from the world to the end effector, as MuJoCo compiled it."""
-        ...
-
-
-@dataclass(frozen=True)
-class ArmFile:
-    """An MJCF arm compiled by MuJoCo and its chain extracted, without any FK back end built.
-
-    Attributes:
-        mjcf: the MJCF file.
-        model: MuJoCo's compiled model.
-        spec: the chain from the world to the end effector.
-    """
-
-    mjcf: Path
-    model: mujoco.MjModel
-    spec: KinematicSpec
-
-    @classmethod
-    def load(cls, mjcf: str | Path, end_effector: str) -> ArmFile:
-        """Compile ``mjcf`` and extract the chain to ``end_effector`` (site or body name).
-
-        Raises:
-            KinematicsError: see :func:`~arm_kinematics_gate.model.extract.load_model` and
-                :func:`~arm_kinematics_gate.model.extract.extract_spec`.
-        """
-        path = Path(mjcf)
-        model = load_model(path)
-        return cls(path, model, extract_spec(model, end_effector, source=path))
 
 
 class ReaderName(StrEnum):

@@ -38,11 +38,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError
 from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
-from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
+from arm_kinematics_gate.readers.chain import Declared, Poses, ReaderName, Tolerance
 from arm_kinematics_gate.readers.ikpy_links import LinkPoses
 from arm_kinematics_gate.readers.limits import (
     Explanation,
@@ -68,7 +69,7 @@ TOLERANCE = Tolerance(
 )
 
 
-def read_chain(arm: ArmModel) -> Any:
+def read_chain(arm: Arm) -> Any:
     """ikpy's chain of the arm's MJCF, along the bodies of MuJoCo's chain.
 
     Raises:
@@ -103,7 +104,7 @@ class IkpyMjcfReading:
     reader = ReaderName.IKPY_MJCF
     tolerance = TOLERANCE
 
-    def __init__(self, arm: ArmModel) -> None:
+    def __init__(self, arm: Arm) -> None:
         self.arm = arm
         self.source = Path(arm.mjcf)
         self.declared = Declared()
@@ -138,7 +139,7 @@ class IkpyMjcfReading:
         return self._links.poses(q)
 
 
-def explain_ikpy(arm: ArmModel, q: np.ndarray) -> Explanation | None:
+def explain_ikpy(arm: Arm, q: np.ndarray) -> Explanation | None:
     """Why ikpy misreads or cannot read the arm, each reason proven by a rewrite (``limits``)."""
     return explain_by_rewriting(
         str(ReaderName.IKPY_MJCF), arm, q, ikpy_limitations, IkpyMjcfReading
@@ -155,7 +156,7 @@ _DEFAULTS_RULE = (
 )
 
 
-def ikpy_limitations(arm: ArmModel) -> list[Limitation]:
+def ikpy_limitations(arm: Arm) -> list[Limitation]:
     """The elements of the arm's file that ikpy reads otherwise than MuJoCo, by known gaps.
 
     ikpy's own parse (its links' axes, ranges, types and rotations) is compared with MuJoCo's
@@ -185,7 +186,7 @@ def ikpy_limitations(arm: ArmModel) -> list[Limitation]:
     return out
 
 
-def _frame_limitation(arm: ArmModel, frame: Frame) -> Limitation:
+def _frame_limitation(arm: Arm, frame: Frame) -> Limitation:
     joints = arm.spec.joint_names
     lost = list(joints[joints.index(frame.joints[0].name) :]) if frame.joints else []
     return Limitation.in_frame(
@@ -200,7 +201,7 @@ def _frame_limitation(arm: ArmModel, frame: Frame) -> Limitation:
 _GIMBAL = 1e-10
 
 
-def _rotation(arm: ArmModel, spec: mujoco.MjSpec, frame: Frame, link: Any) -> list[Limitation]:
+def _rotation(arm: Arm, spec: mujoco.MjSpec, frame: Frame, link: Any) -> list[Limitation]:
     """ikpy's known gaps that account for its rotation of a body, where it is not MuJoCo's."""
     from ikpy.utils.geometry import rpy_matrix
 
@@ -267,7 +268,7 @@ def _gimbal_snap(name: str, meant: np.ndarray, ikpy: np.ndarray) -> Limitation |
     )
 
 
-def _joint(arm: ArmModel, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitation]:
+def _joint(arm: Arm, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitation]:
     mj = arm.model.joint(name)
     joint = next(j for j in arm.spec.joints if j.name == name)
     cls = spec.joint(name).classname.name or "main"

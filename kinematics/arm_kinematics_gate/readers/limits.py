@@ -30,12 +30,13 @@ from typing import Any, TypeVar
 import mujoco
 import numpy as np
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import KinematicsError
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.diff import Tolerances, diff_specs
 from arm_kinematics_gate.model.extract import extract_spec
 from arm_kinematics_gate.model.types import FrameKind
-from arm_kinematics_gate.readers.chain import ArmFile, ArmModel, Reading
+from arm_kinematics_gate.readers.chain import Reading
 from arm_kinematics_gate.readers.measure import ReaderReport, measure
 from arm_kinematics_gate.readers.reference import MujocoReference
 
@@ -123,7 +124,7 @@ class Limitation:
         )
 
 
-Detect = Callable[[ArmModel], list[Limitation]]
+Detect = Callable[[Arm], list[Limitation]]
 _R = TypeVar("_R", bound=Reading)
 
 
@@ -170,10 +171,10 @@ class Explanation:
 
 def explain_by_rewriting(
     reader: str,
-    arm: ArmModel,
+    arm: Arm,
     q: np.ndarray,
     detect: Detect,
-    read: Callable[[ArmModel], _R],
+    read: Callable[[Arm], _R],
     residual: Callable[[_R, ReaderReport], str | None] | None = None,
 ) -> Explanation | None:
     """The known limitations that explain a reader's disagreement with MuJoCo, proven; or None.
@@ -294,7 +295,7 @@ def quat_matrix(q: Iterable[float]) -> np.ndarray:
     return mat.reshape(3, 3)
 
 
-def rewritten(arm: ArmModel, found: Sequence[Limitation], folder: Path) -> ArmFile | None:
+def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None:
     """The arm's file with every limitation's element rewritten, saved in ``folder``.
 
     Returns:
@@ -329,13 +330,13 @@ def rewritten(arm: ArmModel, found: Sequence[Limitation], folder: Path) -> ArmFi
     path.write_text(text, encoding="utf-8")
     last = arm.spec.frames[-1]
     try:
-        candidate = ArmFile.load(path, f"{last.kind.value}:{last.name}")
+        candidate = Arm.load(path, f"{last.kind.value}:{last.name}")
     except KinematicsError:
         return None
     return None if diff_specs(arm.spec, candidate.spec, EQUIVALENT) else candidate
 
 
-def as_read(arm: ArmFile, found: Sequence[Limitation]) -> ArmFile | None:
+def as_read(arm: Arm, found: Sequence[Limitation]) -> Arm | None:
     """The arm with each body's rotation as the reader reads it (MuJoCo's model of it).
 
     Returns:
@@ -351,7 +352,7 @@ def as_read(arm: ArmFile, found: Sequence[Limitation]) -> ArmFile | None:
         body.alt.type = _QUAT
     model = spec.compile()
     last = arm.spec.frames[-1]
-    emulated = ArmFile(arm.mjcf, model, extract_spec(model, f"{last.kind.value}:{last.name}"))
+    emulated = Arm(arm.mjcf, model, extract_spec(model, f"{last.kind.value}:{last.name}"))
     changed = {c.where for c in diff_specs(arm.spec, emulated.spec, EQUIVALENT)}
     return emulated if changed <= {f"body {f.name!r}" for f in found} else None
 
@@ -394,7 +395,7 @@ def _out_of_frames(text: str, moved: Sequence[tuple[str, str]]) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def _explicit_joint(spec: mujoco.MjSpec, arm: ArmModel, name: str) -> None:
+def _explicit_joint(spec: mujoco.MjSpec, arm: Arm, name: str) -> None:
     """Make MuJoCo's writer write the joint's own axis, range, limited, type and pos.
 
     The writer leaves out what the joint's class gives it; a new class (a child of the

@@ -33,11 +33,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.model.types import FrameKind, JointType
-from arm_kinematics_gate.readers.chain import ArmModel, Declared, Poses, ReaderName, Tolerance
+from arm_kinematics_gate.readers.chain import Declared, Poses, ReaderName, Tolerance
 from arm_kinematics_gate.readers.limits import (
     Explanation,
     Fix,
@@ -115,7 +116,7 @@ class PinocchioReading:
         reader: ReaderName,
         model: Any,
         source: Path,
-        arm: ArmModel,
+        arm: Arm,
         reader_joint_names: tuple[str, ...],
         tip_name: str,
         frame_ids: dict[str, int],
@@ -168,7 +169,7 @@ class PinocchioReading:
         self.arm = arm
 
     @classmethod
-    def from_mjcf(cls, arm: ArmModel) -> PinocchioReading:
+    def from_mjcf(cls, arm: Arm) -> PinocchioReading:
         """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name."""
         pin = _pinocchio()
         model = build_from_mjcf(arm)
@@ -199,7 +200,7 @@ class PinocchioReading:
         )
 
     @classmethod
-    def from_urdf(cls, arm: ArmModel, twin: UrdfTwin) -> PinocchioReading:
+    def from_urdf(cls, arm: Arm, twin: UrdfTwin) -> PinocchioReading:
         """The URDF twin read by ``pinocchio.buildModelFromUrdf``; tip is the twin's tip link.
 
         Raises:
@@ -258,7 +259,7 @@ class PinocchioReading:
         return out
 
 
-def build_from_mjcf(arm: ArmModel) -> Any:
+def build_from_mjcf(arm: Arm) -> Any:
     """``pinocchio.buildModelFromMJCF`` of the arm's file.
 
     Raises:
@@ -272,7 +273,7 @@ def build_from_mjcf(arm: ArmModel) -> Any:
         ) from None
 
 
-def explain_pinocchio(arm: ArmModel, q: np.ndarray) -> Explanation | None:
+def explain_pinocchio(arm: Arm, q: np.ndarray) -> Explanation | None:
     """Why pinocchio misreads or cannot read the arm's MJCF, proven by a rewrite; else None."""
     return explain_by_rewriting(
         str(ReaderName.PINOCCHIO_MJCF),
@@ -284,7 +285,7 @@ def explain_pinocchio(arm: ArmModel, q: np.ndarray) -> Explanation | None:
     )
 
 
-def pinocchio_limitations(arm: ArmModel) -> list[Limitation]:
+def pinocchio_limitations(arm: Arm) -> list[Limitation]:
     """The elements of the arm's file that pinocchio's MJCF parser reads otherwise, by known gaps.
 
     Found from MuJoCo's parse of the file (frames, orientation forms, classes) and, where
@@ -350,7 +351,7 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
     return []
 
 
-def _class_ref_limitations(spec: Any, arm: ArmModel, model: Any) -> list[Limitation]:
+def _class_ref_limitations(spec: Any, arm: Arm, model: Any) -> list[Limitation]:
     out = []
     classes: set[str] = set()
     for joint in arm.spec.joints:

@@ -13,9 +13,10 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.model.extract import element_id
 from arm_kinematics_gate.model.types import FrameKind
-from arm_kinematics_gate.readers.chain import ArmModel, Poses
+from arm_kinematics_gate.readers.chain import Poses
 
 
 class MujocoReference:
@@ -25,7 +26,7 @@ class MujocoReference:
         arm: the arm (its compiled model and extracted spec).
     """
 
-    def __init__(self, arm: ArmModel) -> None:
+    def __init__(self, arm: Arm) -> None:
         self.arm = arm
         model = arm.model
         self._data = mujoco.MjData(model)

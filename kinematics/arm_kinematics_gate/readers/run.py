@@ -14,10 +14,11 @@ from typing import Any
 
 import numpy as np
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.twin import UrdfTwin
-from arm_kinematics_gate.readers.chain import ArmModel, ReaderName, Reading
+from arm_kinematics_gate.readers.chain import ReaderName, Reading
 from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading, explain_ikpy
 from arm_kinematics_gate.readers.limits import Explanation
@@ -90,9 +91,7 @@ class Unreadable:
         }
 
 
-def reading(
-    name: ReaderName, arm: ArmModel, twin: UrdfTwin | None
-) -> Reading | NotRun | Unreadable:
+def reading(name: ReaderName, arm: Arm, twin: UrdfTwin | None) -> Reading | NotRun | Unreadable:
     """Build one reader's reading of the arm, or say why it cannot run or cannot read it.
 
     Raises:
@@ -120,7 +119,7 @@ def reading(
 
 
 def read_all(
-    arm: ArmModel, twin: UrdfTwin | None, q: np.ndarray
+    arm: Arm, twin: UrdfTwin | None, q: np.ndarray
 ) -> tuple[ReaderReport | NotRun | Unreadable, ...]:
     """Every reader compared with MuJoCo at joint values q (N, n), in :class:`ReaderName` order."""
     # Every reading is built first: a twin that does not fit the arm is bad input, found before

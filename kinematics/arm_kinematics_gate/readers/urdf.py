@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError, UrdfError
 from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.model.diff import Tolerances
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.chain import (
-    ArmModel,
     Declared,
     Poses,
     ReaderName,
@@ -111,9 +111,7 @@ def declared(twin: UrdfTwin) -> Declared:
     )
 
 
-def match_joints(
-    arm: ArmModel, twin: UrdfTwin, chain: UrdfPath, reader: ReaderName
-) -> tuple[str, ...]:
+def match_joints(arm: Arm, twin: UrdfTwin, chain: UrdfPath, reader: ReaderName) -> tuple[str, ...]:
     """The URDF joint names of the arm's joints, base to tip (by name, or the declared mapping).
 
     Raises:
@@ -159,7 +157,7 @@ class IkpyUrdfReading:
     tolerance = TOLERANCE
     frame_names: tuple[str, ...] = ()
 
-    def __init__(self, arm: ArmModel, twin: UrdfTwin) -> None:
+    def __init__(self, arm: Arm, twin: UrdfTwin) -> None:
         import_ikpy()
         from ikpy.chain import Chain
 
