@@ -66,30 +66,24 @@ def test_the_spec_gate_of_every_arm_runs_before_any_other_check(repo: pytest.Pyt
     assert not any(i.startswith(GATE) for i in ids[3:])
 
 
-TWO_ARMS = """<mujoco model="bimanual">
-  <worldbody>
-    <body name="box" pos="0 0.5 0.1"><freejoint/><geom type="box" size="0.02 0.02 0.02"/></body>
-    <body name="arm_left/base" pos="-0.3 0 0">
-      <joint name="arm_left/j1" axis="0 0 1" range="-3 3"/>
-      <geom type="capsule" fromto="0 0 0 0 0 0.3" size="0.02"/>
-      <body name="arm_left/link" pos="0 0 0.3">
-        <joint name="arm_left/j2" axis="0 1 0" range="-2 2"/>
-        <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02"/>
-        <site name="arm_left/tcp" pos="0.3 0 0"/>
-      </body>
-    </body>
-    <body name="arm_right/base" pos="0.3 0 0">
-      <joint name="arm_right/j1" axis="0 0 1" range="-3 3"/>
-      <geom type="capsule" fromto="0 0 0 0 0 0.3" size="0.02"/>
-      <body name="arm_right/link" pos="0 0 0.3">
-        <joint name="arm_right/j2" axis="0 1 0" range="-2 2"/>
-        <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02"/>
-        <site name="arm_right/tcp" pos="0.3 0 0"/>
-      </body>
-    </body>
-  </worldbody>
-</mujoco>
-"""
+def two_link_arm(side: str, x: float) -> str:
+    """MJCF of one two-joint arm of a bimanual scene, its names prefixed ``arm_<side>/``."""
+    p = f"arm_{side}/"
+    link = '<geom type="capsule" fromto="0 0 0 {}" size="0.02"/>'
+    return (
+        f'<body name="{p}base" pos="{x} 0 0"><joint name="{p}j1" axis="0 0 1" range="-3 3"/>'
+        f'{link.format("0 0 0.3")}<body name="{p}link" pos="0 0 0.3">'
+        f'<joint name="{p}j2" axis="0 1 0" range="-2 2"/>{link.format("0.3 0 0")}'
+        f'<site name="{p}tcp" pos="0.3 0 0"/></body></body>'
+    )
+
+
+# Two arms beside a free box, as the two-arm teleoperation scenes ship them.
+TWO_ARMS = (
+    '<mujoco model="bimanual"><worldbody><body name="box" pos="0 0.5 0.1"><freejoint/>'
+    '<geom type="box" size="0.02 0.02 0.02"/></body>'
+    f"{two_link_arm('left', -0.3)}{two_link_arm('right', 0.3)}</worldbody></mujoco>"
+)
 
 
 def test_two_arms_of_one_mjcf_each_get_a_spec_and_are_both_gated(

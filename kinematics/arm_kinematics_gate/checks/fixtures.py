@@ -210,44 +210,20 @@ def task_table(request: pytest.FixtureRequest, arm_config: ArmConfig) -> TaskTab
     return table
 
 
-@pytest.fixture(scope="session")
-def task_target(request: pytest.FixtureRequest) -> Any:
-    """One named target of the arm's task table.
+def _task_item_fixture(name: str, what: str) -> Any:
+    """The session fixture ``name``: one item of the arm's task table, one parameter each."""
 
-    Returns:
-        A :class:`~arm_kinematics_gate.model.task.TaskTarget`.
-    """
-    return _task_item(request)
+    def item(request: pytest.FixtureRequest) -> Any:
+        return _task_item(request)
 
-
-@pytest.fixture(scope="session")
-def task_grid(request: pytest.FixtureRequest) -> Any:
-    """One named grid of the arm's task table.
-
-    Returns:
-        A :class:`~arm_kinematics_gate.model.task.TaskGrid`.
-    """
-    return _task_item(request)
+    item.__doc__ = f"One {what} of the arm's task table."
+    return pytest.fixture(scope="session", name=name)(item)
 
 
-@pytest.fixture(scope="session")
-def task_path(request: pytest.FixtureRequest) -> Any:
-    """One straight path of the arm's task table.
-
-    Returns:
-        A :class:`~arm_kinematics_gate.model.task.TaskPath`.
-    """
-    return _task_item(request)
-
-
-@pytest.fixture(scope="session")
-def task_region(request: pytest.FixtureRequest) -> Any:
-    """One segment box of the arm's task table.
-
-    Returns:
-        A :class:`~arm_kinematics_gate.model.task.TaskRegion`.
-    """
-    return _task_item(request)
+task_target = _task_item_fixture("task_target", "named target (a TaskTarget)")
+task_grid = _task_item_fixture("task_grid", "named grid (a TaskGrid)")
+task_path = _task_item_fixture("task_path", "straight path (a TaskPath)")
+task_region = _task_item_fixture("task_region", "segment box (a TaskRegion)")
 
 
 @pytest.fixture(scope="session")
