@@ -47,6 +47,29 @@ OTHER_ARMS = (
     ARX_L5,
 )
 
+# Arms from outside Menagerie, of the kinds real repositories hold (their README says which).
+PUSHER = MenagerieArm(THIRD_PARTY / "gymnasium_pusher" / "pusher_v5.xml", "tips_arm")
+REACHER = MenagerieArm(THIRD_PARTY / "dm_control_reacher" / "reacher.xml", "finger")
+MANIPULATOR = MenagerieArm(THIRD_PARTY / "dm_control_manipulator" / "manipulator.xml", "pinch")
+JACO = MenagerieArm(THIRD_PARTY / "kinova_jaco" / "jaco_arm.xml", "wristsite")
+_BIMANUAL = THIRD_PARTY / "gym_aloha_bimanual" / "bimanual_viperx_transfer_cube.xml"
+ALOHA_LEFT = MenagerieArm(_BIMANUAL, "vx300s_left/gripper_link")
+ALOHA_RIGHT = MenagerieArm(_BIMANUAL, "vx300s_right/gripper_link")
+SO101 = MenagerieArm(THIRD_PARTY / "so101" / "so101_new_calib_kinematic.xml", "gripperframe")
+SO_ARM100 = MenagerieArm(THIRD_PARTY / "trs_so_arm100" / "so_arm100_kinematic.xml", "Fixed_Jaw")
+SO_ARM100_SCENE = MenagerieArm(THIRD_PARTY / "trs_so_arm100" / "scene_kinematic.xml", "Fixed_Jaw")
+REAL_ARMS = (
+    PUSHER,
+    REACHER,
+    MANIPULATOR,
+    JACO,
+    ALOHA_LEFT,
+    ALOHA_RIGHT,
+    SO101,
+    SO_ARM100,
+    SO_ARM100_SCENE,
+)
+
 # The CX4 and every Menagerie arm as (test id, MJCF, end effector): the gate's self-tests.
 GATE_ARMS = (("cx4", CX4_MJCF, CX4_EE), *((a.id, a.mjcf, a.end_effector) for a in OTHER_ARMS))
 
