@@ -19,7 +19,7 @@ What the solver adds to EAIK's raw output:
   are kept, flagged, and never reported converged;
 - outputs within 1e-6 rad of each other are one branch (a singularity's square root splits one
   configuration into two about 1.5e-8 rad apart);
-- every solution is judged by MuJoCo FK (:func:`~arm_kinematics_gate.ik.result.evaluate`).
+- every solution is judged by MuJoCo FK (:class:`~arm_kinematics_gate.ik.result.Judge`).
 
 7-joint arms are solved with a joint locked (``lock={"joint7": 0.0}``). Arms with slide joints,
 a number of free joints other than six, or no known decomposition are refused with
@@ -33,7 +33,7 @@ import itertools
 import math
 import operator
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -42,10 +42,10 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError, TargetError
-from arm_kinematics_gate.ik.base import checked_seed, default_seed, require_positive
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
-from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult, evaluate, evaluate_many
+from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import KinematicSpec
 
@@ -156,7 +156,7 @@ def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLi
     return np.max(np.abs(np.where(unlimited, wrap(diff), diff)), axis=-1)
 
 
-class AnalyticSolver:
+class AnalyticSolver(JudgedSolver[float]):
     """Closed-form pose IK (EAIK) with every branch, judged by MuJoCo FK.
 
     ``solve`` returns the converged solution nearest the seed (the fast path, one MuJoCo
@@ -191,14 +191,8 @@ class AnalyticSolver:
         orientation_tolerance: float = 1e-9,
         lock: Mapping[str, float] | None = None,
     ) -> None:
-        self.name = SolverName.ANALYTIC
-        require_positive(
-            self.name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
-        )
+        super().__init__(arm, SolverName.ANALYTIC, tolerance, orientation_tolerance)
         spec = arm.spec
-        self.arm = arm
-        self.tolerance = tolerance
-        self.orientation_tolerance = orientation_tolerance
         self.lock = _checked_lock(spec, lock)
         decomposition = decompose(spec, self.lock)
         self.robot = decomposition.robot
@@ -209,7 +203,6 @@ class AnalyticSolver:
         self._locked = [spec.joint_names.index(name) for name in self.lock]
         self._locked_values = np.array(list(self.lock.values()), dtype=float)
         self._reference = np.array([j.reference for j in spec.joints])
-        self._shape = self._reference.shape
         self._reference_pi = self._reference + math.pi
         self._lower = spec.lower - BOUNDS_SLACK
         self._upper = spec.upper + BOUNDS_SLACK
@@ -227,34 +220,28 @@ class AnalyticSolver:
         self._fk = arm.mujoco.linearisation()
         self._difference = np.zeros(9)
         self._pose = np.eye(4)
-        self._judging: dict[str, Any] = {
-            "solver": self.name,
-            "iterations": 0,
-            "tolerance": tolerance,
-            "orientation_tolerance": orientation_tolerance,
-        }
 
     def with_lock(self, q: npt.ArrayLike) -> np.ndarray:
         """q (n,) or (N, n) [rad] with the locked joints set to their values (a copy)."""
-        out = np.array(q, dtype=float)
+        return self._held(np.array(q, dtype=float))
+
+    def _held(self, q: np.ndarray) -> np.ndarray:
+        """q (..., n) [rad] with the locked joints set exactly to their values, in place."""
         if self._locked:
-            out[..., self._locked] = self._locked_values
-        return out
+            q[..., self._locked] = self._locked_values
+        return q
 
     def eaik_pose(self, target: Target) -> np.ndarray:
         """(4, 4) the pose EAIK is given for a target: the target in the world frame [m]."""
-        self._require_pose(target)
-        pose = np.eye(4)
-        pose[:3, :3] = target.rotation
-        pose[:3, 3] = target.position
-        return pose
+        return _posed(np.eye(4), self._rotation(target), target.position)
 
-    def _require_pose(self, target: Target) -> None:
-        """Raise TargetError unless the target has an orientation."""
+    def _rotation(self, target: Target) -> np.ndarray:
+        """The target's orientation (3, 3); TargetError when it has none."""
         if target.rotation is None:
             raise TargetError(
                 f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
             )
+        return target.rotation
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
@@ -266,9 +253,7 @@ class AnalyticSolver:
             (k, n) joint values [rad] (locked joints at their value), and (k,) whether each
             is a least-squares output. Non-finite outputs are dropped.
         """
-        solution = self.robot.calculate_IK(self.eaik_pose(Target.parse(target)))
-        q, least_squares = _finite(*self._joint_values(solution.Q, solution.is_LS))
-        return q, least_squares
+        return self._joint_values(self.robot.calculate_IK(self.eaik_pose(Target.parse(target))))
 
     def judge_outputs(self, target: Target, solution: Any) -> tuple[IKResult, ...]:
         """Every output of one bare EAIK call, as it is, judged by MuJoCo FK.
@@ -285,11 +270,8 @@ class AnalyticSolver:
         Returns:
             One result per finite output, in EAIK's order.
         """
-        q, least_squares = _finite(*self._joint_values(solution.Q, solution.is_LS))
-        judged = self._judge_many([target] * len(q), q)
-        return tuple(
-            _unconverged(r) if ls else r for r, ls in zip(judged, least_squares, strict=True)
-        )
+        q, least_squares = self._joint_values(solution)
+        return self.judge.evaluate_many([target] * len(q), q, exact=~least_squares)
 
     def branches(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """The distinct branches of a pose, unjudged: exact ones first, hinges in [-pi, pi).
@@ -299,9 +281,7 @@ class AnalyticSolver:
         """
         q, least_squares = self.configurations(target)
         order = np.argsort(least_squares, kind="stable")
-        canonical = wrap(q[order])
-        if self._locked:
-            canonical[:, self._locked] = self._locked_values
+        canonical = self._held(wrap(q[order]))
         kept: list[int] = []
         for i in range(canonical.shape[0]):
             if not kept or np.min(branch_distance(canonical[kept], canonical[i])) > DUPLICATE_RAD:
@@ -324,11 +304,8 @@ class AnalyticSolver:
         """
         goal = Target.parse(target)
         start = self._start(seed)
-        self._require_pose(goal)
-        pose = self._pose  # EAIK copies it: the buffer is reused (eaik_pose's values)
-        pose[:3, :3] = goal.rotation
-        pose[:3, 3] = goal.position
-        solution = self.robot.calculate_IK(pose)
+        # EAIK copies the pose: the buffer is reused (eaik_pose's values).
+        solution = self.robot.calculate_IK(_posed(self._pose, self._rotation(goal), goal.position))
         theta, least_squares = self._signed(solution.Q), solution.is_LS
         if theta.ndim == 2 and theta.shape[0] and least_squares.shape == theta.shape[:1]:
             result = self._first_inside(goal, theta, least_squares, start)
@@ -352,12 +329,11 @@ class AnalyticSolver:
         if not goals:
             return ()
         start = self._start(seed)
-        for goal in goals:
-            self._require_pose(goal)
-        poses = np.zeros((len(goals), 4, 4))
-        poses[:, :3, :3] = [goal.rotation for goal in goals]
-        poses[:, :3, 3] = [goal.position for goal in goals]
-        poses[:, 3, 3] = 1.0
+        poses = _posed(
+            np.tile(np.eye(4), (len(goals), 1, 1)),
+            [self._rotation(goal) for goal in goals],
+            [goal.position for goal in goals],
+        )
         outputs = self.robot.calculate_IK_batched(list(poses), 1)
         flags = [o.is_LS for o in outputs]
         owner = np.repeat(np.arange(len(goals)), [len(f) for f in flags])
@@ -376,18 +352,16 @@ class AnalyticSolver:
         firsts = order[bounds[:-1]]
         owners = ranked_owner[bounds[:-1]]
         results: list[IKResult | None] = [None] * len(goals)
-        judged = self._judge_many([goals[i] for i in owners], near[firsts])
+        judged = self.judge.evaluate_many(
+            [goals[i] for i in owners], near[firsts], exact=~least_squares[firsts]
+        )
         for i, begin, end, result in zip(owners, bounds[:-1], bounds[1:], judged, strict=True):
-            if least_squares[order[begin]]:
-                result = _unconverged(result)
             if not result.converged:
                 rest = order[begin + 1 : end]
                 result = self._first_converged(goals[i], near, least_squares, rest, start, result)
             results[i] = result
         return tuple(
-            r
-            if r is not None
-            else self._first_converged(g, near[:0], least_squares, order[:0], start)
+            self._unsolved(g, start) if r is None else r
             for g, r in zip(goals, results, strict=True)
         )
 
@@ -403,30 +377,35 @@ class AnalyticSolver:
         if not representatives:
             return PoseSolutions(goal, self.family, ())
         # Every branch's representatives in one MuJoCo pass, split back by branch.
+        counts = [len(rows) for rows in representatives]
         stacked = np.concatenate(representatives)
-        judged = self._judge_many([goal] * len(stacked), stacked)
-        branches = []
-        begin = 0
-        for i, (row, ls, rows) in enumerate(zip(q, least_squares, representatives, strict=True)):
-            own = judged[begin : begin + len(rows)]
-            begin += len(rows)
-            solutions = tuple(_unconverged(r) if ls else r for r in own)
-            branches.append(Branch(i, row, bool(ls), solutions))
-        return PoseSolutions(goal, self.family, tuple(branches))
+        judged = self.judge.evaluate_many(
+            [goal] * len(stacked), stacked, exact=np.repeat(~least_squares, counts)
+        )
+        ends = list(itertools.accumulate(counts))
+        return PoseSolutions(
+            goal,
+            self.family,
+            tuple(
+                Branch(i, row, bool(ls), judged[end - count : end])
+                for i, (row, ls, count, end) in enumerate(
+                    zip(q, least_squares, counts, ends, strict=True)
+                )
+            ),
+        )
 
     def _outputs(self, theta: npt.ArrayLike, is_ls: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's angles as a (k, n) array [rad], and its least-squares flags as (k,)."""
         n = self._reference.shape[0]
         return np.asarray(theta, dtype=float).reshape(-1, n), np.asarray(is_ls, bool).reshape(-1)
 
-    def _joint_values(
-        self, theta: npt.ArrayLike, is_ls: npt.ArrayLike
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """EAIK's angles (k, n) as joint values, and its least-squares flags (k,)."""
-        angles, least_squares = self._outputs(theta, is_ls)
-        q = self._signed(angles) + self._reference
-        if self._locked:
-            q[:, self._locked] = self._locked_values  # exactly, not theta + ref to round-off
+    def _joint_values(self, solution: Any) -> tuple[np.ndarray, np.ndarray]:
+        """An EAIK solution's finite outputs as joint values (k, n) [rad], their flags (k,)."""
+        angles, least_squares = self._outputs(solution.Q, solution.is_LS)
+        # Locked joints exactly at their values, not theta + ref to round-off.
+        q, least_squares = _finite(
+            self._held(self._signed(angles) + self._reference), least_squares
+        )
         return q, least_squares
 
     def _signed(self, theta: np.ndarray) -> np.ndarray:
@@ -473,11 +452,8 @@ class AnalyticSolver:
         # own arithmetic on these 48 numbers.
         step = np.remainder(theta + (self._reference_pi - start), TWO_PI)
         step -= math.pi
-        near = step + start
-        if self._locked:
-            near[:, self._locked] = self._locked_values  # exactly, not moved by round-off
-            step = near - start
-        return step, near
+        near = self._held(step + start)  # locked joints exactly, not moved by round-off
+        return (near - start if self._locked else step), near
 
     def _moved(
         self, step: np.ndarray, near: np.ndarray
@@ -575,41 +551,30 @@ class AnalyticSolver:
         if (
             type(seed) is np.ndarray
             and seed.dtype == np.float64
-            and seed.shape == self._shape
+            and seed.shape == self._reference.shape
             and _within(seed, self._seed_bounds)
         ):
             return seed
         return checked_seed(self.arm.spec, seed)
 
-    def _judge_inside(self, goal: Target, q: np.ndarray) -> IKResult:
-        """:func:`evaluate` of a pose target at q inside the limits, on the solver's own MjData.
+    def _judge_inside(self, goal: Target, q: np.ndarray, exact: bool = True) -> IKResult:
+        """:meth:`Judge.evaluate` of a pose at q inside the limits, on the solver's own MjData.
 
-        The same MuJoCo FK, error formulas and verdict as :func:`evaluate` (to round-off:
-        MuJoCo's C sums the squares) for q (n,) [rad] that this solver made (finite, the
-        chain's length) and found inside the limits with ``evaluate``'s bounds; it costs a
-        fraction of ``evaluate``, whose time in a closed-form solve is mostly numpy's
-        per-call overhead and the re-validation of q.
+        The same MuJoCo FK, error formulas and verdict as :meth:`Judge.evaluate` (to
+        round-off: MuJoCo's C sums the squares) for q (n,) [rad] that this solver made
+        (finite, the chain's length) and found inside the limits with ``evaluate``'s bounds;
+        it costs a fraction of ``evaluate``, whose time in a closed-form solve is mostly
+        numpy's per-call overhead and the re-validation of q.
         """
         fk, rotation = self._fk, goal.rotation
         assert rotation is not None  # the caller's pose target
         fk.kinematics(q)
-        position_error = mujoco.mju_dist3(fk.position, goal.position)
         difference = self._difference
         mujoco.mju_sub(difference, fk.rotation, rotation.ravel())
         chord = mujoco.mju_norm(difference) / _CHORD_PER_SIN
+        position_error = mujoco.mju_dist3(fk.position, goal.position)
         orientation_error = 2 * math.asin(min(chord, 1.0))
-        return IKResult(
-            q=q,
-            converged=position_error <= self.tolerance
-            and orientation_error <= self.orientation_tolerance,
-            position_error=position_error,
-            orientation_error=orientation_error,
-            iterations=0,
-            solver=self.name,
-            within_bounds=True,
-            tolerance=self.tolerance,
-            orientation_tolerance=self.orientation_tolerance,
-        )
+        return self._judge.verdict(q, position_error, orientation_error, within=True, exact=exact)
 
     def _first_converged(
         self,
@@ -623,24 +588,25 @@ class AnalyticSolver:
         """Judge ``near[order]`` in turn until one converges; else the best (``_rank``) one.
 
         A candidate inside the limits is judged by :meth:`_judge_inside`, one outside them
-        by :func:`evaluate`. With no candidate at all (EAIK gave nothing) the seed is judged,
-        not converged.
+        by :meth:`Judge.evaluate`; a least-squares one is never converged. With no candidate
+        at all (EAIK gave nothing) the seed is judged, not converged.
         """
         for i in order:
-            q = near[i]
+            q, exact = near[i], not least_squares[i]
             result = (
-                self._judge_inside(goal, q) if _within(q, self._bounds) else self._judge(goal, q)
+                self._judge_inside(goal, q, exact)
+                if _within(q, self._bounds)
+                else self.judge.evaluate(goal, q, iterations=0, exact=exact)
             )
-            if least_squares[i]:
-                result = _unconverged(result)
             if result.converged:
                 return result
             if best is None or _rank(result) < _rank(best):
                 best = result
-        return best if best is not None else _unconverged(self._judge(goal, start))
+        return best if best is not None else self._unsolved(goal, start)
 
-    def _judge(self, goal: Target, q: np.ndarray) -> IKResult:
-        return evaluate(self.arm, goal, q, **self._judging)
+    def _unsolved(self, goal: Target, start: np.ndarray) -> IKResult:
+        """The seed (n,) judged, not converged: the answer when EAIK gave no output."""
+        return self.judge.evaluate(goal, start, iterations=0, exact=False)
 
     def _representatives(self, q: np.ndarray) -> np.ndarray:
         """(m, n) every in-range ``q + 2 pi k`` of a branch; ``q`` alone when none is."""
@@ -655,9 +621,6 @@ class AnalyticSolver:
                 return q[None]
             choices.append(value + TWO_PI * turns)
         return np.array(list(itertools.product(*choices)))
-
-    def _judge_many(self, goals: list[Target], q: np.ndarray) -> tuple[IKResult, ...]:
-        return evaluate_many(self.arm, goals, q, **self._judging)
 
 
 def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
@@ -681,9 +644,11 @@ def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
     return (q[finite], *(c[finite] for c in columns))
 
 
-def _unconverged(result: IKResult) -> IKResult:
-    """A least-squares output is never converged, however small its error."""
-    return replace(result, converged=False) if result.converged else result
+def _posed(out: np.ndarray, rotation: npt.ArrayLike, position: npt.ArrayLike) -> np.ndarray:
+    """out (..., 4, 4), its bottom rows 0 0 0 1, given rotations (..., 3, 3), positions [m]."""
+    out[..., :3, :3] = rotation
+    out[..., :3, 3] = position
+    return out
 
 
 def _rank(result: IKResult) -> tuple[bool, float, float]:
@@ -708,25 +673,17 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
     names = spec.joint_names
     checked: dict[str, float] = {}
     for name, value in lock.items():
-        if name not in names:
-            raise SolverParameterError(
-                SolverName.ANALYTIC,
-                "lock",
-                dict(lock),
-                f"{name!r} is not a joint of the chain (joints: {', '.join(names)})",
-            )
-        joint = spec.joints[names.index(name)]
-        if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-            raise SolverParameterError(
-                SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} needs a finite value [rad]"
-            )
-        if joint.range is not None and not joint.range[0] <= value <= joint.range[1]:
-            raise SolverParameterError(
-                SolverName.ANALYTIC,
-                "lock",
-                dict(lock),
-                f"{name!r} = {value:g} is outside its range [{joint.range[0]:g}, "
-                f"{joint.range[1]:g}]",
-            )
-        checked[name] = float(value)
+        joint = spec.joints[names.index(name)] if name in names else None
+        if joint is None:
+            reason = f"is not a joint of the chain (joints: {', '.join(names)})"
+        elif (
+            isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value)
+        ):
+            reason = "needs a finite value [rad]"
+        elif joint.range is not None and not joint.range[0] <= value <= joint.range[1]:
+            reason = f"= {value:g} is outside its range [{joint.range[0]:g}, {joint.range[1]:g}]"
+        else:
+            checked[name] = float(value)
+            continue
+        raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
     return {name: checked[name] for name in names if name in checked}

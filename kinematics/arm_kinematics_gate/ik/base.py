@@ -1,15 +1,16 @@
-"""What every IK solver shares: the interface, seeds, and parameter checks."""
+"""What every IK solver shares: the interface, its tolerances and judge, seeds, parameter checks."""
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Generic, Protocol
 
 import numpy as np
 import numpy.typing as npt
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
 from arm_kinematics_gate.ik.names import AnyName
-from arm_kinematics_gate.ik.result import IKResult
+from arm_kinematics_gate.ik.result import IKResult, Judge, Orientation
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import KinematicSpec
 
@@ -22,7 +23,10 @@ class Solver(Protocol):
         tolerance: position tolerance [m] its results are judged with.
     """
 
-    tolerance: float
+    @property
+    def tolerance(self) -> float:
+        """Position tolerance [m] the solver's results are judged with."""
+        ...
 
     @property
     def name(self) -> AnyName:
@@ -37,6 +41,49 @@ class Solver(Protocol):
             seed: (n,) starting joint values inside the limits; None for the default seed.
         """
         ...
+
+
+class JudgedSolver(Generic[Orientation]):
+    """A solver's arm, name and tolerances, fixed when it is built, and the judge of its answers.
+
+    Every path of a solver reads its tolerances from its :attr:`judge` (read-only), whose
+    verdict decides each answer by MuJoCo's FK, never the solver's own test.
+
+    Args:
+        arm: the arm.
+        name: the solver's name.
+        tolerance: position tolerance [m].
+        orientation_tolerance: orientation tolerance [rad], or None for a solver of position
+            targets only.
+
+    Raises:
+        SolverParameterError: a tolerance that is not a finite number > 0.
+    """
+
+    def __init__(
+        self, arm: Arm, name: AnyName, tolerance: float, orientation_tolerance: Orientation
+    ) -> None:
+        require_positive(name, tolerance=tolerance)
+        if orientation_tolerance is not None:
+            require_positive(name, orientation_tolerance=orientation_tolerance)
+        self.arm = arm
+        self.name = name
+        self._judge = Judge(arm, name, tolerance, orientation_tolerance)
+
+    @property
+    def judge(self) -> Judge[Orientation]:
+        """The judge of the solver's answers: its arm, name and tolerances."""
+        return self._judge
+
+    @property
+    def tolerance(self) -> float:
+        """Position tolerance [m]."""
+        return self._judge.tolerance
+
+    @property
+    def orientation_tolerance(self) -> Orientation:
+        """Orientation tolerance [rad] for pose targets (None: the solver takes positions only)."""
+        return self._judge.orientation_tolerance
 
 
 def default_seed(spec: KinematicSpec) -> np.ndarray:

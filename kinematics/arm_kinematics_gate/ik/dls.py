@@ -14,9 +14,14 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import TargetError
-from arm_kinematics_gate.ik.base import checked_seed, require_count, require_positive
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    require_count,
+    require_positive,
+)
 from arm_kinematics_gate.ik.names import SolverName
-from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 
 
@@ -27,7 +32,7 @@ class JacobianSource(StrEnum):
     MUJOCO = "mujoco"  # mj_jacSite / mj_jacBody
 
 
-class DLSSolver:
+class DLSSolver(JudgedSolver[None]):
     """Damped least squares: ``dq = step * J^T (J J^T + damping^2 I)^-1 e``, clipped to limits.
 
     Args:
@@ -52,21 +57,11 @@ class DLSSolver:
         difference_step: float = 1e-6,
     ) -> None:
         self.jacobian = JacobianSource(jacobian)
-        self.name = (
-            SolverName.DLS_NUMERIC
-            if self.jacobian is JacobianSource.NUMERIC
-            else SolverName.DLS_MUJOCO
-        )
-        require_positive(
-            self.name,
-            tolerance=tolerance,
-            damping=damping,
-            step=step,
-            difference_step=difference_step,
-        )
-        require_count(self.name, 1, max_iterations=max_iterations)
-        self.arm = arm
-        self.tolerance = tolerance
+        numeric = self.jacobian is JacobianSource.NUMERIC
+        name = SolverName.DLS_NUMERIC if numeric else SolverName.DLS_MUJOCO
+        super().__init__(arm, name, tolerance, None)
+        require_positive(name, damping=damping, step=step, difference_step=difference_step)
+        require_count(name, 1, max_iterations=max_iterations)
         self.damping = damping
         self.step = step
         self.max_iterations = max_iterations
@@ -98,11 +93,4 @@ class DLSSolver:
             dq = jac.T @ np.linalg.solve(jac @ jac.T + eye, error)
             q = np.clip(q + self.step * dq, spec.lower, spec.upper)
             iterations += 1
-        return evaluate(
-            self.arm,
-            goal,
-            q,
-            solver=self.name,
-            iterations=iterations,
-            tolerance=self.tolerance,
-        )
+        return self.judge.evaluate(goal, q, iterations=iterations)

@@ -2,7 +2,7 @@
 
 ikpy returns its answer without saying whether it reached the target (it clamps to the limits
 and stops with centimetres of residual on unreachable targets), so every result is judged
-afterwards by MuJoCo's FK in :func:`~arm_kinematics_gate.ik.result.evaluate`.
+afterwards by MuJoCo's FK (:class:`~arm_kinematics_gate.ik.result.Judge`).
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import TargetError
-from arm_kinematics_gate.ik.base import checked_seed, require_positive
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_positive
 from arm_kinematics_gate.ik.names import SolverName
-from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 
 
@@ -28,7 +28,7 @@ class IkpyMode(StrEnum):
     POSE = "pose"  # ikpy's orientation_mode="all"
 
 
-class IkpySolver:
+class IkpySolver(JudgedSolver[float]):
     """``Chain.inverse_kinematics`` from the n joint values of a seed.
 
     Args:
@@ -48,24 +48,18 @@ class IkpySolver:
         tolerance: float = 1e-6,
         orientation_tolerance: float = 1e-6,
     ) -> None:
-        mode = IkpyMode(mode)
-        self.name = (
+        self.mode = IkpyMode(mode)
+        name = (
             SolverName.IKPY_POSE
-            if mode is IkpyMode.POSE
+            if self.mode is IkpyMode.POSE
             else SolverName.IKPY
             if regularization is None
             else SolverName.IKPY_REGULARIZED
         )
-        require_positive(
-            self.name, tolerance=tolerance, orientation_tolerance=orientation_tolerance
-        )
+        super().__init__(arm, name, tolerance, orientation_tolerance)
         if regularization is not None:
-            require_positive(self.name, regularization=regularization)
-        self.arm = arm
-        self.mode = IkpyMode(mode)
+            require_positive(name, regularization=regularization)
         self.regularization = regularization
-        self.tolerance = tolerance
-        self.orientation_tolerance = orientation_tolerance
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve with ikpy; ``iterations`` counts scipy's least-squares iterations."""
@@ -93,12 +87,6 @@ class IkpySolver:
         full = self.arm.ikpy.chain.inverse_kinematics(
             target_position=goal.position, initial_position=self.arm.ikpy.to_full(start), **kwargs
         )
-        return evaluate(
-            self.arm,
-            goal,
-            np.asarray(self.arm.ikpy.from_full(full)),
-            solver=self.name,
-            iterations=iterations[0],
-            tolerance=self.tolerance,
-            orientation_tolerance=self.orientation_tolerance,
+        return self.judge.evaluate(
+            goal, np.asarray(self.arm.ikpy.from_full(full)), iterations=iterations[0]
         )

@@ -16,8 +16,8 @@ targets:
   are off (a restart would be a jump), and the null space of the task is used to pull toward
   the seed (minimum joint motion) and away from the limits.
 
-Every result is judged by :func:`~arm_kinematics_gate.ik.result.evaluate`, not by the loop's own
-test.
+Every result is judged by MuJoCo's FK (:class:`~arm_kinematics_gate.ik.result.Judge`), not by
+the loop's own test.
 """
 
 from __future__ import annotations
@@ -32,9 +32,14 @@ import numpy.typing as npt
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
 from arm_kinematics_gate.fk.mujoco_fk import Linearisation
-from arm_kinematics_gate.ik.base import checked_seed, require_count, require_positive
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    require_count,
+    require_positive,
+)
 from arm_kinematics_gate.ik.names import SolverName
-from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.workspace import outer_sphere
 from arm_kinematics_gate.transforms import rotation_angle
@@ -59,7 +64,7 @@ _MAX_STEP = 0.5
 _MAX_STEP_POSITION = 1.0
 
 
-class OurSolver:
+class OurSolver(JudgedSolver[float]):
     """Levenberg-Marquardt IK with limits, restarts and a null-space continuity mode.
 
     Args:
@@ -94,40 +99,14 @@ class OurSolver:
         limit_gain: float | None = None,
         restart_seed: int = 0,
     ) -> None:
-        name = SolverName.OURS
-        require_positive(name, tolerance=tolerance, orientation_tolerance=orientation_tolerance)
-        require_count(name, 1, max_iterations=max_iterations)
-        require_count(name, 0, restart_seed=restart_seed)
-        if continuity:
-            if max_restarts:
-                raise SolverParameterError(
-                    name, "max_restarts", max_restarts, "continuity mode never restarts"
-                )
-            max_restarts = 0
-            seed_gain = 0.5 if seed_gain is None else seed_gain
-            limit_gain = 0.05 if limit_gain is None else limit_gain
-            require_positive(name, seed_gain=seed_gain)
-            if seed_gain > 1:
-                raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1")
-            if not (np.isfinite(limit_gain) and limit_gain >= 0):
-                raise SolverParameterError(name, "limit_gain", limit_gain, "must be >= 0")
-        else:
-            for parameter, value in (("seed_gain", seed_gain), ("limit_gain", limit_gain)):
-                if value is not None:
-                    raise SolverParameterError(
-                        name, parameter, value, "applies to continuity mode only"
-                    )
-            max_restarts = 200 if max_restarts is None else max_restarts
-            require_count(name, 0, max_restarts=max_restarts)
-        self.name = name
-        self.arm = arm
-        self.tolerance = tolerance
-        self.orientation_tolerance = orientation_tolerance
+        super().__init__(arm, SolverName.OURS, tolerance, orientation_tolerance)
+        require_count(self.name, 1, max_iterations=max_iterations)
+        require_count(self.name, 0, restart_seed=restart_seed)
         self.max_iterations = max_iterations
-        self.max_restarts: int = max_restarts
         self.continuity = continuity
-        self.seed_gain = 0.0 if seed_gain is None else seed_gain
-        self.limit_gain = 0.0 if limit_gain is None else limit_gain
+        self.max_restarts, self.seed_gain, self.limit_gain = _mode(
+            continuity, max_restarts, seed_gain, limit_gain
+        )
         self.restart_seed = restart_seed
         spec = arm.spec
         self._lower, self._upper = spec.lower, spec.upper
@@ -136,8 +115,9 @@ class OurSolver:
         self._limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)
         self._mid = (self._draw_lower + self._draw_upper) / 2
         self._half = (self._draw_upper - self._draw_lower) / 2
-        self._tolerance2 = tolerance**2
-        self._orientation2 = orientation_tolerance**2
+        # The loop's own stopping test, on squared errors (the verdict is judge's).
+        self._tolerance2 = self.tolerance**2
+        self._orientation2 = self.orientation_tolerance**2
         self._states = (arm.mujoco.linearisation(), arm.mujoco.linearisation())
         self._eye = {rows: np.eye(rows).ravel() for rows in (3, 6)}
         # Per task size: J J^T + lam I (factored in place), its flat view, and the solve's x.
@@ -170,16 +150,7 @@ class OurSolver:
             restarts += 1
             rng = rng or np.random.default_rng(self.restart_seed)
             q0 = self._restart_point(goal, rng)
-        return evaluate(
-            self.arm,
-            goal,
-            best_q,
-            solver=self.name,
-            iterations=iterations,
-            tolerance=self.tolerance,
-            orientation_tolerance=self.orientation_tolerance,
-            restarts=restarts,
-        )
+        return self.judge.evaluate(goal, best_q, iterations=iterations, restarts=restarts)
 
     def _restart_point(self, goal: Target, rng: np.random.Generator) -> np.ndarray:
         """The best of a batch of draws inside the limits, scored by task error.
@@ -383,3 +354,38 @@ class OurSolver:
         """
         u = np.where(self._limited, (q - self._mid) / self._half, 0.0)
         return -(u**3) / self._half
+
+
+def _mode(
+    continuity: bool,
+    max_restarts: int | None,
+    seed_gain: float | None,
+    limit_gain: float | None,
+) -> tuple[int, float, float]:
+    """The mode's (max_restarts, seed_gain, limit_gain), validated, defaults filled in.
+
+    Continuity mode never restarts (SolverParameterError for a positive count); outside it
+    the gains are 0 and giving one is a SolverParameterError.
+    """
+    name = SolverName.OURS
+    if not continuity:
+        for parameter, value in (("seed_gain", seed_gain), ("limit_gain", limit_gain)):
+            if value is not None:
+                raise SolverParameterError(
+                    name, parameter, value, "applies to continuity mode only"
+                )
+        restarts = 200 if max_restarts is None else max_restarts
+        require_count(name, 0, max_restarts=restarts)
+        return restarts, 0.0, 0.0
+    if max_restarts:
+        raise SolverParameterError(
+            name, "max_restarts", max_restarts, "continuity mode never restarts"
+        )
+    seed_gain = 0.5 if seed_gain is None else seed_gain
+    limit_gain = 0.05 if limit_gain is None else limit_gain
+    require_positive(name, seed_gain=seed_gain)
+    if seed_gain > 1:
+        raise SolverParameterError(name, "seed_gain", seed_gain, "must be <= 1")
+    if not (np.isfinite(limit_gain) and limit_gain >= 0):
+        raise SolverParameterError(name, "limit_gain", limit_gain, "must be >= 0")
+    return 0, seed_gain, limit_gain

@@ -1,11 +1,11 @@
-"""The one result type of every IK solver, judged by MuJoCo's FK, never by the solver."""
+"""Every IK solver's one result type and one verdict: by MuJoCo's FK, never the solver's test."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -14,10 +14,13 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import TargetError
 from arm_kinematics_gate.ik.names import AnyName
 from arm_kinematics_gate.ik.target import Target
+from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.transforms import rotation_angle
 
 # Slack on joint limits: clipping and bounded optimisers land on the limit up to round-off.
 BOUNDS_SLACK = 1e-9
+# An orientation tolerance: a float, or None for a solver of position targets only.
+Orientation = TypeVar("Orientation", bound=float | None)
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,6 +68,165 @@ class IKResult:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class Judge(Generic[Orientation]):
+    """What a solver's answers are judged with: its arm, name and tolerances, by MuJoCo's FK.
+
+    :meth:`verdict` is the one verdict of every solver and path; a solver holds its judge,
+    read-only, so that every path reads the same tolerances.
+
+    Attributes:
+        arm: the arm.
+        solver: the solver's name.
+        tolerance: position tolerance [m].
+        orientation_tolerance: orientation tolerance [rad] for pose targets; None for a
+            solver of position targets only.
+    """
+
+    arm: Arm
+    solver: AnyName
+    tolerance: float
+    orientation_tolerance: Orientation
+
+    def verdict(
+        self,
+        q: np.ndarray,
+        position_error: float,
+        orientation_error: float | None,
+        *,
+        within: bool,
+        iterations: int = 0,
+        restarts: int = 0,
+        exact: bool = True,
+    ) -> IKResult:
+        """The result of q from its true errors: the one verdict of every solver and path.
+
+        Converged: inside the limits, an exact answer, and within both tolerances.
+
+        Args:
+            q: (n,) joint values [rad or m].
+            position_error: distance from q's FK position to the target [m].
+            orientation_error: angle from q's FK orientation to the target's [rad]; None
+                for a position target.
+            within: q is inside every joint range (up to :data:`BOUNDS_SLACK`).
+            iterations: iterations the solver spent.
+            restarts: random restarts the solver used.
+            exact: False for an approximation (a least-squares output): never converged.
+        """
+        orientation_tolerance = self.orientation_tolerance
+        if orientation_error is None:
+            oriented = True
+        elif orientation_tolerance is None:
+            raise TypeError("a pose target needs an orientation_tolerance")
+        else:
+            oriented = orientation_error <= orientation_tolerance
+        return IKResult(
+            q=q,
+            converged=within and exact and position_error <= self.tolerance and oriented,
+            position_error=position_error,
+            orientation_error=orientation_error,
+            iterations=iterations,
+            solver=self.solver,
+            within_bounds=within,
+            tolerance=self.tolerance,
+            orientation_tolerance=None if orientation_error is None else orientation_tolerance,
+            restarts=restarts,
+        )
+
+    def evaluate(
+        self,
+        target: Target,
+        q: np.ndarray,
+        *,
+        iterations: int,
+        restarts: int = 0,
+        exact: bool = True,
+    ) -> IKResult:
+        """The verdict on joint values proposed for a target, by MuJoCo's FK.
+
+        Args:
+            target: the target.
+            q: (n,) joint values [rad or m] proposed by the solver.
+            iterations: iterations the solver spent.
+            restarts: random restarts the solver used.
+            exact: False for an approximation, never converged.
+        """
+        q = np.array(q, dtype=float)
+        orientation_error = None
+        if target.rotation is None:
+            offset = self.arm.mujoco.position(q) - target.position
+        else:
+            pose = self.arm.mujoco.forward(q)
+            offset = pose[:3, 3] - target.position
+            orientation_error = float(rotation_angle(pose[:3, :3], target.rotation))
+        # sqrt(d . d) is np.linalg.norm's own formula, without its call overhead (closed-form
+        # solvers spend most of a solve here).
+        position_error = math.sqrt(float(offset @ offset))
+        within = bool(inside_limits(self.arm.spec, q))
+        return self.verdict(
+            q,
+            position_error,
+            orientation_error,
+            within=within,
+            iterations=iterations,
+            restarts=restarts,
+            exact=exact,
+        )
+
+    def evaluate_many(
+        self,
+        targets: Sequence[Target],
+        q: npt.ArrayLike,
+        *,
+        iterations: int = 0,
+        exact: npt.ArrayLike = True,
+    ) -> tuple[IKResult, ...]:
+        """:meth:`evaluate` of row i of q against ``targets[i]``, in one MuJoCo FK pass.
+
+        Args:
+            targets: N targets.
+            q: (N, n) joint values [rad or m].
+            iterations: iterations the solver spent on each.
+            exact: (N,) or one flag: False for an approximation, never converged.
+        """
+        spec = self.arm.spec
+        configurations = np.array(spec.check_q(np.atleast_2d(q)), dtype=float)
+        count = configurations.shape[0]
+        if len(targets) != count:
+            raise TargetError(f"{len(targets)} targets for {count} configurations")
+        if count == 0:
+            return ()
+        poses = self.arm.mujoco.forward(configurations)
+        offsets = poses[:, :3, 3] - np.array([t.position for t in targets])
+        position_error = np.sqrt(np.einsum("ij,ij->i", offsets, offsets))
+        posed = np.array([t.rotation is not None for t in targets])
+        orientation_error = np.zeros(count)
+        if posed.any():
+            rotations = np.array([t.rotation for t in targets if t.rotation is not None])
+            orientation_error[posed] = rotation_angle(poses[posed, :3, :3], rotations)
+        # Python values row by row from lists: indexing numpy arrays per field costs more.
+        rows = zip(
+            configurations,
+            position_error.tolist(),
+            orientation_error.tolist(),
+            posed.tolist(),
+            inside_limits(spec, configurations).tolist(),
+            np.broadcast_to(np.asarray(exact, dtype=bool), (count,)).tolist(),
+            strict=True,
+        )
+        return tuple(
+            self.verdict(
+                row, dp, dr if pose else None, within=inside, iterations=iterations, exact=ok
+            )
+            for row, dp, dr, pose, inside, ok in rows
+        )
+
+
+def inside_limits(spec: KinematicSpec, q: np.ndarray) -> np.ndarray:
+    """(...,) whether each configuration of q (..., n) is inside every joint range (with slack)."""
+    return np.all((q >= spec.lower - BOUNDS_SLACK) & (q <= spec.upper + BOUNDS_SLACK), axis=-1)
+
+
 def evaluate(
     arm: Arm,
     target: Target,
@@ -76,53 +238,9 @@ def evaluate(
     orientation_tolerance: float | None = None,
     restarts: int = 0,
 ) -> IKResult:
-    """Judge joint values against a target with MuJoCo's FK.
-
-    Args:
-        arm: the arm.
-        target: the target.
-        q: (n,) joint values [rad or m] proposed by a solver.
-        solver: solver name.
-        iterations: iterations the solver spent.
-        tolerance: position tolerance [m].
-        orientation_tolerance: orientation tolerance [rad], required for pose targets.
-        restarts: random restarts the solver used.
-    """
-    if target.rotation is not None and orientation_tolerance is None:
-        raise TypeError("evaluate: a pose target needs an orientation_tolerance")
-    q = np.array(q, dtype=float)
-    orientation_error = None
-    if target.rotation is None:
-        offset = arm.mujoco.position(q) - target.position
-    else:
-        pose = arm.mujoco.forward(q)
-        offset = pose[:3, 3] - target.position
-        orientation_error = float(rotation_angle(pose[:3, :3], target.rotation))
-    # sqrt(d . d) is np.linalg.norm's own formula, without its call overhead (closed-form
-    # solvers spend most of a solve here).
-    position_error = math.sqrt(float(offset @ offset))
-    spec = arm.spec
-    within = bool(np.all((q >= spec.lower - BOUNDS_SLACK) & (q <= spec.upper + BOUNDS_SLACK)))
-    converged = (
-        within
-        and position_error <= tolerance
-        and (
-            orientation_error is None
-            or (orientation_tolerance is not None and orientation_error <= orientation_tolerance)
-        )
-    )
-    return IKResult(
-        q=q,
-        converged=converged,
-        position_error=position_error,
-        orientation_error=orientation_error,
-        iterations=iterations,
-        solver=solver,
-        within_bounds=within,
-        tolerance=tolerance,
-        orientation_tolerance=None if target.rotation is None else orientation_tolerance,
-        restarts=restarts,
-    )
+    """Judge joint values q (n,) against a target: :meth:`Judge.evaluate` of these arguments."""
+    judge = Judge(arm, solver, tolerance, orientation_tolerance)
+    return judge.evaluate(target, q, iterations=iterations, restarts=restarts)
 
 
 def evaluate_many(
@@ -135,66 +253,6 @@ def evaluate_many(
     tolerance: float,
     orientation_tolerance: float | None = None,
 ) -> tuple[IKResult, ...]:
-    """:func:`evaluate` of a batch: row i of q against ``targets[i]``, in one MuJoCo FK pass.
-
-    The errors and verdicts of the whole batch are computed at once (a closed-form solver
-    judges thousands of configurations a second); each result is the one :func:`evaluate`
-    gives for its row.
-
-    Args:
-        arm: the arm.
-        targets: N targets.
-        q: (N, n) joint values [rad or m].
-        solver: solver name.
-        iterations: iterations the solver spent on each.
-        tolerance: position tolerance [m].
-        orientation_tolerance: orientation tolerance [rad], required when a target is a pose.
-    """
-    configurations = np.array(arm.spec.check_q(np.atleast_2d(q)), dtype=float)
-    count = configurations.shape[0]
-    if len(targets) != count:
-        raise TargetError(f"{len(targets)} targets for {count} configurations")
-    if count == 0:
-        return ()
-    poses = arm.mujoco.forward(configurations)
-    offsets = poses[:, :3, 3] - np.array([t.position for t in targets])
-    position_error = np.sqrt(np.einsum("ij,ij->i", offsets, offsets))
-    posed = np.array([t.rotation is not None for t in targets])
-    orientation_error = np.zeros(count)
-    if posed.any():
-        if orientation_tolerance is None:
-            raise TypeError("evaluate_many: a pose target needs an orientation_tolerance")
-        rotations = np.array([t.rotation for t in targets if t.rotation is not None])
-        orientation_error[posed] = rotation_angle(poses[posed, :3, :3], rotations)
-    spec = arm.spec
-    within = np.all(
-        (configurations >= spec.lower - BOUNDS_SLACK)
-        & (configurations <= spec.upper + BOUNDS_SLACK),
-        axis=1,
-    )
-    converged = within & (position_error <= tolerance)
-    if posed.any():
-        converged &= ~posed | (orientation_error <= (orientation_tolerance or 0.0))
-    # Python values row by row from lists: indexing numpy arrays per field costs more.
-    return tuple(
-        IKResult(
-            q=row,
-            converged=ok,
-            position_error=dp,
-            orientation_error=dr if pose else None,
-            iterations=iterations,
-            solver=solver,
-            within_bounds=inside,
-            tolerance=tolerance,
-            orientation_tolerance=orientation_tolerance if pose else None,
-        )
-        for row, ok, dp, dr, pose, inside in zip(
-            configurations,
-            converged.tolist(),
-            position_error.tolist(),
-            orientation_error.tolist(),
-            posed.tolist(),
-            within.tolist(),
-            strict=True,
-        )
-    )
+    """Judge row i of q (N, n) against ``targets[i]``: :meth:`Judge.evaluate_many`."""
+    judge = Judge(arm, solver, tolerance, orientation_tolerance)
+    return judge.evaluate_many(targets, q, iterations=iterations)

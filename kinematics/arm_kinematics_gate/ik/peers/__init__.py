@@ -8,7 +8,7 @@
 
 They are solvers like any other (``make_solver("pinocchio", arm)``, ``kinematics ik --solver
 mink``): same targets, seeds and tolerances as ours, every answer judged by MuJoCo FK in
-:func:`~arm_kinematics_gate.ik.result.evaluate`. Without the extra they raise
+:class:`~arm_kinematics_gate.ik.result.Judge`. Without the extra they raise
 :class:`~arm_kinematics_gate.errors.SolverUnavailableError`, whose message says what to install; the
 benchmarks skip their rows with that message.
 """

@@ -18,10 +18,15 @@ import numpy as np
 import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.ik.base import checked_seed, require_count, require_positive
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    require_count,
+    require_positive,
+)
 from arm_kinematics_gate.ik.names import PeerName
 from arm_kinematics_gate.ik.peers import import_peer
-from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import FrameKind
 
@@ -34,7 +39,7 @@ QP_SOLVER = "daqp"
 _DT = 1.0
 
 
-class MinkSolver:
+class MinkSolver(JudgedSolver[float]):
     """mink ``solve_ik`` with the joint limits, iterated to the tolerance; judged by MuJoCo FK.
 
     Args:
@@ -59,14 +64,9 @@ class MinkSolver:
         damping: float = DAMPING,
     ) -> None:
         name = PeerName.MINK
-        require_positive(
-            name, tolerance=tolerance, orientation_tolerance=orientation_tolerance, damping=damping
-        )
+        super().__init__(arm, name, tolerance, orientation_tolerance)
+        require_positive(name, damping=damping)
         require_count(name, 1, max_iterations=max_iterations)
-        self.name = name
-        self.arm = arm
-        self.tolerance = tolerance
-        self.orientation_tolerance = orientation_tolerance
         self.max_iterations = max_iterations
         self.damping = damping
         mink = import_peer(name, "mink")
@@ -137,12 +137,4 @@ class MinkSolver:
                 break  # an infeasible QP ends the attempt; evaluate reports where it stopped
             configuration.integrate_inplace(velocity, _DT)
             iterations += 1
-        return evaluate(
-            self.arm,
-            goal,
-            configuration.q[self._qpos],
-            solver=self.name,
-            iterations=iterations,
-            tolerance=self.tolerance,
-            orientation_tolerance=self.orientation_tolerance,
-        )
+        return self.judge.evaluate(goal, configuration.q[self._qpos], iterations=iterations)

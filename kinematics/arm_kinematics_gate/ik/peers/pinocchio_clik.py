@@ -26,10 +26,15 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import PeerModelError
-from arm_kinematics_gate.ik.base import checked_seed, require_count, require_positive
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    require_count,
+    require_positive,
+)
 from arm_kinematics_gate.ik.names import PeerName
 from arm_kinematics_gate.ik.peers import import_peer
-from arm_kinematics_gate.ik.result import IKResult, evaluate
+from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import FrameKind
 
@@ -43,7 +48,7 @@ _AGREEMENT_SAMPLES = 4
 _AGREEMENT_SEED = 11
 
 
-class PinocchioSolver:
+class PinocchioSolver(JudgedSolver[float]):
     """pinocchio CLIK on pinocchio's own model of the arm, judged by MuJoCo FK.
 
     Args:
@@ -72,37 +77,15 @@ class PinocchioSolver:
         step: float = 1.0,
     ) -> None:
         name = PeerName.PINOCCHIO
-        require_positive(
-            name,
-            tolerance=tolerance,
-            orientation_tolerance=orientation_tolerance,
-            damping=damping,
-            step=step,
-        )
+        super().__init__(arm, name, tolerance, orientation_tolerance)
+        require_positive(name, damping=damping, step=step)
         require_count(name, 1, max_iterations=max_iterations)
-        self.name = name
-        self.arm = arm
-        self.tolerance = tolerance
-        self.orientation_tolerance = orientation_tolerance
         self.max_iterations = max_iterations
         self.damping = damping
         self.step = step
         pin = import_peer(name, "pinocchio")
         self._pin = pin
-        if not arm.mjcf.is_file():
-            raise PeerModelError(name, arm.mjcf, "pinocchio reads the MJCF file; there is none")
-        try:
-            full = pin.buildModelFromMJCF(str(arm.mjcf))
-        except (RuntimeError, ValueError) as exc:  # its parser's failures (as the reader's)
-            raise PeerModelError(
-                name, arm.mjcf, f"pinocchio cannot build a model ({exc})"
-            ) from None
-        chain = set(arm.spec.joint_names)
-        missing = [j for j in arm.spec.joint_names if not full.existJointName(j)]
-        if missing:
-            raise PeerModelError(name, arm.mjcf, f"pinocchio's model lacks joints {missing}")
-        locked = [i for i in range(1, full.njoints) if full.names[i] not in chain]
-        model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+        model = _chain_model(pin, arm)
         self._model, self._data = model, model.createData()
         is_site = arm.spec.end_effector_kind is FrameKind.SITE
         kind = pin.FrameType.OP_FRAME if is_site else pin.FrameType.BODY
@@ -207,12 +190,26 @@ class PinocchioSolver:
                 pin.integrate(model, config, velocity * self.step), self._lower, self._upper
             )
             iterations += 1
-        return evaluate(
-            self.arm,
-            goal,
-            self._from_pinocchio(config),
-            solver=self.name,
-            iterations=iterations,
-            tolerance=self.tolerance,
-            orientation_tolerance=self.orientation_tolerance,
-        )
+        return self.judge.evaluate(goal, self._from_pinocchio(config), iterations=iterations)
+
+
+def _chain_model(pin: Any, arm: Arm) -> Any:
+    """pinocchio's model of the arm's MJCF, reduced to the chain's joints (the others neutral).
+
+    Raises:
+        PeerModelError: the arm has no MJCF file, pinocchio cannot read it, or its model lacks
+            a joint of the chain.
+    """
+    name = PeerName.PINOCCHIO
+    if not arm.mjcf.is_file():
+        raise PeerModelError(name, arm.mjcf, "pinocchio reads the MJCF file; there is none")
+    try:
+        full = pin.buildModelFromMJCF(str(arm.mjcf))
+    except (RuntimeError, ValueError) as exc:  # its parser's failures (as the reader's)
+        raise PeerModelError(name, arm.mjcf, f"pinocchio cannot build a model ({exc})") from None
+    chain = set(arm.spec.joint_names)
+    missing = [j for j in arm.spec.joint_names if not full.existJointName(j)]
+    if missing:
+        raise PeerModelError(name, arm.mjcf, f"pinocchio's model lacks joints {missing}")
+    locked = [i for i in range(1, full.njoints) if full.names[i] not in chain]
+    return pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
