@@ -55,39 +55,32 @@ __all__ = [
 ]
 
 
-def _factories(arm: Arm) -> dict[AnyName, Callable[..., Solver]]:
-    return {
-        SolverName.IKPY: lambda **p: IkpySolver(arm, IkpyMode.POSITION, **p),
-        SolverName.IKPY_POSE: lambda **p: IkpySolver(arm, IkpyMode.POSE, **p),
-        SolverName.IKPY_REGULARIZED: lambda regularization=IKPY_REGULARIZATION, **p: IkpySolver(
-            arm, IkpyMode.POSITION, regularization=regularization, **p
-        ),
-        SolverName.DLS_NUMERIC: lambda **p: DLSSolver(arm, JacobianSource.NUMERIC, **p),
-        SolverName.DLS_MUJOCO: lambda **p: DLSSolver(arm, JacobianSource.MUJOCO, **p),
-        SolverName.OURS: lambda **p: OurSolver(arm, **p),
-        SolverName.ANALYTIC: lambda **p: AnalyticSolver(arm, **p),
-        PeerName.PINOCCHIO: lambda **p: PinocchioSolver(arm, **p),
-        PeerName.MINK: lambda **p: MinkSolver(arm, **p),
-    }
-
-
-# Constructor keywords a solver name does not expose (its identity fixes them).
-_FIXED: dict[AnyName, tuple[type, frozenset[str]]] = {
-    SolverName.IKPY: (IkpySolver, frozenset({"regularization"})),
-    SolverName.IKPY_POSE: (IkpySolver, frozenset({"regularization"})),
-    SolverName.IKPY_REGULARIZED: (IkpySolver, frozenset()),
-    SolverName.DLS_NUMERIC: (DLSSolver, frozenset()),
-    SolverName.DLS_MUJOCO: (DLSSolver, frozenset({"difference_step"})),
-    SolverName.OURS: (OurSolver, frozenset()),
-    SolverName.ANALYTIC: (AnalyticSolver, frozenset()),
-    PeerName.PINOCCHIO: (PinocchioSolver, frozenset()),
-    PeerName.MINK: (MinkSolver, frozenset()),
+# Per name: the solver's class, the arguments the name gives it (a default the user may
+# override, for ikpy-regularized), and the constructor keywords it does not expose.
+_SOLVERS: dict[AnyName, tuple[Callable[..., Solver], dict[str, Any], frozenset[str]]] = {
+    SolverName.IKPY: (IkpySolver, {"mode": IkpyMode.POSITION}, frozenset({"regularization"})),
+    SolverName.IKPY_POSE: (IkpySolver, {"mode": IkpyMode.POSE}, frozenset({"regularization"})),
+    SolverName.IKPY_REGULARIZED: (
+        IkpySolver,
+        {"mode": IkpyMode.POSITION, "regularization": IKPY_REGULARIZATION},
+        frozenset(),
+    ),
+    SolverName.DLS_NUMERIC: (DLSSolver, {"jacobian": JacobianSource.NUMERIC}, frozenset()),
+    SolverName.DLS_MUJOCO: (
+        DLSSolver,
+        {"jacobian": JacobianSource.MUJOCO},
+        frozenset({"difference_step"}),
+    ),
+    SolverName.OURS: (OurSolver, {}, frozenset()),
+    SolverName.ANALYTIC: (AnalyticSolver, {}, frozenset()),
+    PeerName.PINOCCHIO: (PinocchioSolver, {}, frozenset()),
+    PeerName.MINK: (MinkSolver, {}, frozenset()),
 }
 
 
 def solver_parameters(name: AnyName) -> list[str]:
     """Keyword parameters ``make_solver`` accepts for a solver."""
-    cls, fixed = _FIXED[name]
+    cls, _, fixed = _SOLVERS[name]
     params = inspect.signature(cls).parameters.values()
     return sorted(p.name for p in params if p.kind is p.KEYWORD_ONLY and p.name not in fixed)
 
@@ -130,4 +123,5 @@ def make_solver(name: AnyName | str, arm: Arm, **params: Any) -> Solver:
                 params[param],
                 f"it is not a parameter of this solver (valid: {', '.join(valid)})",
             )
-    return _factories(arm)[key](**params)
+    cls, given, _ = _SOLVERS[key]
+    return cls(arm, **{**given, **params})

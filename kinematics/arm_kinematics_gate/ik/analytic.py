@@ -41,8 +41,13 @@ import numpy as np
 import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import SolverParameterError, TargetError
-from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed
+from arm_kinematics_gate.errors import SolverParameterError
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    default_seed,
+    required_rotation,
+)
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult
@@ -213,10 +218,7 @@ class AnalyticSolver(JudgedSolver[float]):
         # the solver's own MjData and a rotation difference buffer for the judgement; the
         # pose buffer EAIK copies from.
         self._bounds = (self._lower.tolist(), self._upper.tolist())
-        self._seed_bounds = (
-            np.nan_to_num(spec.lower).tolist(),
-            np.nan_to_num(spec.upper).tolist(),
-        )
+        self._seed_bounds = (np.nan_to_num(spec.lower).tolist(), np.nan_to_num(spec.upper).tolist())
         self._fk = arm.mujoco.linearisation()
         self._difference = np.zeros(9)
         self._pose = np.eye(4)
@@ -233,15 +235,7 @@ class AnalyticSolver(JudgedSolver[float]):
 
     def eaik_pose(self, target: Target) -> np.ndarray:
         """(4, 4) the pose EAIK is given for a target: the target in the world frame [m]."""
-        return _posed(np.eye(4), self._rotation(target), target.position)
-
-    def _rotation(self, target: Target) -> np.ndarray:
-        """The target's orientation (3, 3); TargetError when it has none."""
-        if target.rotation is None:
-            raise TargetError(
-                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
-            )
-        return target.rotation
+        return _posed(np.eye(4), required_rotation(self.name, target), target.position)
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
@@ -305,7 +299,9 @@ class AnalyticSolver(JudgedSolver[float]):
         goal = Target.parse(target)
         start = self._start(seed)
         # EAIK copies the pose: the buffer is reused (eaik_pose's values).
-        solution = self.robot.calculate_IK(_posed(self._pose, self._rotation(goal), goal.position))
+        solution = self.robot.calculate_IK(
+            _posed(self._pose, required_rotation(self.name, goal), goal.position)
+        )
         theta, least_squares = self._signed(solution.Q), solution.is_LS
         if theta.ndim == 2 and theta.shape[0] and least_squares.shape == theta.shape[:1]:
             result = self._first_inside(goal, theta, least_squares, start)
@@ -331,7 +327,7 @@ class AnalyticSolver(JudgedSolver[float]):
         start = self._start(seed)
         poses = _posed(
             np.tile(np.eye(4), (len(goals), 1, 1)),
-            [self._rotation(goal) for goal in goals],
+            [required_rotation(self.name, goal) for goal in goals],
             [goal.position for goal in goals],
         )
         outputs = self.robot.calculate_IK_batched(list(poses), 1)
@@ -382,17 +378,12 @@ class AnalyticSolver(JudgedSolver[float]):
         judged = self.judge.evaluate_many(
             [goal] * len(stacked), stacked, exact=np.repeat(~least_squares, counts)
         )
-        ends = list(itertools.accumulate(counts))
-        return PoseSolutions(
-            goal,
-            self.family,
-            tuple(
-                Branch(i, row, bool(ls), judged[end - count : end])
-                for i, (row, ls, count, end) in enumerate(
-                    zip(q, least_squares, counts, ends, strict=True)
-                )
-            ),
+        bounds = [0, *itertools.accumulate(counts)]
+        branches = tuple(
+            Branch(i, row, bool(ls), judged[bounds[i] : bounds[i + 1]])
+            for i, (row, ls) in enumerate(zip(q, least_squares, strict=True))
         )
+        return PoseSolutions(goal, self.family, branches)
 
     def _outputs(self, theta: npt.ArrayLike, is_ls: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's angles as a (k, n) array [rad], and its least-squares flags as (k,)."""
@@ -518,24 +509,22 @@ class AnalyticSolver(JudgedSolver[float]):
         distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
         first = int(distance.argmin())  # NaN sorts first: then the general case below
         if (
-            not least_squares[first]
-            and _within(near[first], self._bounds)
-            and distance[first] < _TURN_SQUARED
+            least_squares[first]
+            or not _within(near[first], self._bounds)
+            or not distance[first] < _TURN_SQUARED
         ):
-            result = self._judge_inside(goal, near[first])
-            return result if result.converged else None
-        inside = np.logical_and.reduce((near <= self._upper) & (near >= self._lower), axis=1)
-        candidate = np.greater(inside, least_squares)  # inside and exact, in one call
-        key = np.where(candidate, distance, math.inf)
-        first = int(key.argmin())
-        if not key[first] < _TURN_SQUARED:
-            near, step, outside = self._moved(step, near)
-            if outside is not None:  # some joints moved: rank again
-                candidate = np.greater(~outside, least_squares)
-                key = np.where(candidate, np.square(step).sum(axis=1), math.inf)
-                first = int(key.argmin())
-            if not key[first] < math.inf:
-                return None
+            inside = np.logical_and.reduce((near <= self._upper) & (near >= self._lower), axis=1)
+            candidate = np.greater(inside, least_squares)  # inside and exact, in one call
+            key = np.where(candidate, distance, math.inf)
+            first = int(key.argmin())
+            if not key[first] < _TURN_SQUARED:
+                near, step, outside = self._moved(step, near)
+                if outside is not None:  # some joints moved: rank again
+                    candidate = np.greater(~outside, least_squares)
+                    key = np.where(candidate, np.square(step).sum(axis=1), math.inf)
+                    first = int(key.argmin())
+                if not key[first] < math.inf:
+                    return None
         result = self._judge_inside(goal, near[first])
         return result if result.converged else None
 

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import SolverParameterError
+from arm_kinematics_gate.errors import SolverParameterError, TargetError
 from arm_kinematics_gate.ik.names import AnyName
 from arm_kinematics_gate.ik.result import IKResult, Judge, Orientation
 from arm_kinematics_gate.ik.target import Target
@@ -16,12 +16,7 @@ from arm_kinematics_gate.model.types import KinematicSpec
 
 
 class Solver(Protocol):
-    """An IK solver: ``solve(target, seed) -> IKResult``.
-
-    Attributes:
-        name: the solver's name.
-        tolerance: position tolerance [m] its results are judged with.
-    """
+    """An IK solver: ``solve(target, seed) -> IKResult``, with its name and tolerance."""
 
     @property
     def tolerance(self) -> float:
@@ -96,6 +91,13 @@ def checked_seed(spec: KinematicSpec, seed: npt.ArrayLike | None) -> np.ndarray:
     if seed is None:
         return default_seed(spec)
     return np.array(spec.check_q(seed, within_limits=True), dtype=float).reshape(spec.n_joints)
+
+
+def required_rotation(solver: AnyName, target: Target) -> np.ndarray:
+    """The target's rotation (3, 3), for a solver of poses; TargetError when it has none."""
+    if target.rotation is None:
+        raise TargetError(f"solver {solver.value!r} needs an orientation: give a (4, 4) pose")
+    return target.rotation
 
 
 def require_positive(solver: str, **values: float) -> None:

@@ -15,7 +15,12 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import TargetError
-from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_positive
+from arm_kinematics_gate.ik.base import (
+    JudgedSolver,
+    checked_seed,
+    require_positive,
+    required_rotation,
+)
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
@@ -64,11 +69,9 @@ class IkpySolver(JudgedSolver[float]):
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve with ikpy; ``iterations`` counts scipy's least-squares iterations."""
         goal = Target.parse(target)
-        if self.mode is IkpyMode.POSE and goal.rotation is None:
-            raise TargetError(
-                f"solver {self.name.value!r} needs an orientation: give a (4, 4) pose"
-            )
-        if self.mode is IkpyMode.POSITION and goal.rotation is not None:
+        if self.mode is IkpyMode.POSE:
+            required_rotation(self.name, goal)
+        elif goal.rotation is not None:
             raise TargetError(
                 f"solver {self.name.value!r} solves position targets only; "
                 f"use {SolverName.IKPY_POSE.value!r} for a pose"
