@@ -42,12 +42,7 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
-from arm_kinematics_gate.ik.base import (
-    JudgedSolver,
-    checked_seed,
-    default_seed,
-    required_rotation,
-)
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed, required_rotation
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult

@@ -14,12 +14,7 @@ import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import TargetError
-from arm_kinematics_gate.ik.base import (
-    JudgedSolver,
-    checked_seed,
-    require_count,
-    require_positive,
-)
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_count, require_positive
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target

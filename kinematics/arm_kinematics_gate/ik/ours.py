@@ -32,12 +32,7 @@ import numpy.typing as npt
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
 from arm_kinematics_gate.fk.mujoco_fk import Linearisation
-from arm_kinematics_gate.ik.base import (
-    JudgedSolver,
-    checked_seed,
-    require_count,
-    require_positive,
-)
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_count, require_positive
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
@@ -357,10 +352,7 @@ class OurSolver(JudgedSolver[float]):
 
 
 def _mode(
-    continuity: bool,
-    max_restarts: int | None,
-    seed_gain: float | None,
-    limit_gain: float | None,
+    continuity: bool, max_restarts: int | None, seed_gain: float | None, limit_gain: float | None
 ) -> tuple[int, float, float]:
     """The mode's (max_restarts, seed_gain, limit_gain), validated, defaults filled in.
 

@@ -120,17 +120,19 @@ class Judge(Generic[Orientation]):
             raise TypeError("a pose target needs an orientation_tolerance")
         else:
             oriented = orientation_error <= orientation_tolerance
+        # The fields in their order: keywords cost a quarter of the construction, which every
+        # judgement pays.
         return IKResult(
-            q=q,
-            converged=within and exact and position_error <= self.tolerance and oriented,
-            position_error=position_error,
-            orientation_error=orientation_error,
-            iterations=iterations,
-            solver=self.solver,
-            within_bounds=within,
-            tolerance=self.tolerance,
-            orientation_tolerance=None if orientation_error is None else orientation_tolerance,
-            restarts=restarts,
+            q,
+            within and exact and position_error <= self.tolerance and oriented,
+            position_error,
+            orientation_error,
+            iterations,
+            self.solver,
+            within,
+            self.tolerance,
+            None if orientation_error is None else orientation_tolerance,
+            restarts,
         )
 
     def evaluate(

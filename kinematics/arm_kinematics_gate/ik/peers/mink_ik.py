@@ -18,12 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.ik.base import (
-    JudgedSolver,
-    checked_seed,
-    require_count,
-    require_positive,
-)
+from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_count, require_positive
 from arm_kinematics_gate.ik.names import PeerName
 from arm_kinematics_gate.ik.peers import import_peer
 from arm_kinematics_gate.ik.result import IKResult
