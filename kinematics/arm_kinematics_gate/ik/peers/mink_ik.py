@@ -73,11 +73,7 @@ class MinkSolver(JudgedSolver[float]):
         is_site = arm.spec.end_effector_kind is FrameKind.SITE
         self._frame_type = "site" if is_site else "body"
         data = self._configuration.data
-        ee = (
-            model.site(arm.spec.end_effector).id
-            if is_site
-            else model.body(arm.spec.end_effector).id
-        )
+        ee = (model.site if is_site else model.body)(arm.spec.end_effector).id
         self._position = (data.site_xpos if is_site else data.xpos)[ee]
         self._qpos = np.array([model.joint(j).qposadr[0] for j in arm.spec.joint_names])
         # Position targets: no orientation cost; pose targets: both, as mink's examples weigh them.
@@ -121,12 +117,7 @@ class MinkSolver(JudgedSolver[float]):
                 break
             try:
                 velocity = self._mink.solve_ik(
-                    configuration,
-                    [task],
-                    _DT,
-                    QP_SOLVER,
-                    damping=self.damping,
-                    limits=self._limits,
+                    configuration, [task], _DT, QP_SOLVER, damping=self.damping, limits=self._limits
                 )
             except self._mink.NoSolutionFound:
                 break  # an infeasible QP ends the attempt; evaluate reports where it stopped

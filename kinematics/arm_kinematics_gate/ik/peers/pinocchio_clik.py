@@ -91,10 +91,8 @@ class PinocchioSolver(JudgedSolver[float]):
         self._frame = model.getFrameId(arm.spec.end_effector, kind)
         # Where each chain joint's coordinates sit in pinocchio's q: one value, or (cos, sin)
         # for a revolute joint without limits.
-        self._coords = [
-            (model.joints[model.getJointId(j)].idx_q, model.joints[model.getJointId(j)].nq)
-            for j in arm.spec.joint_names
-        ]
+        joints = [model.joints[model.getJointId(j)] for j in arm.spec.joint_names]
+        self._coords = [(joint.idx_q, joint.nq) for joint in joints]
         self._lower = model.lowerPositionLimit.copy()
         self._upper = model.upperPositionLimit.copy()
         self._eye = {3: damping * np.eye(3), 6: damping * np.eye(6)}
