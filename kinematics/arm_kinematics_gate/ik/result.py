@@ -29,7 +29,8 @@ class IKResult:
 
     Attributes:
         q: (n,) joint values found [rad or m].
-        converged: the true FK error is within the tolerances and q is within the limits.
+        converged: q is within the limits, an exact answer (a least-squares approximation
+            never is), and its true FK errors are within the tolerances.
         position_error: distance from the FK position of q to the target [m] (MuJoCo FK).
         orientation_error: rotation angle between the FK and target orientations [rad], or
             None for position-only targets.
