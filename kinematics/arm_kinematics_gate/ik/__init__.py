@@ -14,7 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import SolverParameterError, UnknownSolverError
+from arm_kinematics_gate.errors import SolverParameterError, UnknownSolverError, listed
 from arm_kinematics_gate.ik.analytic import AnalyticSolver, Branch, PoseSolutions
 from arm_kinematics_gate.ik.base import Solver, default_seed
 from arm_kinematics_gate.ik.dls import DLSSolver, JacobianSource
@@ -121,7 +121,7 @@ def make_solver(name: AnyName | str, arm: Arm, **params: Any) -> Solver:
                 key,
                 param,
                 params[param],
-                f"it is not a parameter of this solver (valid: {', '.join(valid)})",
+                f"it is not a parameter of this solver (valid: {listed(valid)})",
             )
     cls, given, _ = _SOLVERS[key]
     return cls(arm, **{**given, **params})
