@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.checks.solvers import RECOVERY_RAD, SINGULAR_SIGMA, free_sigma_min
 from arm_kinematics_gate.checks.tolerances import assert_poses_agree
 from arm_kinematics_gate.errors import (
     JointVectorError,
@@ -177,6 +178,21 @@ def test_outputs_a_singularity_splits_are_one_branch(arm: Arm) -> None:
         assert np.min(branch_distance(others, row)) > DUPLICATE_RAD
     for row in outputs:
         assert np.min(branch_distance(branches, row)) <= DUPLICATE_RAD
+
+
+@pytest.mark.parametrize(("q5", "recovered"), [(1e-8, False), (1e-4, True)])
+def test_only_configurations_nearer_singular_than_the_check_excludes_are_not_recovered(
+    arm: Arm, q5: float, recovered: bool
+) -> None:
+    """At a wrist singularity EAIK gives a representative, not q; sigma says which case it is."""
+    solver = AnalyticSolver(arm)
+    q = np.array([0.3, -0.5, 0.8, 0.7, q5, 0.4])
+    members = np.array(
+        [s.q for b in solver.solve_all(arm.mujoco.forward(q)).exact for s in b.solutions]
+    )
+    nearest = float(np.min(configuration_distance(arm.spec, members, q)))
+    assert (nearest <= RECOVERY_RAD) is recovered
+    assert (free_sigma_min(solver, q) < SINGULAR_SIGMA) is not recovered
 
 
 def test_solve_returns_the_solution_nearest_the_seed_and_solve_many_agrees(arm: Arm) -> None:

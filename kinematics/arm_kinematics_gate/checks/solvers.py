@@ -31,6 +31,16 @@ FAST_SOLVERS = tuple(n for n in SolverName if n not in SLOW_SOLVERS and n not in
 SUITE_TOLERANCE = 1e-6
 OURS_TOLERANCE = 1e-9
 ANALYTIC_TOLERANCE = 1e-9
+# The original configuration is found to this [rad]: EAIK recovers it to <= 3e-11 rad on the
+# arms here (worst of 300 poses each); 1e-9 is the solver's own pose tolerance.
+RECOVERY_RAD = 1e-9
+# Within this of singular (sigma_min of the free joints' Jacobian) the solutions of a pose merge
+# into a continuum of which EAIK returns representatives: a configuration there lies on it
+# without being one (a wrist singularity: j4 + j6 fixed, EAIK gives one split). Away from it
+# EAIK recovers q to about 6e-17 / sigma rad on the CX4 (4e-12 rad at 1e-5), far inside
+# RECOVERY_RAD: a configuration nearer singular than this that is not recovered is counted as
+# excluded (a figure of the check), never as missing.
+SINGULAR_SIGMA = 1e-5
 
 
 def suite_solver(arm: Arm, name: SolverName) -> Solver:
@@ -42,6 +52,17 @@ def suite_solver(arm: Arm, name: SolverName) -> Solver:
     if name in (SolverName.DLS_NUMERIC, SolverName.DLS_MUJOCO):
         return make_solver(name, arm, tolerance=SUITE_TOLERANCE)
     return make_solver(name, arm)
+
+
+def free_sigma_min(analytic: AnalyticSolver, q: npt.ArrayLike) -> float:
+    """Smallest singular value of the Jacobian (6, free joints) at q (n,): m/rad and 1/1.
+
+    The free joints are those the analytic solver solves for (every one but a locked joint).
+    """
+    arm = analytic.arm
+    _, jac = arm.mujoco.jacobian(np.asarray(q, dtype=float))
+    free = [i for i, name in enumerate(arm.spec.joint_names) if name not in analytic.lock]
+    return float(np.linalg.svd(jac[:, free], compute_uv=False)[-1])
 
 
 def analytic_or_skip(arm: Arm, **params: Any) -> AnalyticSolver:

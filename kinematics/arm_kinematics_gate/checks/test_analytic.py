@@ -16,7 +16,14 @@ from hypothesis import strategies as st
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.profiles import budget, check_settings
-from arm_kinematics_gate.checks.solvers import ANALYTIC_TOLERANCE, analytic_or_skip, suite_solver
+from arm_kinematics_gate.checks.solvers import (
+    ANALYTIC_TOLERANCE,
+    RECOVERY_RAD,
+    SINGULAR_SIGMA,
+    analytic_or_skip,
+    free_sigma_min,
+    suite_solver,
+)
 from arm_kinematics_gate.checks.strategies import positions_beyond, rotations
 from arm_kinematics_gate.errors import NoDecompositionError
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
@@ -26,9 +33,6 @@ from arm_kinematics_gate.ik.decomposition import lockable_joints
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.verify.junit import RecordFigure
 
-# The original configuration is found to this [rad]: EAIK recovers it to <= 3e-11 rad on the
-# arms here (worst of 300 poses each); 1e-9 is the solver's own pose tolerance.
-RECOVERY_RAD = 1e-9
 # A converged iterative answer with pose error e lies within |e| / sigma_min(J) of an exact
 # solution to first order; twice that (plus EAIK's own 1e-9) allows for the second order.
 LINEARISATION_MARGIN = 2.0
@@ -54,9 +58,13 @@ def sampled_configurations(analytic: AnalyticSolver, seed: int, count: int) -> n
 def test_every_configuration_is_among_the_solutions_of_its_pose_and_each_reaches_it(
     arm: Arm, analytic: AnalyticSolver, record_figure: RecordFigure
 ) -> None:
-    """Completeness: the analytic set of FK(q) holds q; every member reaches FK(q) to 1e-9."""
+    """Completeness: the analytic set of FK(q) holds q; every member reaches FK(q) to 1e-9.
+
+    A q nearer singular than SINGULAR_SIGMA that is not among them is counted, not missing.
+    """
     count = budget(dev=20, ci=100, thorough=1000)
     missing: list[np.ndarray] = []
+    singular = 0
     branches, within, solutions, worst_m, worst_rad = [], [], [], 0.0, 0.0
     for q in sampled_configurations(analytic, 2028, count):
         found = analytic.solve_all(arm.mujoco.forward(q))
@@ -68,14 +76,17 @@ def test_every_configuration_is_among_the_solutions_of_its_pose_and_each_reaches
             assert s.converged == s.within_bounds, f"{s.q!r}: flag {s.converged}"
             worst_m, worst_rad = max(worst_m, s.position_error), max(worst_rad, s.orientation_error)
         nearest = min((configuration_distance(arm.spec, s.q, q) for s in members), default=np.inf)
-        if nearest > RECOVERY_RAD:
+        if nearest > RECOVERY_RAD and free_sigma_min(analytic, q) < SINGULAR_SIGMA:
+            singular += 1
+        elif nearest > RECOVERY_RAD:
             missing.append(q)
         branches.append(len(found.exact))
         within.append(sum(b.within_limits for b in found.exact))
         solutions.append(len(found.converged))
     record_figure("analytic_family", analytic.family)
     record_figure("analytic_poses", count)
-    record_figure("analytic_found_rate", 1 - len(missing) / count)
+    record_figure("analytic_found_rate", 1 - len(missing) / (count - singular))
+    record_figure("analytic_singular_excluded", singular)
     record_figure("analytic_branches_per_pose", _spread(branches))
     record_figure("analytic_branches_within_limits_per_pose", _spread(within))
     record_figure("analytic_solutions_within_limits_per_pose", _spread(solutions))
@@ -108,9 +119,7 @@ def assert_is_an_analytic_solution(arm: Arm, analytic: AnalyticSolver, answer: I
     if analytic.lock:
         analytic = locked_at(analytic, answer.q)
     pose = arm.mujoco.forward(answer.q)
-    _, jac = arm.mujoco.jacobian(answer.q)
-    free = [i for i, name in enumerate(arm.spec.joint_names) if name not in analytic.lock]
-    sigma_min = float(np.linalg.svd(jac[:, free], compute_uv=False)[-1])
+    sigma_min = free_sigma_min(analytic, answer.q)
     error = float(np.hypot(answer.position_error, answer.orientation_error or 0.0))
     bound = LINEARISATION_MARGIN * error / sigma_min + RECOVERY_RAD
     members = [s.q for b in analytic.solve_all(pose).exact for s in b.solutions]
