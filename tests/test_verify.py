@@ -150,6 +150,9 @@ def test_report_names_are_unique_per_mjcf_file() -> None:
     stems = {report_stem(case.mjcf) for case in OTHER_ARMS}
     assert len(stems) == len(OTHER_ARMS)
     assert report_stem(Path("a b/panda nohand.xml")) == "verify-panda_nohand"
+    # The second arm of one MJCF (init names it <stem>.<end effector>) gets its own report.
+    assert report_stem(Path("scene.xml"), "scene") == "verify-scene"
+    assert report_stem(Path("scene.xml"), "scene.arm_right-tcp") == "verify-scene.arm_right-tcp"
 
 
 TINY = KinematicSpec(

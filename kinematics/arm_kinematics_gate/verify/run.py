@@ -70,12 +70,15 @@ class VerifyOutcome:
     plots: tuple[Path, ...]
 
 
-def report_stem(mjcf: Path) -> str:
+def report_stem(mjcf: Path, arm: str = "") -> str:
     """``verify-<MJCF file stem>``, the base name of a report and its plots.
 
-    The file stem, not the model name: Menagerie's two Lite 6 files share one model name.
+    The file stem, not the model name: Menagerie's two Lite 6 files share one model name. A
+    second arm of the same file (named ``<MJCF stem>.<end effector>`` by ``init``) gets
+    ``verify-<arm name>``, so the two arms' reports do not overwrite each other.
     """
-    return "verify-" + re.sub(r"[^A-Za-z0-9._-]+", "_", mjcf.stem)
+    stem = arm if arm.startswith(f"{mjcf.stem}.") else mjcf.stem
+    return "verify-" + re.sub(r"[^A-Za-z0-9._-]+", "_", stem)
 
 
 def verify(request: VerifyRequest) -> VerifyOutcome:
@@ -101,7 +104,7 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
         suite=suite,
         reproduce=request.command,
     )
-    stem = report_stem(arm.mjcf)
+    stem = report_stem(arm.mjcf, request.arm.name)
     plots = _plots(arm, suite.result.checks, stem)
     for plot, png in plots:
         write_atomic(out / plot.file, png)
