@@ -131,7 +131,7 @@ def test_a_listed_spec_that_is_missing_fails_the_checks_of_that_arm(repo: pytest
 
 
 def test_a_stale_spec_fails_the_gate(repo: pytest.Pytester) -> None:
-    """A reviewed spec whose shoulder sits 1 mm higher than the MJCF's: the gate names it."""
+    """A spec's shoulder 1 mm higher than the MJCF's: the gate names it, and the files as given."""
     path = init(repo, UR5E.mjcf, UR5E.end_effector)
     spec_file = read_spec_file(path)
     frames = list(spec_file.spec.frames)
@@ -143,6 +143,10 @@ def test_a_stale_spec_fails_the_gate(repo: pytest.Pytester) -> None:
     result = repo.runpytest_inprocess("-q", "-p", "no:cacheprovider", "-k", "spec_gate")
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*body 'shoulder_link' translation:*"])
+    result.stdout.fnmatch_lines(
+        ["*models/ur5e_kinematic.xml no longer matches the reviewed spec models/ur5e_kinematic*"]
+    )
+    assert str(repo.path) not in result.stdout.str()
 
 
 def test_a_malformed_kinematics_table_is_a_usage_error(repo: pytest.Pytester) -> None:

@@ -104,7 +104,7 @@ def test_a_file_that_is_not_pytest_junit_is_a_suite_run_error(tmp_path: Path, te
         parse_junit(tmp_path / "missing.xml")
 
 
-def test_the_checks_run_hermetic_on_the_arm_with_absolute_paths(tmp_path: Path) -> None:
+def test_the_checks_run_hermetic_on_the_arm_with_its_paths_as_given(tmp_path: Path) -> None:
     """The command runs the checks package alone, on its own ini, with the arm's options."""
     command = pytest_command(
         arm=ArmConfig(Path("arm.toml"), Path("models/arm.xml"), "tcp"),
@@ -120,8 +120,8 @@ def test_the_checks_run_hermetic_on_the_arm_with_absolute_paths(tmp_path: Path) 
     assert f"--confcutdir={CHECKS_DIR}" in command
     assert str(CHECKS_DIR) in command
     assert f"--rootdir={Path.cwd()}" in command
-    assert f"--mjcf={Path('models/arm.xml').resolve()}" in command
-    assert f"--spec={Path('arm.toml').resolve()}" in command
+    assert "--mjcf=models/arm.xml" in command
+    assert "--spec=arm.toml" in command
     assert "--ee=tcp" in command
     assert (pairs["-n"], pairs["-k"]) == ("auto", "gate or fk")
     assert f"--junitxml={tmp_path / 'j.xml'}" in command

@@ -77,12 +77,14 @@ class ArmConfig:
     def pytest_args(self) -> list[str]:
         """The plugin's options naming this arm in a child pytest run: ``--spec=...`` etc.
 
-        Paths are absolute, and each option is one token: a separate value would look like a
-        test path to pytest's first pass over the arguments, before the plugin declares them.
+        Paths are as given (the child runs in the same folder, and its messages then name the
+        files as the user wrote them); each option is one token: a separate value would look
+        like a test path to pytest's first pass over the arguments, before the plugin declares
+        them.
         """
-        args = [] if self.spec is None else [f"--spec={self.spec.resolve()}"]
+        args = [] if self.spec is None else [f"--spec={self.spec}"]
         if self.mjcf is not None:
-            args.append(f"--mjcf={self.mjcf.resolve()}")
+            args.append(f"--mjcf={self.mjcf}")
         if self.end_effector is not None:
             args.append(f"--ee={self.end_effector}")
         return args
