@@ -18,7 +18,7 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
 from arm_kinematics_gate.status import ExitStatus
-from tests.arms import CX4_MJCF, CX4_SPEC, cx4_pick
+from tests.arms import CX4_MJCF, CX4_SPEC, CX4_TASK, OTHER_ARMS, cx4_pick
 from tests.chapter_figures import FIRST_POSE_TCP, ZERO_POSE_TCP
 from tests.cli_runs import CX4, run_cli
 
@@ -143,3 +143,43 @@ def test_output_cut_short_by_its_reader_ends_quietly() -> None:
     child.stdout.close()  # the reader goes away before the command writes
     _, err = child.communicate(timeout=120)
     assert (child.returncode, err) == (ExitStatus.OUTPUT_CLOSED, b"")
+
+
+def test_arms_lists_every_configured_arm_for_people_and_for_a_ci_matrix(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`arms --json`: name, spec, MJCF, end effector, task table and twin of each listed arm."""
+    monkeypatch.chdir(tmp_path)
+    models = tmp_path / "models"
+    models.mkdir()
+    for path in (CX4_MJCF, CX4_SPEC, CX4_TASK):
+        shutil.copy(path, models / path.name)
+    (tmp_path / "pyproject.toml").write_text(
+        f'[tool.kinematics]\nspecs = ["models/{CX4_SPEC.name}"]\n', encoding="utf-8"
+    )
+    shutil.copy(OTHER_ARMS[0].mjcf, models / "ur5e.xml")
+    assert main(["init", "models/ur5e.xml", "--ee", OTHER_ARMS[0].end_effector]) == 0
+    capsys.readouterr()
+    status, out = run_cli(capsys, "arms", "--json")
+    assert status == 0
+    assert json.loads(out) == [
+        {
+            "name": "cx4_a601c",
+            "spec": f"models/{CX4_SPEC.name}",
+            "mjcf": f"models/{CX4_MJCF.name}",
+            "end_effector": "site:end_effector",
+            "task": f"models/{CX4_TASK.name}",
+            "urdf": None,
+        },
+        {
+            "name": "ur5e",
+            "spec": "models/ur5e.kinematics.toml",
+            "mjcf": "models/ur5e.xml",
+            "end_effector": f"site:{OTHER_ARMS[0].end_effector}",
+            "task": None,
+            "urdf": None,
+        },
+    ]
+    status, text = run_cli(capsys, "arms")
+    assert (status, len(text.splitlines())) == (0, 2)
+    assert text.startswith(f"cx4_a601c: models/{CX4_SPEC.name} -> models/{CX4_MJCF.name}")

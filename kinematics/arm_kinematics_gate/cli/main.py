@@ -8,6 +8,8 @@ Commands, each in its own module with its options:
   its reviewed kinematics;
 - ``diff OLD NEW``: every kinematic change between two MJCF files or specs, and its TCP effect;
 - ``verify [ARM]``: run the shipped checks and write the report (``verify_cmd``);
+- ``arms [--json]``: the configured arms, their specs, MJCFs, task tables and twins
+  (``arms_cmd``);
 - ``fk ARM Q...`` and ``ik ARM X Y Z``: a pose of a joint vector, a joint vector for a position
   or pose (``pose_cmd``);
 - ``trajectories ARM``: the wrist-jump cures side by side (``trajectories_cmd``);

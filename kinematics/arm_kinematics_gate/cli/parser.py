@@ -11,6 +11,7 @@ import argparse
 from typing import NoReturn
 
 from arm_kinematics_gate.cli import (
+    arms_cmd,
     bench_cmd,
     pose_cmd,
     readers_cmd,
@@ -49,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     # The order of `kinematics --help`.
     spec_cmd.add_parsers(subcommands)
     verify_cmd.add_parser(subcommands)
+    arms_cmd.add_parser(subcommands)
     pose_cmd.add_parsers(subcommands)
     trajectories_cmd.add_parser(subcommands)
     bench_cmd.add_parser(subcommands)
