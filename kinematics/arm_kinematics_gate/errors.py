@@ -300,3 +300,22 @@ class NoDecompositionError(KinematicsError):
             f"no known analytic IK decomposition for arm {model!r}: kinematic family {family}; "
             f"{hint}"
         )
+
+
+class RevisionError(KinematicsError):
+    """A git repository, revision or path at a revision that a command names is not there.
+
+    Attributes:
+        subject: what was looked for: a folder, a revision or ``REV:path``.
+        problem: what is wrong with it.
+        valid: the choices there are (branches and tags, the files of a folder), when listed.
+    """
+
+    def __init__(
+        self, subject: str, problem: str, valid: Iterable[str] = (), kind: str = ""
+    ) -> None:
+        self.subject = subject
+        self.problem = " ".join(problem.split())
+        self.valid = list(valid)
+        tail = f"; {kind}: {listed(self.valid)}" if kind else ""
+        super().__init__(f"{subject}: {self.problem}{tail}")
