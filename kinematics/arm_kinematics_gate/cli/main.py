@@ -3,10 +3,12 @@
 Commands, each in its own module with its options:
 
 - ``init MJCF --ee NAME``: write the arm's reviewed spec beside the MJCF and list it in
-  ``[tool.kinematics]`` (:mod:`~arm_kinematics_gate.cli.spec_cmd`, as the next two);
+  ``[tool.kinematics]`` (:mod:`~arm_kinematics_gate.cli.spec_cmd`, as the next);
 - ``spec ARM``: print or write the extracted spec; ``spec --check``: does the MJCF still have
   its reviewed kinematics;
-- ``diff OLD NEW``: every kinematic change between two MJCF files or specs, and its TCP effect;
+- ``diff OLD NEW`` and ``diff --rev REV``: every kinematic change between two files (or git
+  revisions) and its TCP effect; ``log``: the commits that changed an arm's kinematics
+  (``diff_cmd``);
 - ``verify [ARM]``: run the shipped checks and write the report (``verify_cmd``);
 - ``arms [--json]``: the configured arms, their specs, MJCFs, task tables and twins
   (``arms_cmd``);

@@ -13,6 +13,7 @@ from typing import NoReturn
 from arm_kinematics_gate.cli import (
     arms_cmd,
     bench_cmd,
+    diff_cmd,
     pose_cmd,
     readers_cmd,
     spec_cmd,
@@ -49,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     subcommands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     # The order of `kinematics --help`.
     spec_cmd.add_parsers(subcommands)
+    diff_cmd.add_parsers(subcommands)
     verify_cmd.add_parser(subcommands)
     arms_cmd.add_parser(subcommands)
     pose_cmd.add_parsers(subcommands)

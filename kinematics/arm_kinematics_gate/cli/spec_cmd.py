@@ -1,16 +1,14 @@
-"""The file commands: ``init``, ``spec`` (and ``spec --check``) and ``diff``.
+"""The spec commands: ``init`` and ``spec`` (and ``spec --check``).
 
 ``init MJCF --ee NAME`` writes the reviewed spec beside the MJCF (a second arm of the same file
 gets a spec of its own) and lists it in ``./pyproject.toml``; ``spec ARM`` prints (or ``-o``
 writes) the spec extracted from an MJCF; ``spec --check`` exits 1 when an MJCF lost its reviewed
-kinematics; ``diff OLD NEW`` lists every kinematic change between two MJCF files or specs and
-its effect on the TCP (exit 0 none, 1 some).
+kinematics. ``diff`` and ``log`` compare revisions of an arm (``diff_cmd``).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import re
 import sys
 from collections.abc import Callable
@@ -18,16 +16,13 @@ from pathlib import Path
 from typing import Any
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs, is_spec_file, load_arm
+from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs, load_arm
 from arm_kinematics_gate.config import SPEC_SUFFIX, add_spec_to_pyproject
 from arm_kinematics_gate.errors import (
     ArgumentError,
     ExistingSpecError,
     KinematicsError,
-    ParameterError,
 )
-from arm_kinematics_gate.model.diff import angle_unit_hint, diff_specs, format_diff
-from arm_kinematics_gate.model.effect import tcp_effect
 from arm_kinematics_gate.model.extract import extract_spec, load_model
 from arm_kinematics_gate.model.gate import mismatch_report
 from arm_kinematics_gate.model.spec_file import (
@@ -44,10 +39,9 @@ from arm_kinematics_gate.table import PYPROJECT
 
 
 def add_parsers(subcommands: Any) -> None:
-    """Add ``spec``, ``init`` and ``diff`` to the ``kinematics`` parser."""
+    """Add ``spec`` and ``init`` to the ``kinematics`` parser."""
     _add_spec(subcommands)
     _add_init(subcommands)
-    _add_diff(subcommands)
 
 
 def _add_spec(subcommands: Any) -> None:
@@ -99,23 +93,6 @@ def _add_init(subcommands: Any) -> None:
         help="replace an existing spec file (after an intended kinematic change)",
     )
     init.set_defaults(handler=cmd_init)
-
-
-def _add_diff(subcommands: Any) -> None:
-    diff = subcommands.add_parser(
-        "diff",
-        help="every kinematic change between two MJCF files or specs, and its TCP effect",
-        description="Compare two revisions of an arm (MJCF files or reviewed .toml specs; for "
-        "git, write the old one with `git show REV:path > old.xml`): every kinematic change "
-        "as the spec gate names it, and its effect on the TCP (largest displacement and turn "
-        "over joint values inside both ranges, where, and which ranges shrank or grew). "
-        "Exit status: 0 nothing kinematic changed, 1 something did, 2 bad input.",
-    )
-    diff.add_argument("old", help="the arm before: MJCF file or .toml spec")
-    diff.add_argument("new", help="the arm after: MJCF file or .toml spec")
-    diff.add_argument("--ee", help="end-effector site or body name (needed for MJCF files)")
-    diff.add_argument("--json", action="store_true", help="print JSON instead of text")
-    diff.set_defaults(handler=cmd_diff)
 
 
 def _spec_usage_problem(args: argparse.Namespace) -> str | None:
@@ -213,50 +190,6 @@ def _check_specs(args: argparse.Namespace) -> int:
             print(report)
             status = ExitStatus.FAILED
     return status
-
-
-def cmd_diff(args: argparse.Namespace) -> int:
-    """``kinematics diff``: kinematic changes and their TCP effect; exit 1 when any."""
-    old, new = (_spec(path, args.ee) for path in (args.old, args.new))
-    changes = diff_specs(old, new)
-    effect = tcp_effect(old, new) if changes else None
-    if args.json:
-        fields = {
-            "old": args.old,
-            "new": args.new,
-            "changed": bool(changes),
-            "changes": [
-                {
-                    "where": c.where,
-                    "quantity": c.quantity,
-                    "old": c.old,
-                    "new": c.new,
-                    "size": c.size,
-                    "unit": c.unit,
-                }
-                for c in changes
-            ],
-            "tcp_effect": None if effect is None else effect.to_json(),
-        }
-        print(json.dumps(fields))
-    elif not changes:
-        print(f"no kinematic change: {args.old} -> {args.new} (looks and dynamics only, if any)")
-    else:
-        hint = angle_unit_hint(old, new)
-        sys.stdout.write(
-            f"{len(changes)} kinematic change(s) {args.old} -> {args.new}:\n"
-            f"{format_diff(changes)}\n" + (f"{hint}\n" if hint else "") + f"{effect}\n"
-        )
-    return ExitStatus.FAILED if changes else ExitStatus.OK
-
-
-def _spec(path: str, end_effector: str | None) -> KinematicSpec:
-    """The kinematics of an MJCF file (at ``end_effector``) or of a .toml spec file."""
-    if is_spec_file(Path(path)):
-        return read_spec_file(path).spec
-    if end_effector is None:
-        raise ParameterError("--ee", None, f"{path!r} is an MJCF file: name its end effector")
-    return extract_spec(load_model(path), end_effector, source=path)
 
 
 def _kept(twin: TwinFields | None) -> str:

@@ -89,8 +89,13 @@ class TcpEffect:
         return self.position > GATE.translation or self.rotation > GATE.rotation
 
     def __str__(self) -> str:
+        ranges = self.ranges if self.comparable else ()
+        return "\n".join([f"TCP effect: {self.headline()}", *map(str, ranges)])
+
+    def headline(self) -> str:
+        """The effect in a sentence (without the ranges that moved)."""
         if not self.comparable:
-            return "TCP effect: not computed, the two chains have different joints"
+            return "not computed, the two chains have different joints"
         moves = (
             f"moves up to {self.position:.3g} m (at q = {_fmt(self.position_q)})"
             if self.position > GATE.translation
@@ -101,12 +106,10 @@ class TcpEffect:
             if self.rotation > GATE.rotation
             else "does not turn"
         )
-        lines = [
-            f"TCP effect: the TCP {moves} and {turns} over {self.samples} joint "
-            "configurations inside both ranges"
-        ]
-        lines += [str(r) for r in self.ranges]
-        return "\n".join(lines)
+        return (
+            f"the TCP {moves} and {turns} over {self.samples} joint configurations inside "
+            "both ranges"
+        )
 
     def to_json(self) -> dict[str, object]:
         """The effect as JSON-ready fields."""

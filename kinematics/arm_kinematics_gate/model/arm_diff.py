@@ -1,0 +1,128 @@
+"""One arm's kinematic change between two revisions of its files, and whether it was reviewed.
+
+:func:`compare_arm` puts together what ``kinematics diff`` and ``kinematics log`` say of an
+arm: every change (:func:`~arm_kinematics_gate.model.diff.diff_specs`), its TCP effect
+(:func:`~arm_kinematics_gate.model.effect.tcp_effect`), the angle-unit hint, and, for an arm
+gated by a reviewed spec, whether the spec was regenerated along with the change (an intended,
+reviewed change) or the gate now fails. An arm present on one side only is added or removed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from arm_kinematics_gate.model.diff import Change, angle_unit_hint, diff_specs
+from arm_kinematics_gate.model.effect import TcpEffect, tcp_effect
+from arm_kinematics_gate.model.types import KinematicSpec
+
+Presence = Literal["kept", "added", "removed"]
+
+
+@dataclass(frozen=True)
+class Review:
+    """What the reviewed spec says of a change of the MJCF's kinematics.
+
+    Attributes:
+        spec: the reviewed spec file, as text names it.
+        regenerated: the spec's kinematics changed between the two revisions too.
+        gate_passes: the MJCF after has the kinematics of the spec after.
+    """
+
+    spec: str
+    regenerated: bool
+    gate_passes: bool
+
+    @property
+    def verdict(self) -> str:
+        """``reviewed`` when the gate passes after the change, else ``not reviewed``."""
+        return "reviewed" if self.gate_passes else "not reviewed"
+
+    @property
+    def detail(self) -> str:
+        """What became of the spec, after its name."""
+        if self.gate_passes:
+            if self.regenerated:
+                return "was regenerated with the change (the gate passes)"
+            return "has these kinematics already (the gate passes)"
+        if self.regenerated:
+            return "was regenerated but does not match the MJCF (the gate fails)"
+        return "was not regenerated with the change (the gate fails)"
+
+    def __str__(self) -> str:
+        return f"{self.verdict}: {self.spec} {self.detail}"
+
+
+@dataclass(frozen=True)
+class ArmDiff:
+    """What changed in one arm's kinematics between two revisions.
+
+    Attributes:
+        name: the arm's short name.
+        old: the arm's MJCF (or spec) before, as text names it; "" when the arm was absent.
+        new: after; "" when the arm is gone.
+        changes: every kinematic change, old -> new (none for an added or removed arm).
+        effect: the changes' TCP effect, None without changes.
+        hint: the angle-unit hint, when every hinge range changed by the degree factor.
+        review: what the arm's reviewed spec says of it, None for an arm without one.
+    """
+
+    name: str
+    old: str
+    new: str
+    changes: tuple[Change, ...] = ()
+    effect: TcpEffect | None = None
+    hint: str | None = None
+    review: Review | None = None
+
+    @property
+    def presence(self) -> Presence:
+        """Whether the arm is on both sides, or was added or removed."""
+        return "added" if not self.old else "removed" if not self.new else "kept"
+
+    @property
+    def changed(self) -> bool:
+        """Whether anything kinematic changed: a change, or the arm appearing or going."""
+        return bool(self.changes) or self.presence != "kept"
+
+
+@dataclass(frozen=True)
+class Side:
+    """One arm on one side of a comparison.
+
+    Attributes:
+        label: its MJCF (or spec) as text names it.
+        spec: its kinematics (the MJCF's, or a spec file's).
+        reviewed: its reviewed spec's kinematics, when a spec gates it.
+        reviewed_label: that spec file as text names it.
+        model: a digest of its whole compiled model (looks and dynamics too), "" when unknown.
+    """
+
+    label: str
+    spec: KinematicSpec
+    reviewed: KinematicSpec | None = None
+    reviewed_label: str = ""
+    model: str = ""
+
+
+def compare_arm(name: str, old: Side | None, new: Side | None) -> ArmDiff:
+    """The kinematic change of arm ``name`` from ``old`` to ``new`` (None: absent there)."""
+    if old is None or new is None:
+        return ArmDiff(name, "" if old is None else old.label, "" if new is None else new.label)
+    changes = diff_specs(old.spec, new.spec)
+    review = None
+    if new.reviewed is not None:
+        regenerated = old.reviewed is None or bool(diff_specs(old.reviewed, new.reviewed))
+        passes = not diff_specs(new.reviewed, new.spec)
+        review = Review(new.reviewed_label, regenerated, passes)
+    if not changes:
+        return ArmDiff(name, old.label, new.label, review=review)
+    return ArmDiff(
+        name,
+        old.label,
+        new.label,
+        changes,
+        tcp_effect(old.spec, new.spec),
+        angle_unit_hint(old.spec, new.spec),
+        review,
+    )
