@@ -3,8 +3,9 @@
 One text for the shipped spec-gate check (a pytest failure) and ``kinematics spec --check``
 (printed, exit 1): every change (reviewed -> MJCF) by
 :func:`~arm_kinematics_gate.model.diff.diff_specs`, the angle-unit hint where it applies, how far
-the change moves the TCP (:func:`~arm_kinematics_gate.model.effect.tcp_effect`), and how to accept
-an intended change.
+the change moves the TCP (:func:`~arm_kinematics_gate.model.effect.tcp_effect`), how to accept
+an intended change, and how to see the change across git revisions (``kinematics diff --rev``,
+``kinematics log``).
 """
 
 from __future__ import annotations
@@ -45,5 +46,9 @@ def mismatch_report(
         + f"{tcp_effect(reviewed, actual)}\n"
         + f"If the change is intended, regenerate the spec with\n"
         f"  kinematics init {mjcf} --ee {actual.end_effector} --force\n"
-        f"and commit it after reviewing `git diff {spec_path}`."
+        f"and commit it after reviewing `git diff {spec_path}`.\n"
+        "To see the change across git revisions (REV: HEAD for uncommitted edits, or the "
+        "branch's base):\n"
+        f"  kinematics diff --rev REV {spec_path}\n"
+        f"  kinematics log {spec_path}    (the commits that changed the kinematics)"
     )
