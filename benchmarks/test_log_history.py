@@ -1,0 +1,125 @@
+"""Development benchmark (not shipped): ``kinematics log`` over a history of 20 commits.
+
+Run with ``pytest benchmarks/test_log_history.py --benchmark-enable -n0``. The repository holds
+four real arms: the UR5e, the Panda and the Lite 6 (Menagerie kinematic files) and the scene of
+:mod:`tests.git_repos` (an ``<include>``d arm file and a mesh in its ``meshdir``). Its 20
+commits: the arms added, 0.2 mm moves of one body of one arm or another, cosmetic commits (a
+colour, joint damping, a comment, a file beside the arms), one regenerating every spec. The
+log of every arm must list exactly the kinematic commits, and take under 1 s per kinematic
+commit (the floor of issue 19).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import shutil
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import mujoco
+import pytest
+from pytest_benchmark.fixture import BenchmarkFixture
+
+from arm_kinematics_gate.cli.main import main
+from tests.arms import OTHER_ARMS
+from tests.git_repos import SCENE_EE, SCENE_MJCF, commit, git, kinematics, write_scene
+from tests.model_edits import edit_in_place, shift_body
+
+FLOOR_S = 1.0
+# name: (Menagerie arm, the body a kinematic commit moves)
+ARMS = {
+    "ur5e": (OTHER_ARMS[0], "wrist_2_link"),
+    "panda_nohand_kinematic": (OTHER_ARMS[1], "link4"),
+    "lite6_kinematic": (OTHER_ARMS[3], "link3"),
+}
+
+
+def damp(joint: int) -> Callable[[mujoco.MjSpec], None]:
+    def edit(spec: mujoco.MjSpec) -> None:
+        spec.joints[joint].damping = spec.joints[joint].damping + 1.0
+
+    return edit
+
+
+def twenty_commits(repo: Path) -> dict[str, list[str]]:
+    """Build the history in a new repository; per arm, the subjects its log must list."""
+    git(repo, "init", "-q", "-b", "main")
+    (repo / "models").mkdir()
+    for name, (arm, _) in ARMS.items():
+        shutil.copy(arm.mjcf, repo / "models" / f"{name}.xml")
+        assert kinematics(repo, "init", f"models/{name}.xml", "--ee", arm.end_effector) == 0
+    write_scene(repo)
+    assert kinematics(repo, "init", SCENE_MJCF, "--ee", SCENE_EE) == 0
+    commit(repo, "Add four arms", "c1")
+    listed = {name: ["Add four arms"] for name in [*ARMS, "scene"]}
+    upper = 0.3
+    for i in range(2, 21):
+        name = [*ARMS, "scene"][i % 4]
+        if i == 12:
+            for other, (arm, _) in ARMS.items():
+                command = ["init", f"models/{other}.xml", "--ee", arm.end_effector, "--force"]
+                assert kinematics(repo, *command) == 0
+            assert kinematics(repo, "init", SCENE_MJCF, "--ee", SCENE_EE, "--force") == 0
+            subject = "Regenerate every spec"
+        elif i % 3 == 0 and name == "scene":
+            upper += 2e-4
+            write_scene(repo, upper=f"{upper:.4f}")
+            subject = f"Move the scene's upper arm ({i})"
+            listed[name].append(subject)
+        elif i % 3 == 0:
+            edit_in_place(repo / "models" / f"{name}.xml", shift_body(ARMS[name][1], (0, 0, 2e-4)))
+            subject = f"Move {name}'s {ARMS[name][1]} ({i})"
+            listed[name].append(subject)
+        elif i % 3 == 1 and name != "scene":
+            edit_in_place(repo / "models" / f"{name}.xml", damp(i % 6))
+            subject = f"Damp a joint of {name} ({i})"
+        else:
+            (repo / "models" / "NOTES.md").write_text(f"Commit {i}.\n", encoding="utf-8")
+            subject = f"Notes ({i})"
+        commit(repo, subject, f"c{i}")
+    return listed
+
+
+@pytest.fixture(scope="module")
+def history(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, list[str]]]:
+    repo = tmp_path_factory.mktemp("log-history") / "robot"
+    repo.mkdir()
+    return repo, twenty_commits(repo)
+
+
+def listed_subjects(text: str, names: list[str]) -> dict[str, list[str]]:
+    """Per arm, the subjects of the commits its section of a log lists."""
+    found: dict[str, list[str]] = {}
+    for line in text.splitlines():
+        if line.split(": ", 1)[0] in names:
+            arm = found.setdefault(line.split(": ", 1)[0], [])
+        elif not line.startswith(" "):
+            arm.append(line.split(" ", 2)[2])
+    return found
+
+
+def test_log_of_twenty_commits_lists_the_kinematic_ones_under_a_second_each(
+    benchmark: BenchmarkFixture, history: tuple[Path, dict[str, list[str]]]
+) -> None:
+    """Every arm's log lists exactly its kinematic commits; under 1 s per kinematic commit."""
+    repo, listed = history
+    seconds: list[float] = []
+
+    def log() -> str:
+        out = io.StringIO()
+        start = time.perf_counter()
+        with contextlib.chdir(repo), contextlib.redirect_stdout(out):
+            assert main(["log"]) == 0
+        seconds.append(time.perf_counter() - start)
+        return out.getvalue()
+
+    benchmark.group = "kinematics log, 4 arms, 20 commits"
+    text = benchmark.pedantic(log, rounds=3, warmup_rounds=0)
+    assert listed_subjects(text, list(listed)) == listed
+    kinematic = {subject for subjects in listed.values() for subject in subjects}
+    per_commit = min(seconds) / len(kinematic)
+    benchmark.extra_info["kinematic_commits"] = len(kinematic)
+    benchmark.extra_info["s_per_kinematic_commit"] = round(per_commit, 3)
+    assert per_commit < FLOOR_S, f"{per_commit:.2f} s per kinematic commit (floor 1 s)"
