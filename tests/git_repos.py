@@ -54,12 +54,12 @@ SCENE = """<mujoco model="scene">
 ARM = """<mujoco>
   <worldbody>
     <body name="base" pos="0 0 0.1">
-      <joint name="j1" axis="0 0 1" range="-3 3"/>
       <geom type="mesh" mesh="tetra" rgba="{rgba}"/>
+      <joint name="j1" axis="0 0 1" range="-3 3"/>
       <body name="upper" pos="0 0 {upper}">
-        <joint name="j2" axis="0 1 0" range="-2 2"/>
         <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02"/>
         <site name="tcp" pos="0.3 0 0"/>
+        <joint name="j2" axis="0 1 0" range="-2 2"/>
       </body>
     </body>
   </worldbody>

@@ -97,37 +97,20 @@ def run_steps(repo: Path, base: str, summary: Path, *, until_diff: bool) -> list
     return ran
 
 
-def check_summary(summary: Path, base: str) -> None:
-    """The job summary is the pull request's markdown diff against its base."""
+@pytest.mark.parametrize(
+    "until_diff", [True, pytest.param(False, marks=pytest.mark.slow)], ids=["to-diff", "all"]
+)
+def test_on_a_pull_request_the_workflow_passes_and_writes_its_diff_to_the_job_summary(
+    pull_request: tuple[Path, str], until_diff: bool
+) -> None:
+    """Each step passes, in order; the summary is the pull request's markdown diff."""
+    repo, base = pull_request
+    summary = repo.parent / f"summary-{until_diff}.md"
+    ran = run_steps(repo, base, summary, until_diff=until_diff)
+    diff = (f'kinematics diff --rev "{base}" --format markdown', 0)
+    assert ran == ([diff] if until_diff else [diff, ("pytest", 0), ("kinematics verify", 0)])
     text = summary.read_text(encoding="utf-8")
     assert text.startswith(f"## Kinematics, `{base}` ({base[:10]}) -> the work tree\n")
     assert "| body 'upper' | translation | [0, 0, 0.3] -> [0, 0, 0.3002] | 0.0002 m |" in text
     assert f"**Reviewed**: `{SCENE_SPEC}` was regenerated with the change" in text
-
-
-def test_on_a_pull_request_the_workflow_writes_its_diff_to_the_job_summary(
-    pull_request: tuple[Path, str],
-) -> None:
-    """The steps through the pull request's diff pass; the summary is its markdown diff."""
-    repo, base = pull_request
-    summary = repo.parent / "summary-diff.md"
-    ran = run_steps(repo, base, summary, until_diff=True)
-    assert ran == [(f'kinematics diff --rev "{base}" --format markdown', 0)]
-    check_summary(summary, base)
-
-
-@pytest.mark.slow
-def test_the_whole_workflow_passes_on_a_reviewed_pull_request(
-    pull_request: tuple[Path, str],
-) -> None:
-    """Every step, in order, passes: the diff into the summary, the gate, the verify report."""
-    repo, base = pull_request
-    summary = repo.parent / "summary-all.md"
-    ran = run_steps(repo, base, summary, until_diff=False)
-    assert ran == [
-        (f'kinematics diff --rev "{base}" --format markdown', 0),
-        ("pytest", 0),
-        ("kinematics verify", 0),
-    ]
-    check_summary(summary, base)
-    assert (repo / "reports" / "verify-scene.md").is_file()
+    assert until_diff or (repo / "reports" / "verify-scene.md").is_file()

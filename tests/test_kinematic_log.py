@@ -31,19 +31,22 @@ def history(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, s
     return repo, arm_history(repo)
 
 
+@pytest.fixture
+def tags(history: tuple[Path, dict[str, str]], monkeypatch: pytest.MonkeyPatch) -> dict[str, str]:
+    """The history's tags' hashes, the current folder at the top of its work tree."""
+    monkeypatch.chdir(history[0])
+    return history[1]
+
+
 def commit_lines(out: str) -> list[str]:
     """The lines of a log that name a commit (they start with its hash)."""
     return [line for line in out.splitlines() if not line.startswith((" ", "ur5e:", "scene:"))]
 
 
 def test_log_lists_exactly_the_kinematic_commits_oldest_first_and_counts_the_rest(
-    history: tuple[Path, dict[str, str]],
-    monkeypatch: pytest.MonkeyPatch,
-    capsys: pytest.CaptureFixture[str],
+    tags: dict[str, str], capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The scene's log: its arrival and its move; recolouring, review and moving files counted."""
-    repo, tags = history
-    monkeypatch.chdir(repo)
     status, out = run_cli(capsys, "log", SCENE_SPEC)
     assert status == 0
     assert out.splitlines()[0] == (
@@ -61,13 +64,9 @@ def test_log_lists_exactly_the_kinematic_commits_oldest_first_and_counts_the_res
 
 
 def test_log_of_every_configured_arm_over_a_range(
-    history: tuple[Path, dict[str, str]],
-    monkeypatch: pytest.MonkeyPatch,
-    capsys: pytest.CaptureFixture[str],
+    tags: dict[str, str], capsys: pytest.CaptureFixture[str]
 ) -> None:
     """`log scene..HEAD`: the one argument is a range; each arm lists the move alone."""
-    repo, tags = history
-    monkeypatch.chdir(repo)
     status, out = run_cli(capsys, "log", "scene..HEAD")
     moved = f"{tags['moved'][:10]} 2024-05-01 Move the wrist and the upper arm 0.2 mm"
     assert (status, commit_lines(out)) == (0, [moved, moved])
@@ -103,13 +102,9 @@ def test_a_commit_after_which_the_arm_does_not_load_is_listed_once(
 
 
 def test_an_unknown_range_is_one_line_and_exit_2(
-    history: tuple[Path, dict[str, str]],
-    monkeypatch: pytest.MonkeyPatch,
-    capsys: pytest.CaptureFixture[str],
+    tags: dict[str, str], capsys: pytest.CaptureFixture[str]
 ) -> None:
     """`log nope..HEAD`: git's reason and the branches and tags, one line, exit 2."""
-    repo, _ = history
-    monkeypatch.chdir(repo)
     assert main(["log", "nope..HEAD"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("kinematics: error: git revision 'nope..HEAD' in ")
