@@ -4,7 +4,7 @@ Run with ``pytest benchmarks/test_log_history.py --benchmark-enable -n0``. The r
 four real arms: the UR5e, the Panda and the Lite 6 (Menagerie kinematic files) and the scene of
 :mod:`tests.git_repos` (an ``<include>``d arm file and a mesh in its ``meshdir``). Its 20
 commits: the arms added, 0.2 mm moves of one body of one arm or another, cosmetic commits (a
-colour, joint damping, a comment, a file beside the arms), one regenerating every spec. The
+colour, joint damping, a file beside the arms), one regenerating every spec. The
 log of every arm must list exactly the kinematic commits, and take under 1 s per kinematic
 commit (the floor of issue 19).
 """
@@ -36,11 +36,25 @@ ARMS = {
 }
 
 
+# Commit number: the arm its 0.2 mm move is of; commit 12 regenerates every spec.
+MOVES = {3: "ur5e", 6: "panda_nohand_kinematic", 9: "lite6_kinematic", 14: "scene"}
+MOVES |= {17: "ur5e", 20: "scene"}
+REGENERATE = 12
+
+
 def damp(joint: int) -> Callable[[mujoco.MjSpec], None]:
     def edit(spec: mujoco.MjSpec) -> None:
         spec.joints[joint].damping = spec.joints[joint].damping + 1.0
 
     return edit
+
+
+def regenerate(repo: Path) -> None:
+    """``kinematics init --force`` on every arm."""
+    for name, (arm, _) in ARMS.items():
+        command = ["init", f"models/{name}.xml", "--ee", arm.end_effector, "--force"]
+        assert kinematics(repo, *command) == 0
+    assert kinematics(repo, "init", SCENE_MJCF, "--ee", SCENE_EE, "--force") == 0
 
 
 def twenty_commits(repo: Path) -> dict[str, list[str]]:
@@ -54,31 +68,32 @@ def twenty_commits(repo: Path) -> dict[str, list[str]]:
     assert kinematics(repo, "init", SCENE_MJCF, "--ee", SCENE_EE) == 0
     commit(repo, "Add four arms", "c1")
     listed = {name: ["Add four arms"] for name in [*ARMS, "scene"]}
-    upper = 0.3
+    upper, rgba = 0.3, "0.5 0.5 0.5 1"
     for i in range(2, 21):
-        name = [*ARMS, "scene"][i % 4]
-        if i == 12:
-            for other, (arm, _) in ARMS.items():
-                command = ["init", f"models/{other}.xml", "--ee", arm.end_effector, "--force"]
-                assert kinematics(repo, *command) == 0
-            assert kinematics(repo, "init", SCENE_MJCF, "--ee", SCENE_EE, "--force") == 0
+        name = MOVES.get(i)
+        if i == REGENERATE:
+            regenerate(repo)
             subject = "Regenerate every spec"
-        elif i % 3 == 0 and name == "scene":
+        elif name == "scene":
             upper += 2e-4
-            write_scene(repo, upper=f"{upper:.4f}")
             subject = f"Move the scene's upper arm ({i})"
-            listed[name].append(subject)
-        elif i % 3 == 0:
+        elif name is not None:
             edit_in_place(repo / "models" / f"{name}.xml", shift_body(ARMS[name][1], (0, 0, 2e-4)))
             subject = f"Move {name}'s {ARMS[name][1]} ({i})"
-            listed[name].append(subject)
-        elif i % 3 == 1 and name != "scene":
-            edit_in_place(repo / "models" / f"{name}.xml", damp(i % 6))
-            subject = f"Damp a joint of {name} ({i})"
+        elif i % 3 == 0:
+            rgba = f"0.{i} 0.1 0.1 1"
+            subject = f"Recolour the scene ({i})"
+        elif i % 3 == 1:
+            other = list(ARMS)[i % 3]
+            edit_in_place(repo / "models" / f"{other}.xml", damp(i % 6))
+            subject = f"Damp a joint of {other} ({i})"
         else:
             (repo / "models" / "NOTES.md").write_text(f"Commit {i}.\n", encoding="utf-8")
             subject = f"Notes ({i})"
+        write_scene(repo, upper=f"{upper:.4f}", rgba=rgba)
         commit(repo, subject, f"c{i}")
+        if name is not None:
+            listed[name].append(subject)
     return listed
 
 

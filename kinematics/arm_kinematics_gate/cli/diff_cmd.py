@@ -199,8 +199,8 @@ def cmd_log(args: argparse.Namespace) -> int:
     else:
         configs = _arms([arm], args.ee)
     repo = Repository.containing()
-    for config in configs:
-        history = kinematic_log(repo, TrackedArm.of(repo, config), rev_range or "HEAD")
+    arms = [TrackedArm.of(repo, config) for config in configs]
+    for history in kinematic_log(repo, arms, rev_range or "HEAD"):
         sys.stdout.write(history_text(history))
     return ExitStatus.OK
 

@@ -107,6 +107,8 @@ def diff_specs(
     Returns:
         The changes, in chain order; empty when the kinematics agree.
     """
+    if reviewed == actual:
+        return ()  # the same chain, value for value (most commits of a history)
     tol = tol or Tolerances()
     changes: list[Change] = []
     if reviewed.model != actual.model:

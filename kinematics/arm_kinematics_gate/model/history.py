@@ -207,70 +207,91 @@ class ArmHistory:
     regenerated: tuple[Commit, ...]
 
 
-def kinematic_log(repo: Repository, arm: TrackedArm, rev_range: str) -> ArmHistory:
-    """The commits of ``rev_range`` that changed ``arm``'s kinematics, oldest first.
+def kinematic_log(
+    repo: Repository, arms: Sequence[TrackedArm], rev_range: str
+) -> tuple[ArmHistory, ...]:
+    """The commits of ``rev_range`` that changed each arm's kinematics, oldest first.
 
-    Each commit's arm is compiled from that commit's tree and compared with the arm as it last
-    loaded before it (its first parent's, unless that did not load). A commit after which the
-    arm does not load is an entry too, once.
+    Each commit's arms are compiled from that commit's tree (one snapshot, moved from commit to
+    commit) and compared with each arm as it last loaded before it (its first parent's, unless
+    that did not load). A commit after which an arm does not load is an entry too, once.
 
     Raises:
         RevisionError: the range names no commits git knows.
     """
     commits = repo.commits(rev_range)
-    entries: list[LogEntry] = []
-    quiet: list[tuple[Commit, Side, Side]] = []
+    walks = [_Walk(arm.config.name) for arm in arms]
     with Snapshot(repo) as snapshot:
-        side = _Sides(snapshot, arm)
-        loaded: dict[str | None, Side | None] = {}  # the arm as it last loaded, by commit
+        sides = _Sides(snapshot, arms)
         for commit in commits:
-            before = side(commit.parent)
-            base = loaded.setdefault(commit.parent, None if isinstance(before, str) else before)
-            after = side(commit.hash)
-            if isinstance(after, str):
-                loaded[commit.hash] = base
-                if after != before:
-                    entries.append(LogEntry(commit, None, after))
-                continue
-            loaded[commit.hash] = after
-            if base is None and after is None:
-                continue
-            diff = compare_arm(arm.config.name, base, after)
-            if diff.changed:
-                entries.append(LogEntry(commit, diff))
-            elif base is not None and after is not None:  # unchanged: on both sides
-                quiet.append((commit, base, after))
-    return ArmHistory(
-        arm.config.name,
-        rev_range,
-        len(commits),
-        tuple(entries),
-        tuple(c for c, old, new in quiet if _touches(old, new)),
-        tuple(c for c, old, new in quiet if _regenerates(old, new)),
-    )
+            before, after = sides(commit.parent), sides(commit.hash)
+            for walk, old, new in zip(walks, before, after, strict=True):
+                walk.step(commit, old, new)
+    return tuple(walk.history(rev_range, len(commits)) for walk in walks)
+
+
+class _Walk:
+    """One arm's way through a history: its entries so far, and the arm as it last loaded."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.entries: list[LogEntry] = []
+        self.quiet: list[tuple[Commit, Side, Side]] = []  # no kinematic change
+        self.loaded: dict[str | None, Side | None] = {}  # by commit
+
+    def step(self, commit: Commit, before: Side | str | None, after: Side | str | None) -> None:
+        """Take ``commit``, given the arm at its parent and after it (a text: why it fails)."""
+        base = self.loaded.setdefault(commit.parent, None if isinstance(before, str) else before)
+        if isinstance(after, str):
+            self.loaded[commit.hash] = base
+            if after != before:
+                self.entries.append(LogEntry(commit, None, after))
+            return
+        self.loaded[commit.hash] = after
+        if base is None and after is None:
+            return
+        diff = compare_arm(self.name, base, after)
+        if diff.changed:
+            self.entries.append(LogEntry(commit, diff))
+        elif base is not None and after is not None:  # unchanged: on both sides
+            self.quiet.append((commit, base, after))
+
+    def history(self, rev_range: str, commits: int) -> ArmHistory:
+        """The walk's result."""
+        return ArmHistory(
+            self.name,
+            rev_range,
+            commits,
+            tuple(self.entries),
+            tuple(c for c, old, new in self.quiet if _touches(old, new)),
+            tuple(c for c, old, new in self.quiet if _regenerates(old, new)),
+        )
 
 
 class _Sides:
-    """The arm at each commit (or why it does not load), each compiled once, in one snapshot."""
+    """The arms at each commit (or why one does not load), compiled once, in one snapshot."""
 
-    def __init__(self, snapshot: Snapshot, arm: TrackedArm) -> None:
+    def __init__(self, snapshot: Snapshot, arms: Sequence[TrackedArm]) -> None:
         self.snapshot = snapshot
-        self.arm = arm
-        self.found: dict[str, Side | str | None] = {}
+        self.arms = arms
+        self.found: dict[str, tuple[Side | str | None, ...]] = {}
 
-    def __call__(self, commit: str | None) -> Side | str | None:
-        """The arm at ``commit`` (None: absent there, or no commit); a text: why it fails."""
+    def __call__(self, commit: str | None) -> tuple[Side | str | None, ...]:
+        """Each arm at ``commit`` (None: absent there, or no commit); a text: why it fails."""
         if commit is None:
-            return None
+            return (None,) * len(self.arms)
         if commit not in self.found:
             # A log entry names its commit: the files go by their paths alone.
             tree = self.snapshot.checkout(commit, "")
-            try:
-                with self.snapshot.naming():
-                    self.found[commit] = self.arm.side(tree, lambda p: self.snapshot.name(str(p)))
-            except KinematicsError as exc:
-                self.found[commit] = str(exc)
+            self.found[commit] = tuple(self._side(arm, tree) for arm in self.arms)
         return self.found[commit]
+
+    def _side(self, arm: TrackedArm, tree: Path) -> Side | str | None:
+        try:
+            with self.snapshot.naming():
+                return arm.side(tree, lambda p: self.snapshot.name(str(p)))
+        except KinematicsError as exc:
+            return str(exc)
 
 
 def _touches(old: Side, new: Side) -> bool:
