@@ -201,15 +201,10 @@ def _analytic_floors(run: BenchRun, group: str, name: str) -> list[Floor]:
 def _analytic_against(
     run: BenchRun, analytic: BenchRow, row: str, claim: str, *, faster: bool
 ) -> Floor:
-    """The analytic row against another row of its group, solving every pose.
+    """The analytic row against the row named ``row`` of its group, solving every pose.
 
-    Args:
-        run: the run.
-        analytic: the analytic row.
-        row: the other row's name.
-        claim: the floor's claim.
-        faster: the floor is analytic at least :data:`ANALYTIC_FLOOR` times faster than the
-            row; else at most :data:`ANALYTIC_OVERHEAD` times the row's time.
+    With ``faster`` the floor is analytic at least :data:`ANALYTIC_FLOOR` times faster than
+    that row, else at most :data:`ANALYTIC_OVERHEAD` times its time.
     """
     other = run.find(analytic.group, row)
     if other is None:
@@ -343,21 +338,19 @@ def growth_table(run: BenchRun) -> tuple[list[float], dict[str, dict[float, Benc
 def _growth(run: BenchRun) -> str:
     tolerances, series = growth_table(run)
     header = [f"{t:.0e} m" for t in tolerances]
-    table = []
-    for name, rows in series.items():
-        cells = [name]
-        for t in tolerances:
-            row = rows.get(t)
-            cells.append(
-                DASH if row is None else f"{duration(row.median_s)} ({percent(row.success_rate)})"
-            )
-        table.append(cells)
+    table = [
+        [name, *(_growth_cell(rows.get(t)) for t in tolerances)] for name, rows in series.items()
+    ]
     return (
         "## Time per target against the tolerance\n\n"
         "The sampled position targets solved to each tolerance (median time per target, and "
         "the share solved); the chart plots the same figures.\n\n"
         + markdown_table(["solver", *header], table)
     )
+
+
+def _growth_cell(row: BenchRow | None) -> str:
+    return DASH if row is None else f"{duration(row.median_s)} ({percent(row.success_rate)})"
 
 
 def _skipped(run: BenchRun) -> str:

@@ -17,11 +17,7 @@ from arm_kinematics_gate.transforms import axis_angle_matrix, homogeneous, quat_
 
 
 class HandFK:
-    """Forward kinematics of one spec, with its fixed transforms computed once.
-
-    Args:
-        spec: the chain.
-    """
+    """Forward kinematics of one spec (the chain), with its fixed transforms computed once."""
 
     def __init__(self, spec: KinematicSpec) -> None:
         self.spec = spec

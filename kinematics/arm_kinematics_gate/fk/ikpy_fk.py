@@ -96,11 +96,8 @@ def _link(
         # which still represents the rotation exactly. Any other warning still surfaces.
         warnings.filterwarnings("ignore", message="Gimbal lock detected", category=UserWarning)
         rpy = Rotation.from_matrix(origin[:3, :3]).as_euler("xyz")
-    joint_type = (
-        "fixed"
-        if rotation is None and translation is None
-        else ("revolute" if rotation is not None else "prismatic")
-    )
+    moves = rotation is not None or translation is not None
+    joint_type = ("revolute" if rotation is not None else "prismatic") if moves else "fixed"
     from ikpy.link import URDFLink  # imported by IkpyArm through the guard already
 
     return URDFLink(

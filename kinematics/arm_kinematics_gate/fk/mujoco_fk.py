@@ -19,7 +19,7 @@ from arm_kinematics_gate.model.extract import (
     model_name,
     resolve_end_effector,
 )
-from arm_kinematics_gate.model.types import FrameKind, JointType, KinematicSpec
+from arm_kinematics_gate.model.types import FrameKind, Joint, JointType, KinematicSpec
 
 _MJ_TYPES = {
     JointType.HINGE: mujoco.mjtJoint.mjJNT_HINGE,
@@ -42,31 +42,10 @@ class MujocoArm:
     def __init__(self, model: mujoco.MjModel, spec: KinematicSpec) -> None:
         self.model = model
         self.spec = spec
-        ids, qpos, dofs = [], [], []
-        for joint in spec.joints:
-            jid = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
-            if jid < 0:
-                valid = listed(
-                    element_name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
-                )
-                raise SpecMismatchError(
-                    spec.model,
-                    model_name(model),
-                    f"joint {joint.name!r} is not in the model (its joints: {valid})",
-                )
-            if model.jnt_type[jid] != _MJ_TYPES[joint.type]:
-                raise SpecMismatchError(
-                    spec.model,
-                    model_name(model),
-                    f"joint {joint.name!r} is a {joint.type.value} in the spec "
-                    "but not in the model",
-                )
-            ids.append(jid)
-            qpos.append(int(model.jnt_qposadr[jid]))
-            dofs.append(int(model.jnt_dofadr[jid]))
+        ids = [_joint_id(model, spec, joint) for joint in spec.joints]
         self._joint_ids = np.array(ids)
-        self._qpos: np.ndarray | slice = _as_slice(qpos)
-        self._dofs: np.ndarray | slice = _as_slice(dofs)
+        self._qpos: np.ndarray | slice = _as_slice([int(model.jnt_qposadr[j]) for j in ids])
+        self._dofs: np.ndarray | slice = _as_slice([int(model.jnt_dofadr[j]) for j in ids])
         kind, self._ee = resolve_end_effector(
             model, f"{spec.end_effector_kind}:{spec.end_effector}"
         )
@@ -74,11 +53,12 @@ class MujocoArm:
         # This arm's own evaluator: every public method sets q on it and reads it back.
         self._lin = self.linearisation()
 
-    def _kinematics(self, q: np.ndarray) -> None:
-        self._lin.kinematics(q)
+    def _at(self, q: npt.ArrayLike) -> None:
+        """Set the evaluator to one configuration q (n,) [rad or m], validated here."""
+        self._lin.kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
 
     def _pose(self, out: np.ndarray | None = None) -> np.ndarray:
-        """The end-effector pose of the last ``_kinematics``, into ``out`` (4, 4) if given."""
+        """The end-effector pose of the last configuration set, into ``out`` (4, 4) if given."""
         if out is None:
             out = np.zeros((4, 4))
             out[3, 3] = 1.0
@@ -97,18 +77,18 @@ class MujocoArm:
         """
         arr = self.spec.check_q(q)
         if arr.ndim == 1:  # one configuration: no batch to allocate and loop over
-            self._kinematics(arr)
+            self._lin.kinematics(arr)
             return self._pose()
         poses = np.zeros((arr.shape[0], 4, 4))
         poses[:, 3, 3] = 1.0
         for i, row in enumerate(arr):
-            self._kinematics(row)
+            self._lin.kinematics(row)
             self._pose(poses[i])
         return poses
 
     def position(self, q: npt.ArrayLike) -> np.ndarray:
         """(3,) end-effector position [m] for one configuration q (n,)."""
-        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        self._at(q)
         return self._lin.position.copy()
 
     def jacobian(self, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -121,7 +101,7 @@ class MujocoArm:
             The (4, 4) pose and the (6, n) Jacobian: rows 0-2 linear velocity [m/unit],
             rows 3-5 angular velocity [rad/unit], both in the world frame.
         """
-        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        self._at(q)
         self._lin.jacobian_at_pose(angular=True)
         return self._pose(), self._lin.jacobian.copy()
 
@@ -138,7 +118,7 @@ class MujocoArm:
         Returns:
             (n, 3) anchor points [m] and (n, 3) unit axes.
         """
-        self._kinematics(self.spec.check_q(q).reshape(self.spec.n_joints))
+        self._at(q)
         ids = self._joint_ids
         data = self._lin.data
         return data.xanchor[ids].copy(), data.xaxis[ids].copy()
@@ -206,6 +186,23 @@ class Linearisation:
         self._jac(model, data, self._linear, self._angular if angular else None, self._ee)
         if self._full is not None:
             np.take(self._full, self._dofs, axis=1, out=self.jacobian)
+
+
+def _joint_id(model: mujoco.MjModel, spec: KinematicSpec, joint: Joint) -> int:
+    """The model's id of a spec joint.
+
+    Raises:
+        SpecMismatchError: the model has no joint of that name, or one of another type.
+    """
+    jid = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, joint.name)
+    if jid < 0:
+        valid = listed(element_name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt))
+        problem = f"joint {joint.name!r} is not in the model (its joints: {valid})"
+    elif model.jnt_type[jid] != _MJ_TYPES[joint.type]:
+        problem = f"joint {joint.name!r} is a {joint.type.value} in the spec but not in the model"
+    else:
+        return jid
+    raise SpecMismatchError(spec.model, model_name(model), problem)
 
 
 def _as_slice(indices: list[int]) -> np.ndarray | slice:

@@ -184,17 +184,14 @@ def _body_frame(model: mujoco.MjModel, body: int, source: str | Path | None) -> 
                 supported=[t.value for t in JointType],
                 source=source,
             )
-        limits = None
-        if model.jnt_limited[jid]:
-            lo, hi = (float(v) for v in model.jnt_range[jid])
-            limits = (lo, hi)
+        lo, hi = (float(v) for v in model.jnt_range[jid])
         joints.append(
             Joint(
                 name=jname,
                 type=_JOINT_TYPES[jtype],
                 axis=vec3(model.jnt_axis[jid]),
                 anchor=vec3(model.jnt_pos[jid]),
-                range=limits,
+                range=(lo, hi) if model.jnt_limited[jid] else None,
                 reference=float(model.qpos0[model.jnt_qposadr[jid]]),
             )
         )

@@ -294,60 +294,46 @@ class _Reader(FieldReader):
             raise self.fail(where, "not a proper rotation matrix (R R^T = I, det R = 1)")
         return tuple((float(a), float(b), float(c)) for a, b, c in matrix)
 
+    def entry(self, raw: Any, kind: str, index: int, keys: set[str]) -> tuple[str, str]:
+        """An entry's name and where it is (``kind[index] 'name'``), its fields checked."""
+        name = self.name(raw, f"{kind}[{index}]")
+        where = f"{kind}[{index}] {name!r}"
+        self.known(raw, {"name", *keys}, where)
+        return name, where
+
+    def steps(self, raw: Mapping[str, Any], where: str) -> tuple[float, float]:
+        """A path's or region's spacing [m] and largest step [deg], or their defaults."""
+        return (
+            self.positive(raw, "spacing", where, DEFAULT_SPACING),
+            self.positive(raw, "max_step_deg", where, DEFAULT_MAX_STEP_DEG),
+        )
+
     def target(self, raw: Any, index: int) -> TaskTarget:
-        where = f"target[{index}]"
-        name = self.name(raw, where)
-        where = f"target[{index}] {name!r}"
-        self.known(raw, {"name", "position", "rotation"}, where)
+        name, where = self.entry(raw, "target", index, {"position", "rotation"})
         rotation = (
             self.rotation(raw["rotation"], f"{where}.rotation") if "rotation" in raw else None
         )
         return TaskTarget(name, self.vec3(raw, "position", where), rotation)
 
     def grid(self, raw: Any, index: int, default_tolerance: float) -> TaskGrid:
-        where = f"grid[{index}]"
-        name = self.name(raw, where)
-        where = f"grid[{index}] {name!r}"
-        self.known(raw, {"name", "x", "y", "z", "tolerance"}, where)
-        return TaskGrid(
-            name,
-            self.axis(raw, "x", where),
-            self.axis(raw, "y", where),
-            self.axis(raw, "z", where),
-            self.positive(raw, "tolerance", where, default_tolerance),
-        )
+        name, where = self.entry(raw, "grid", index, {"x", "y", "z", "tolerance"})
+        x, y, z = (self.axis(raw, key, where) for key in "xyz")
+        return TaskGrid(name, x, y, z, self.positive(raw, "tolerance", where, default_tolerance))
 
     def path(self, raw: Any, index: int) -> TaskPath:
-        where = f"path[{index}]"
-        name = self.name(raw, where)
-        where = f"path[{index}] {name!r}"
-        self.known(raw, {"name", "start", "end", "spacing", "max_step_deg"}, where)
+        name, where = self.entry(raw, "path", index, {"start", "end", "spacing", "max_step_deg"})
         start, end = self.vec3(raw, "start", where), self.vec3(raw, "end", where)
         if start == end:
             raise self.fail(where, "start and end are the same point")
-        return TaskPath(
-            name,
-            start,
-            end,
-            self.positive(raw, "spacing", where, DEFAULT_SPACING),
-            self.positive(raw, "max_step_deg", where, DEFAULT_MAX_STEP_DEG),
-        )
+        return TaskPath(name, start, end, *self.steps(raw, where))
 
     def region(self, raw: Any, index: int) -> TaskRegion:
-        where = f"region[{index}]"
-        name = self.name(raw, where)
-        where = f"region[{index}] {name!r}"
-        self.known(raw, {"name", "lower", "upper", "spacing", "max_step_deg"}, where)
+        keys = {"lower", "upper", "spacing", "max_step_deg"}
+        name, where = self.entry(raw, "region", index, keys)
         lower, upper = self.vec3(raw, "lower", where), self.vec3(raw, "upper", where)
         if not all(lo < hi for lo, hi in zip(lower, upper, strict=True)):
             raise self.fail(where, f"lower {list(lower)} is not below upper {list(upper)}")
-        return TaskRegion(
-            name,
-            lower,
-            upper,
-            self.positive(raw, "spacing", where, DEFAULT_SPACING),
-            self.positive(raw, "max_step_deg", where, DEFAULT_MAX_STEP_DEG),
-        )
+        return TaskRegion(name, lower, upper, *self.steps(raw, where))
 
 
 def describe_task(spec_path: str | Path) -> str:

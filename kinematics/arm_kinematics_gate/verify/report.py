@@ -105,14 +105,10 @@ def render_verify_report(
         for plot in plots:
             lines += ["", f"![{plot.caption}]({plot.file})", "", f"*{plot.caption}*"]
     if benchmark is not None:
-        lines += [
-            "",
-            "## Benchmark",
-            "",
-            "From this folder's benchmark report (written by `kinematics bench`, not by this run):",
-            "",
-            *_demote_headings(benchmark),
-        ]
+        source = (
+            "From this folder's benchmark report (written by `kinematics bench`, not by this run):"
+        )
+        lines += ["", "## Benchmark", "", source, "", *_demote_headings(benchmark)]
     lines += ["", "## All checks"]
     for file in dict.fromkeys(c.file for c in checks):
         lines += ["", *_check_table(file, [c for c in checks if c.file == file])]
@@ -123,14 +119,9 @@ def _head(run: VerifyRun) -> list[str]:
     """The title, the verdict with the counts, the summary table and how to reproduce."""
     result = run.suite.result
     verdict = "PASSED" if run.status == ExitStatus.OK else "FAILED"
+    # In Outcome's order, each as the report words it ("errors", not "error").
     counts = ", ".join(
-        f"{result.count(o)} {word}"
-        for o, word in (
-            (Outcome.PASSED, "passed"),
-            (Outcome.FAILED, "failed"),
-            (Outcome.ERROR, "errors"),
-            (Outcome.SKIPPED, "skipped"),
-        )
+        f"{result.count(o)} {'errors' if o is Outcome.ERROR else o.value}" for o in Outcome
     )
     title = f"# Kinematics verification: `{run.mjcf.name}`"
     if run.spec_extracted:

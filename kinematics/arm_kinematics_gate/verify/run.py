@@ -150,18 +150,10 @@ def _gated_arm(request: VerifyRequest, out: Path) -> tuple[Arm, ArmConfig]:
 
 def _plots(arm: Arm, checks: Sequence[Check], stem: str) -> list[tuple[Plot, bytes]]:
     """The report's PNGs: the chain, and the joint path the jump test recorded (if any)."""
-    plots = [
-        (
-            Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range"),
-            png_bytes(chain_figure(arm, sample_pose(arm.spec))),
-        )
-    ]
+    chain = Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range")
+    plots = [(chain, png_bytes(chain_figure(arm, sample_pose(arm.spec))))]
     path = recorded_path(checks, arm.spec.n_joints)
     if path is not None:
-        plots.append(
-            (
-                Plot(f"{stem}-jump-path.png", "joint values along the jump-test path"),
-                png_bytes(joint_path_figure(path, arm.spec)),
-            )
-        )
+        jump = Plot(f"{stem}-jump-path.png", "joint values along the jump-test path")
+        plots.append((jump, png_bytes(joint_path_figure(path, arm.spec))))
     return plots
