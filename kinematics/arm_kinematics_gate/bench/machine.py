@@ -74,14 +74,10 @@ def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
     """
     ours: dict[str, Any] = machine_info.get(MACHINE_KEY) or {}
     cpu_info: dict[str, Any] = machine_info.get("cpu") or {}
-    python = " ".join(
-        str(machine_info[k])
-        for k in ("python_implementation", "python_version")
-        if k in machine_info
-    )
-    system = " ".join(
-        str(machine_info[k]) for k in ("system", "release", "machine") if k in machine_info
-    )
+
+    def joined(*keys: str) -> str:
+        return " ".join(str(machine_info[k]) for k in keys if k in machine_info)
+
     cores = ours.get("cores", cpu_info.get("count"))
     load = ours.get("load_average")
     return MachineInfo(
@@ -89,8 +85,10 @@ def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
             ours.get("cpu") or cpu_info.get("brand_raw") or machine_info.get("processor") or UNKNOWN
         ),
         cores=int(cores) if isinstance(cores, int | float) else None,
-        python=str(ours.get("python") or python or UNKNOWN),
-        system=str(ours.get("system") or system or UNKNOWN),
+        python=str(
+            ours.get("python") or joined("python_implementation", "python_version") or UNKNOWN
+        ),
+        system=str(ours.get("system") or joined("system", "release", "machine") or UNKNOWN),
         blas=str(ours.get("blas") or UNKNOWN),
         versions={str(k): str(v) for k, v in (ours.get("versions") or {}).items()},
         load_average=float(load) if isinstance(load, int | float) else None,

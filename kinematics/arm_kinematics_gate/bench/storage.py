@@ -53,13 +53,11 @@ def resolve_run(ref: str, storage: Path) -> Path:
             saved runs, or the matching ones).
     """
     path = Path(ref)
-    if path.suffix == ".json" or path.is_file():
-        if path.is_file():
-            return path
-        raise BenchmarkRunError(
-            ref, "no such file; saved runs", _labels(saved_runs(storage), storage)
-        )
+    if path.is_file():
+        return path
     saved = saved_runs(storage)
+    if path.suffix == ".json":
+        raise BenchmarkRunError(ref, "no such file; saved runs", _labels(saved, storage))
     matches = [p for p in saved if _matches(p, ref)]
     if len(matches) == 1:
         return matches[0]

@@ -24,13 +24,7 @@ class HandFK:
         self._fixed = [homogeneous(quat_to_matrix(f.rotation), f.translation) for f in spec.frames]
 
     def forward(self, q: npt.ArrayLike) -> np.ndarray:
-        """End-effector pose in the world frame.
-
-        Args:
-            q: (n,) or (N, n) joint values [rad or m].
-
-        Returns:
-            (4, 4) or (N, 4, 4) homogeneous transforms [m].
+        """World pose (4, 4) [m] of the end effector at q (n,) [rad or m]; (N, 4, 4) at (N, n).
 
         Raises:
             JointVectorError: wrong length or non-finite values.

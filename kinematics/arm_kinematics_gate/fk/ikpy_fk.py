@@ -75,7 +75,7 @@ class IkpyArm:
         return arr[1 : 1 + self.spec.n_joints] + self._reference
 
     def forward(self, q: npt.ArrayLike) -> np.ndarray:
-        """End-effector pose (4, 4) [m] for joint values q (n,), or (N, 4, 4) for (N, n)."""
+        """World pose (4, 4) [m] of the end effector at q (n,) [rad or m]; (N, 4, 4) at (N, n)."""
         arr = self.spec.check_q(q)
         poses = np.array(
             [self.chain.forward_kinematics(self.to_full(row)) for row in np.atleast_2d(arr)]

@@ -67,14 +67,7 @@ class MujocoArm:
         return out
 
     def forward(self, q: npt.ArrayLike) -> np.ndarray:
-        """End-effector pose in the world frame.
-
-        Args:
-            q: (n,) or (N, n) joint values [rad or m].
-
-        Returns:
-            (4, 4) or (N, 4, 4) homogeneous transforms [m].
-        """
+        """World pose (4, 4) [m] of the end effector at q (n,) [rad or m]; (N, 4, 4) at (N, n)."""
         arr = self.spec.check_q(q)
         if arr.ndim == 1:  # one configuration: no batch to allocate and loop over
             self._lin.kinematics(arr)
@@ -155,13 +148,12 @@ class Linearisation:
         self.position = (data.site_xpos if is_site else data.xpos)[ee]
         self.rotation = (data.site_xmat if is_site else data.xmat)[ee]
         self._jac = mujoco.mj_jacSite if is_site else mujoco.mj_jacBody
-        n = len(range(model.nv)[dofs]) if isinstance(dofs, slice) else len(dofs)
-        self.jacobian = np.zeros((6, n))
+        self._dofs = np.arange(model.nv)[dofs]
+        self.jacobian = np.zeros((6, len(self._dofs)))
         # MuJoCo writes (3, nv) blocks: straight into the buffer when the chain's dofs are all
         # of them (the usual bare arm), else into a full-width one gathered after each update.
         direct = isinstance(dofs, slice) and range(model.nv)[dofs] == range(model.nv)
         self._full = None if direct else np.zeros((6, model.nv))
-        self._dofs = np.arange(model.nv)[dofs]
         out = self.jacobian if self._full is None else self._full
         self._linear, self._angular = out[:3], out[3:]  # MuJoCo's jacp and jacr blocks
 

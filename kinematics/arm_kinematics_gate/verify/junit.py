@@ -81,8 +81,9 @@ class Check:
 
     @property
     def figures(self) -> tuple[tuple[str, str], ...]:
-        """The measured figures: every property except the description and example count."""
-        return tuple((k, v) for k, v in self.properties if k not in (DESCRIPTION, EXAMPLES))
+        """The measured figures: every property but the description, example count and jump path."""
+        not_figures = (DESCRIPTION, EXAMPLES, JUMP_PATH_PROPERTY)
+        return tuple((k, v) for k, v in self.properties if k not in not_figures)
 
     def get(self, name: str) -> str | None:
         """The last value recorded for property ``name``, or None."""

@@ -78,9 +78,7 @@ def joint_path_figure(path_q: npt.ArrayLike, spec: KinematicSpec) -> Figure:
     Returns:
         The figure; hinges are drawn in degrees, slides in millimetres.
     """
-    q = spec.check_q(path_q)
-    if q.ndim != 2:
-        q = q.reshape(1, -1)
+    q = np.atleast_2d(spec.check_q(path_q))
     fig = Figure(figsize=(8.0, 4.5), dpi=DPI)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()

@@ -19,7 +19,7 @@ from arm_kinematics_gate.bench.machine import installed_version
 from arm_kinematics_gate.checks.profiles import Profile
 from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.status import ExitStatus
-from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, Check, Outcome
+from arm_kinematics_gate.verify.junit import Check, Outcome
 from arm_kinematics_gate.verify.suite import SuiteOptions, SuiteRun
 
 # Failure texts longer than this keep only their end, where pytest puts the assertion and
@@ -203,7 +203,6 @@ def _figures(checks: Sequence[Check], profile: Profile) -> list[str]:
         f"| `{name}` | {_value(value)} | `{check.name}` |"
         for check in checks
         for name, value in check.figures
-        if name != JUMP_PATH_PROPERTY
     ]
     property_tests = [c for c in checks if c.examples is not None]
     examples = sum(c.examples or 0 for c in property_tests)
@@ -226,7 +225,7 @@ def _check_table(file: str, checks: Sequence[Check]) -> list[str]:
         if c.outcome is not Outcome.PASSED and c.message:
             text += f"<br>{c.message.splitlines()[0]}"
         figures = [f"{c.examples} examples"] if c.examples is not None else []
-        figures += [f"{k} = {_value(v)}" for k, v in c.figures if k != JUMP_PATH_PROPERTY]
+        figures += [f"{k} = {_value(v)}" for k, v in c.figures]
         rows.append(
             f"| {_RESULT[c.outcome]} | {_cell(text)} | {_cell('; '.join(figures))} "
             f"| {c.duration_s:.2f} |"

@@ -16,16 +16,14 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import pytest
+
 from arm_kinematics_gate.checks.plugin import CHECKS_DIR
 from arm_kinematics_gate.checks.profiles import PROFILE_VARIABLE, Profile
 from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import SuiteRunError
 from arm_kinematics_gate.verify.junit import SuiteResult, parse_junit
-
-# pytest's exit statuses: 0 all passed, 1 some test failed; anything else means no verdict.
-PYTEST_PASSED = 0
-PYTEST_FAILED = 1
 
 
 @dataclass(frozen=True)
@@ -99,7 +97,8 @@ def run_suite(*, arm: ArmConfig, options: SuiteOptions) -> SuiteRun:
         command = pytest_command(arm=arm, junit=junit, options=options, ini_folder=Path(tmp))
         proc = subprocess.run(command, env=env, capture_output=True, text=True, check=False)
         lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.strip()]
-        if proc.returncode not in (PYTEST_PASSED, PYTEST_FAILED) or not junit.is_file():
+        verdict = proc.returncode in (pytest.ExitCode.OK, pytest.ExitCode.TESTS_FAILED)
+        if not verdict or not junit.is_file():
             tail = " | ".join(lines[-3:]) or "no output"
             raise SuiteRunError(f"pytest exited with status {proc.returncode}: {tail}")
         result = parse_junit(junit)

@@ -40,12 +40,7 @@ from arm_kinematics_gate.checks.solvers import analytic_or_skip
 from arm_kinematics_gate.ik import AnalyticSolver, IKResult, Target
 from arm_kinematics_gate.model.task import TaskTarget
 
-SET_ROWS = (
-    ANALYTIC_ROW,
-    ANALYTIC_ROW + BATCHED_SUFFIX,
-    EAIK_ROW,
-    EAIK_ROW + BATCHED_SUFFIX,
-)
+SET_ROWS = (ANALYTIC_ROW, ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW, EAIK_ROW + BATCHED_SUFFIX)
 
 
 def bare_calls(solver: AnalyticSolver, poses: Sequence[np.ndarray]) -> list[Any]:
