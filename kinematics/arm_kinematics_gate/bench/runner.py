@@ -11,7 +11,7 @@ when a benchmark fails.
 from __future__ import annotations
 
 import shutil
-import subprocess
+import sys
 import tempfile
 from dataclasses import dataclass
 from enum import StrEnum
@@ -25,6 +25,7 @@ from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import OutputError
 from arm_kinematics_gate.files import ensure_dir, write_atomic
+from arm_kinematics_gate.progress import Progress, run_watched
 
 SUITE = Path(__file__).resolve().parent / "suite"
 STORAGE_NAME = "benchmarks"
@@ -160,8 +161,12 @@ def run_benchmarks(
     *,
     save: str | None = None,
     keyword: str | None = None,
+    progress: Progress | None = None,
 ) -> BenchOutcome:
     """Run the benchmark suite on one arm and write its report files into ``output_dir``.
+
+    With ``progress`` the run's output is held and printed when it ends, so that it does not
+    interleave with the progress shown.
 
     Args:
         arm: the arm to time (the report files are ``benchmark-<its name>.*``).
@@ -169,6 +174,7 @@ def run_benchmarks(
         timing: timing options (see :meth:`Timing.for_mode`).
         save: also keep the run in pytest-benchmark's storage under this name.
         keyword: run only the benchmarks matching this pytest ``-k`` expression.
+        progress: where to show the benchmarks' progress (done / all, the row being timed).
 
     Raises:
         BenchmarkOptionError: a ``save`` name that is not a portable file name.
@@ -187,7 +193,11 @@ def run_benchmarks(
     raw = tmp / paths.json.name
     try:
         command = pytest_command(arm, raw, timing, storage, tmp, save=save, keyword=keyword)
-        status = subprocess.run(command, env=child_pytest_env(), check=False).returncode
+        child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
+        # Held while the progress showed: printed now (empty when not held).
+        sys.stdout.write(child.stdout or "")
+        sys.stderr.write(child.stderr or "")
+        status = child.returncode
         added = tuple(sorted(set(saved_runs(storage)) - before))
         if status != 0:
             # pytest-benchmark saves even when checks fail; a failed run must not be compared.

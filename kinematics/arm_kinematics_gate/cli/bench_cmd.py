@@ -25,6 +25,7 @@ from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.cli.arms import pyproject_arms
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.files import write_atomic
+from arm_kinematics_gate.progress import Progress
 from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
 
@@ -64,6 +65,13 @@ def add_parser(subcommands: Any) -> None:
     )
     bench.add_argument(
         "-k", metavar="EXPR", help="only benchmarks matching this pytest -k expression"
+    )
+    bench.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help="no progress while the benchmarks run (by default on standard error: a live bar "
+        "on a terminal, else a line per benchmark module and at least one every 10 s)",
     )
     bench.set_defaults(handler=cmd_bench)
     sub = bench.add_subparsers(metavar="SUBCOMMAND")
@@ -138,8 +146,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
     # With no spec nothing is gated: the benchmarks only need the chain (no task table).
     configs = [named] if named is not None else pyproject_arms(Path(PYPROJECT))
     for config in configs:
+        progress = None
+        if not args.quiet:
+            progress = Progress(f"{config.name} benchmarks", sys.stderr, live=sys.stderr.isatty())
         outcome = run_benchmarks(
-            config, Path(args.output_dir), timing, save=args.save, keyword=args.k
+            config, Path(args.output_dir), timing, save=args.save, keyword=args.k, progress=progress
         )
         if outcome.status != 0:
             print(

@@ -55,6 +55,13 @@ def add_parser(subcommands: Any) -> None:
         help="run only the checks matching this pytest -k expression (the report says so)",
     )
     check.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help="no progress while the checks run (by default on standard error: a live bar on "
+        "a terminal, else a line per check module and at least one every 10 s)",
+    )
+    check.add_argument(
         "--output-dir",
         default="reports",
         help="folder of the report, its plots and an extracted spec (default: reports, in the "
@@ -81,6 +88,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
             options=options,
             output_dir=Path(args.output_dir),
             command=shlex.join(["kinematics", *sys.argv[1:]]),
+            progress=None if args.quiet else sys.stderr,
         )
         outcome = verify(request)
         run = outcome.run

@@ -12,6 +12,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import IO
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.runner import bench_paths
@@ -21,6 +22,7 @@ from arm_kinematics_gate.files import ensure_dir, write_atomic
 from arm_kinematics_gate.model.diff import check_same_arm
 from arm_kinematics_gate.model.spec_file import save_spec, spec_header
 from arm_kinematics_gate.model.task import describe_task
+from arm_kinematics_gate.progress import Progress
 from arm_kinematics_gate.verify.junit import Check
 from arm_kinematics_gate.verify.plots import (
     chain_figure,
@@ -46,6 +48,8 @@ class VerifyRequest:
         options: hypothesis profile, pytest-xdist workers, ``-k`` selection.
         output_dir: folder of the report, its plots and an extracted spec.
         command: the command line that asked for it (the report's "Reproduce").
+        progress: where to show the checks' progress while they run (a live bar when it is a
+            terminal, else log lines), or None for no progress.
     """
 
     arm: ArmConfig
@@ -53,6 +57,7 @@ class VerifyRequest:
     options: SuiteOptions = field(default_factory=SuiteOptions)
     output_dir: Path = Path("reports")
     command: str = "kinematics verify"
+    progress: IO[str] | None = None
 
 
 @dataclass(frozen=True)
@@ -93,7 +98,10 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
     out = ensure_dir(request.output_dir)
     arm, gated = _gated_arm(request, out)
     assert gated.spec is not None  # the checks always run against a spec
-    suite = run_suite(arm=gated, options=request.options)
+    progress = None
+    if request.progress is not None:
+        progress = Progress(request.arm.name, request.progress, live=request.progress.isatty())
+    suite = run_suite(arm=gated, options=request.options, progress=progress)
     run = VerifyRun(
         mjcf=arm.mjcf,
         spec=arm.spec,

@@ -11,7 +11,6 @@ outcome, failure text, figure, docstring and example count back.
 from __future__ import annotations
 
 import importlib.util
-import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +22,7 @@ from arm_kinematics_gate.checks.profiles import PROFILE_VARIABLE, Profile
 from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import SuiteRunError
+from arm_kinematics_gate.progress import Progress, run_watched
 from arm_kinematics_gate.verify.junit import SuiteResult, parse_junit
 
 
@@ -78,12 +78,15 @@ def pytest_command(
     return tuple(command)
 
 
-def run_suite(*, arm: ArmConfig, options: SuiteOptions) -> SuiteRun:
+def run_suite(
+    *, arm: ArmConfig, options: SuiteOptions, progress: Progress | None = None
+) -> SuiteRun:
     """Run the checks on one arm and read their results.
 
     Args:
         arm: the arm's spec (and MJCF / end effector when they are not the spec's).
         options: profile, workers, selection.
+        progress: where to show the run's progress, or None.
 
     Raises:
         SuiteRunError: pytest-xdist missing for ``-n``, or pytest ended without a verdict
@@ -95,7 +98,7 @@ def run_suite(*, arm: ArmConfig, options: SuiteOptions) -> SuiteRun:
     with tempfile.TemporaryDirectory(prefix="kinematics-verify-") as tmp:
         junit = Path(tmp) / "junit.xml"
         command = pytest_command(arm=arm, junit=junit, options=options, ini_folder=Path(tmp))
-        proc = subprocess.run(command, env=env, capture_output=True, text=True, check=False)
+        proc = run_watched(command, env, progress, capture=True)
         lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.strip()]
         verdict = proc.returncode in (pytest.ExitCode.OK, pytest.ExitCode.TESTS_FAILED)
         if not verdict or not junit.is_file():
