@@ -13,8 +13,13 @@ from hypothesis import given, settings
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.strategies import box_points
-from arm_kinematics_gate.errors import ParameterError, RegionNotFoundError
+from arm_kinematics_gate.errors import (
+    NoStraightSegmentsError,
+    ParameterError,
+    RegionNotFoundError,
+)
 from arm_kinematics_gate.ik import SolverName, make_solver
+from arm_kinematics_gate.model.task import load_task
 from arm_kinematics_gate.trajectory.path import solve_path, straight_line
 from arm_kinematics_gate.trajectory.region import (
     JumpRegion,
@@ -22,7 +27,16 @@ from arm_kinematics_gate.trajectory.region import (
     find_jump_region,
     measure_region,
 )
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS, MenagerieArm
+from tests.arms import (
+    CX4_EE,
+    CX4_MJCF,
+    CX4_TASK,
+    MANIPULATOR,
+    OTHER_ARMS,
+    PUSHER,
+    REACHER,
+    MenagerieArm,
+)
 
 ARMS = (MenagerieArm(CX4_MJCF, CX4_EE), *OTHER_ARMS)
 # A search small enough for tests of its parameters and errors (~50 ms).
@@ -60,13 +74,16 @@ def sample(surveyed: tuple[Arm, JumpRegion]) -> tuple[np.ndarray, np.ndarray, np
     return points, solutions, np.array(walked)
 
 
-def sigma_by_differences(arm: Arm, q: np.ndarray) -> float:
-    """Smallest singular value of the position Jacobian by central differences of the hand FK."""
+def sigma_by_differences(arm: Arm, q: np.ndarray, rank: int = 3) -> float:
+    """The position Jacobian's smallest nonzero singular value by central differences (hand FK).
+
+    ``rank``: how many are nonzero, 2 for a planar tool.
+    """
     n = arm.spec.n_joints
     offsets = DIFFERENCE_STEP * np.eye(n)
     positions = arm.hand.forward(np.concatenate([q + offsets, q - offsets]))[:, :3, 3]
     jac = (positions[:n] - positions[n:]).T / (2 * DIFFERENCE_STEP)
-    return float(np.linalg.svd(jac, compute_uv=False)[-1])
+    return float(np.linalg.svd(jac, compute_uv=False)[rank - 1])
 
 
 def test_every_arm_gets_a_region_above_its_base_and_clear_of_its_axis(
@@ -210,14 +227,14 @@ def test_bad_region_values_raise_a_parameter_error(changes: dict[str, object], n
     assert caught.value.parameter == names
 
 
-PLANAR_ARM = """
-<mujoco model="planar">
+TWO_HINGES = """
+<mujoco model="two_hinges">
   <worldbody>
     <body name="link1">
-      <joint name="j1" type="hinge" axis="0 1 0" range="-1 1"/>
+      <joint name="j1" type="hinge" axis="0 1 0" range="-90 90"/>
       <inertial pos="0 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>
       <body name="link2" pos="0.3 0 0">
-        <joint name="j2" type="hinge" axis="0 1 0" range="-1 1"/>
+        <joint name="j2" type="hinge" axis="{axis}" range="{range}"/>
         <inertial pos="0 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>
         <site name="tip" pos="0.3 0 0"/>
       </body>
@@ -227,11 +244,25 @@ PLANAR_ARM = """
 """
 
 
-def test_an_arm_that_cannot_move_its_tool_in_3d_raises_naming_it() -> None:
-    """Two parallel hinges span a plane only: RegionNotFoundError names the arm and the rank."""
-    arm = Arm.from_model(mujoco.MjModel.from_xml_string(PLANAR_ARM), "tip", mjcf="planar.xml")
-    with pytest.raises(RegionNotFoundError, match=r"planar\.xml \(site 'tip'\).*rank < 3"):
-        find_jump_region(arm, QUICK)
+def two_hinges(j2_axis: str, j2_range: str) -> Arm:
+    """A two-hinge arm whose first axis is y: the second parallel (planar) or not."""
+    xml = TWO_HINGES.replace("{axis}", j2_axis).replace("{range}", j2_range)
+    return Arm.from_model(mujoco.MjModel.from_xml_string(xml), "tip", mjcf="two_hinges.xml")
+
+
+def test_a_planar_arm_gets_a_square_in_its_plane() -> None:
+    """Two parallel hinges move the tool in x-z only: the region is flat in y, square in x-z."""
+    region = find_jump_region(two_hinges("0 1 0", "20 150"), QUICK)
+    assert region.size[1] == 0.0
+    assert region.lower[1] == 0.0
+    assert region.size[0] > 0.0
+    assert region.size[2] == pytest.approx(region.size[0], rel=1e-12)
+
+
+def test_an_arm_whose_tool_moves_on_a_curved_surface_raises_naming_it() -> None:
+    """Two crossed hinges move the tool on a torus: no straight segment, so no region."""
+    with pytest.raises(NoStraightSegmentsError, match=r"two_hinges\.xml \(site 'tip'\).*rank 2"):
+        find_jump_region(two_hinges("0 0 1", "-90 90"), QUICK)
 
 
 def test_an_arm_without_a_region_says_what_was_tried() -> None:
@@ -247,6 +278,7 @@ def test_an_arm_without_a_region_says_what_was_tried() -> None:
         assert part in message
     assert re.search(r"cubes of edge \d\.\d{3}, \d\.\d{3}, .* m \(reach \d\.\d{3} m\)", message)
     assert re.search(r"rejected: \d+ sigma below the floor", message)
+    assert re.search(r"nearest miss: box x \[.*\] m on home q = \[.*\] deg, \d+ survey", message)
 
 
 def test_a_given_box_is_refused_out_of_reach_or_away_from_its_home() -> None:
@@ -267,3 +299,51 @@ def test_box_points_stay_inside_their_box(point: np.ndarray) -> None:
     assert point.shape == (3,)
     assert np.all(point >= [-0.2, 0.1, 0.0])
     assert np.all(point <= [0.3, 0.2, 1e-3])
+
+
+def test_a_given_box_is_used_as_it_is_on_the_home_with_the_highest_floor() -> None:
+    """The CX4's own [[region]]: the region is that box, measured on a home solved inside it."""
+    arm = Arm.load(CX4_MJCF, CX4_EE)
+    table = load_task(CX4_TASK).regions[0]
+    region = find_jump_region(arm, QUICK, box=(table.lower, table.upper))
+    np.testing.assert_array_equal(region.lower, table.lower)
+    np.testing.assert_array_equal(region.upper, table.upper)
+    again = measure_region(arm, region.lower, region.upper, region.home, QUICK)
+    assert again.sigma_min == region.sigma_min
+    with pytest.raises(RegionNotFoundError, match=r"the centre of the box x \[2\.000.*not reached"):
+        find_jump_region(arm, QUICK, box=([2.0, 2.0, 2.0], [2.1, 2.1, 2.1]))
+
+
+# Arms from outside Menagerie and the world axis their tool cannot move along (None: 3-D).
+REAL = {PUSHER: None, REACHER: 2, MANIPULATOR: 1}
+
+
+@pytest.fixture(scope="module", params=list(REAL), ids=lambda case: case.id)
+def real_surveyed(request: pytest.FixtureRequest) -> tuple[Arm, JumpRegion, int | None]:
+    """The one-sided-range pusher and the planar arms, the region of each, its fixed axis."""
+    arm = Arm.load(request.param.mjcf, request.param.end_effector)
+    return arm, find_jump_region(arm), REAL[request.param]
+
+
+def test_real_arms_get_a_region_in_the_axes_their_tool_moves_along(
+    real_surveyed: tuple[Arm, JumpRegion, int | None],
+) -> None:
+    """The pusher a cube, the planar arms a square in their plane, a sample reached in it.
+
+    Points solved from home are reached, 10 % off every limited joint's limits, above the
+    floor by hand-FK differences.
+    """
+    arm, region, fixed = real_surveyed
+    moving = [axis for axis in range(3) if axis != fixed]
+    np.testing.assert_allclose(region.size[moving], region.size[moving[0]], rtol=1e-12)
+    assert fixed is None or region.size[fixed] == 0.0
+    solver = make_solver(SolverName.OURS, arm, continuity=True)
+    limited = np.isfinite(arm.spec.lower) & np.isfinite(arm.spec.upper)
+    lower, upper = arm.spec.lower[limited], arm.spec.upper[limited]
+    rank, rng = 3 if fixed is None else 2, np.random.default_rng(2024)
+    for point in rng.uniform(region.lower, region.upper, size=(SAMPLE_POINTS // 3, 3)):
+        q = solver.solve(point, region.home).q
+        assert np.linalg.norm(arm.mujoco.position(q) - point) <= 1e-6
+        assert np.all(q[limited] >= lower + 0.1 * (upper - lower))
+        assert np.all(q[limited] <= upper - 0.1 * (upper - lower))
+        assert sigma_by_differences(arm, q, rank) >= region.sigma_min - SIGMA_TOLERANCE

@@ -267,6 +267,13 @@ class RegionNotFoundError(KinematicsError):
         super().__init__(f"no well-conditioned jump region for arm {arm}: {tried}")
 
 
+class NoStraightSegmentsError(RegionNotFoundError):
+    """An arm's tool cannot follow straight segments in a box: no region can be found or declared.
+
+    Its tool moves on a curved surface, or in a plane oblique to the world axes.
+    """
+
+
 class ReaderMismatchError(KinematicsError):
     """An independent reader's chain cannot be matched to MuJoCo's (a joint it does not have)."""
 

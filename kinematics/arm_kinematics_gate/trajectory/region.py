@@ -1,13 +1,15 @@
 """A region for the jump check chosen from the arm's own conditioning, and its per-step bound.
 
 Why the bound is a bound. Position-only IK on a straight segment, waypoints ``spacing``
-apart; ``J`` is the (3, n) position Jacobian and ``sigma`` its smallest singular value. The
-minimum-norm joint motion that moves the tool by ``dx`` is ``dq = J^+ dx``, and
-``|J^+ dx| <= |dx| / sigma``. Integrated between two waypoints the joint path is at most
-``spacing / sigma`` long, ``sigma`` the smallest met on the way, and the step (a chord of that
-path) no longer; with ``sigma >= sigma_min`` on every configuration the path visits, a step
-is at most ``spacing / sigma_min`` [rad]: the first-order figure. Our solver's continuity
-mode takes that minimum-norm step from the previous waypoint's solution plus two things:
+apart; ``J`` is the (3, n) position Jacobian, of rank k (3 for a spatial arm, 2 for a planar
+one, whose tool moves in a plane), and ``sigma`` its smallest nonzero singular value. The
+minimum-norm joint motion that moves the tool by ``dx`` (in the directions it can move in) is
+``dq = J^+ dx``, and ``|J^+ dx| <= |dx| / sigma``. Integrated between two waypoints the joint
+path is at most ``spacing / sigma`` long, ``sigma`` the smallest met on the way, and the step
+(a chord of that path) no longer; with ``sigma >= sigma_min`` on every configuration the path
+visits, a step is at most ``spacing / sigma_min`` [rad]: the first-order figure. Our solver's
+continuity mode takes that minimum-norm step from the previous waypoint's solution plus two
+things:
 
 - second-order effects: ``J`` changes within the step; with the limit push off, no step on
   the seven arms of this project's tests exceeded its first-order figure (at the step's
@@ -27,12 +29,18 @@ mode takes that minimum-norm step from the previous waypoint's solution plus two
 How :func:`find_jump_region` chooses the region, every draw from a seeded generator:
 
 1. Draw configurations inside the joint ranges (clear of each limit by twice the limit
-   margin) and rank them by ``sigma``; the arm's scale ("reach") is the farthest tool point
+   margin). The rank of ``J`` over the draws says where the tool moves: in 3-D, or (planar
+   arms) in the same world axes at every draw, the others fixed; a tool that moves on a
+   curved surface cannot follow straight segments, and the search says so. Each draw is
+   settled: moved along its self-motion toward the middle of the ranges, its tool point kept,
+   so that the limit push starts small. The arm's scale ("reach") is the farthest tool point
    from the first joint's anchor among the draws.
-2. A candidate region is a cube centred on a candidate's tool point, the candidate its home
-   configuration. The cube keeps to the arm's side of the base's mounting face and clear of
-   the base axis (the first joint's, when it is a hinge), where a short tool motion can swing
-   the base half a turn.
+2. A candidate region is a cube (a square or an edge in the axes a planar tool moves in)
+   centred on a draw's tool point, the draw its home configuration. The cube keeps to the
+   arm's side of the base's mounting face and clear of the base axis (the first joint's,
+   when it is a hinge), where a short tool motion can swing the base half a turn; its home
+   has room for it, to first order: no joint reaches the limit margin before the tool does
+   the cube's corner (``|J^+| row i`` times the half diagonal within joint i's clearance).
 3. Survey the cube: a grid of points, each solved from home in continuity mode (as the check
    solves a segment's first waypoint), and random segments walked waypoint by waypoint from
    home (as the check does). Every solution must converge, keep the limit margin, have
@@ -40,7 +48,11 @@ How :func:`find_jump_region` chooses the region, every draw from a seeded genera
    solution must lie within the bound's reach of home, ``|q - home| <= (1 + margin)
    |p - p_home| / sigma_min``, or it is on another IK branch.
 4. The region is the candidate with the highest floor at the largest edge any candidate
-   passes, edges shrinking from ``edge`` to ``min_edge`` of the reach.
+   passes, edges shrinking from ``edge`` to ``min_edge`` of the reach, among the ``homes``
+   best-conditioned draws with room for each.
+
+Given a box instead (the arm's own ``[[region]]``), the candidates are its centre solved from
+the best-conditioned draws and settled, each surveyed as in 3 with no floor to reach.
 """
 
 from __future__ import annotations
@@ -56,7 +68,11 @@ import numpy.typing as npt
 from scipy.optimize import lsq_linear
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import ParameterError, RegionNotFoundError
+from arm_kinematics_gate.errors import (
+    NoStraightSegmentsError,
+    ParameterError,
+    RegionNotFoundError,
+)
 from arm_kinematics_gate.ik import OurSolver
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
@@ -64,6 +80,10 @@ from arm_kinematics_gate.trajectory.path import solve_path, straight_line
 
 # Each smaller cube edge tried is this fraction of the previous one.
 _EDGE_SHRINK = 0.8
+# A singular value below this fraction of the largest is a direction the tool cannot move in.
+_RANK_TOLERANCE = 1e-9
+# Rounds of moving a home along its self-motion toward the middle of the ranges.
+_SETTLE_ROUNDS = 3
 # A box's (3,) lowest and highest corners [m].
 _Box = tuple[np.ndarray, np.ndarray]
 
@@ -78,6 +98,7 @@ class Rejection(StrEnum):
     ILL_CONDITIONED = "sigma below the floor"
     PUSHED = "the limit push above its share"
     OTHER_BRANCH = "a solution on another branch"
+    CRAMPED = "no room for the cube before the limit margin"
 
 
 def _require(owner: object, name: str, ok: Callable[[float], bool], requirement: str) -> None:
@@ -173,7 +194,8 @@ class JumpRegion:
         size: (3,) edge lengths of the box [m].
 
     Raises:
-        ParameterError: an empty box, sigma_min or spacing not > 0, push or margin < 0.
+        ParameterError: a box with no extent, sigma_min or spacing not > 0, push or
+            margin < 0.
     """
 
     arm: str
@@ -210,10 +232,7 @@ class JumpRegion:
     @property
     def box(self) -> str:
         """The box as text: ``x [lo, hi] y [lo, hi] z [lo, hi]`` [m]."""
-        return " ".join(
-            f"{axis} [{lo:.3f}, {hi:.3f}]"
-            for axis, lo, hi in zip("xyz", self.lower, self.upper, strict=True)
-        )
+        return _box_text(self.lower, self.upper)
 
     @property
     def statement(self) -> str:
@@ -233,16 +252,23 @@ class JumpRegion:
 
 def _box(lower: npt.ArrayLike, upper: npt.ArrayLike) -> _Box:
     lo, hi = np.asarray(lower, float), np.asarray(upper, float)
-    if lo.shape != (3,) or hi.shape != (3,) or not np.all(lo < hi):
-        raise ParameterError("lower, upper", (lower, upper), "need (3,) corners, lower < upper")
+    # Flat along an axis is a box still: a planar tool's region has no depth.
+    if lo.shape != (3,) or hi.shape != (3,) or not (np.all(lo <= hi) and np.any(lo < hi)):
+        need = "need (3,) corners, lower <= upper, apart along some axis"
+        raise ParameterError("lower, upper", (lower, upper), need)
     return lo, hi
 
 
-def _row_space(arm: Arm, q: npt.ArrayLike) -> tuple[float, np.ndarray]:
-    """Sigma [m/rad] (0 when n < 3) and the (k, n) right singular vectors at q (n,)."""
+def _box_text(lower: np.ndarray, upper: np.ndarray) -> str:
+    return " ".join(
+        f"{axis} [{lo:.3f}, {hi:.3f}]" for axis, lo, hi in zip("xyz", lower, upper, strict=True)
+    )
+
+
+def _svd(arm: Arm, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The position Jacobian's SVD at q (n,): (3, k), (k,) [m/rad], (k, n); k = min(3, n)."""
     _, jac = arm.mujoco.jacobian(q)
-    _, values, rows = np.linalg.svd(jac[:3], full_matrices=False)
-    return (float(values[-1]) if values.size == 3 else 0.0), rows
+    return np.linalg.svd(jac[:3], full_matrices=False)
 
 
 def arm_label(arm: Arm) -> str:
@@ -266,12 +292,80 @@ def _ill_conditioned(sigma: float, floor: float) -> Rejection | None:
     return Rejection.ILL_CONDITIONED if sigma <= 0 or sigma < floor else None
 
 
+def _cramped(room: float, box: _Box) -> Rejection | None:
+    """CRAMPED when the home's room [m] is less than the box's half diagonal."""
+    return Rejection.CRAMPED if room < np.linalg.norm(box[1] - box[0]) / 2 else None
+
+
 def _grid(box: _Box, centre: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
     """(k, 3) grid points of the box [m] and (k,) distances from centre [m], farthest first."""
-    axes = [np.linspace(lo, hi, count) for lo, hi in zip(*box, strict=True)]
+    axes = [np.linspace(lo, hi, count if hi > lo else 1) for lo, hi in zip(*box, strict=True)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
     grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
     return grid, np.linalg.norm(grid - centre, axis=1)
+
+
+def _draw(arm: Arm, search: RegionSearch) -> np.ndarray:
+    """(draws, n) configurations inside the ranges, clear of each limit by twice the margin."""
+    lower, upper = arm.spec.finite_bounds()
+    inset = _inset(arm.spec, 2 * search.limit_margin)
+    rng = np.random.default_rng(search.seed)
+    return rng.uniform(lower + inset, upper - inset, size=(search.draws, arm.spec.n_joints))
+
+
+def _tried(search: RegionSearch) -> str:
+    return f"{search.draws} configurations drawn (seed {search.seed})"
+
+
+@dataclass(frozen=True, eq=False)
+class _Motion:
+    """Where the tool moves: the position Jacobian's rank and the world axes it moves along.
+
+    Attributes:
+        rank: the largest rank over the draws: 3, or fewer for a planar tool.
+        moves: (3,) 1 along each world axis the tool moves along, 0 along the fixed ones.
+    """
+
+    rank: int
+    moves: np.ndarray
+
+    @classmethod
+    def of(cls, arm: Arm, search: RegionSearch, draws: np.ndarray) -> _Motion:
+        """The motion over the draws (k, n).
+
+        Raises:
+            NoStraightSegmentsError: the tool does not move, or moves in fewer than three
+                dimensions that are not the same world axes at every draw (a curved surface,
+                or a plane not normal to a world axis).
+        """
+        spans = []
+        for q in draws:
+            left, values, _ = _svd(arm, q)
+            rank = int(np.count_nonzero(values > _RANK_TOLERANCE * values[0]))
+            spans.append((rank, left[:, :rank]))
+        rank = max(r for r, _ in spans)
+        if rank == 3:
+            return cls(3, np.ones(3))
+        projectors = [u @ u.T for r, u in spans if r == rank]
+        moves = np.round(np.diag(projectors[0]))
+        if rank == 0 or not all(
+            np.allclose(p, np.diag(moves), rtol=0, atol=_RANK_TOLERANCE) for p in projectors
+        ):
+            raise NoStraightSegmentsError(
+                arm_label(arm),
+                f"the position Jacobian has rank {rank} at the {_tried(search)}, spanning "
+                "directions that are not the same world axes at each: the tool cannot follow "
+                "straight segments in an axis-aligned box",
+            )
+        return cls(rank, moves)
+
+    @property
+    def flat(self) -> str:
+        """Nothing for a tool that moves in 3-D; else the world axes its boxes span."""
+        if self.rank == 3:
+            return ""
+        axes = ", ".join(axis for axis, moves in zip("xyz", self.moves, strict=True) if moves)
+        return f" in {axes} (the axes the tool moves along)"
 
 
 @dataclass(frozen=True)
@@ -314,28 +408,83 @@ class _Base:
         if not self.hinge:
             return None
         project = np.eye(3) - np.outer(self.axis, self.axis)  # onto the plane normal to it
-        nearest = lsq_linear(project, project @ self.anchor, bounds=(lower, upper)).x
+        # A flat box's fixed coordinates are no variables of the least-squares problem.
+        free = upper > lower
+        rest = project @ self.anchor - project[:, ~free] @ lower[~free]
+        nearest = lower.copy()
+        nearest[free] = lsq_linear(project[:, free], rest, bounds=(lower[free], upper[free])).x
         gap = np.linalg.norm(project @ (nearest - self.anchor))
         return Rejection.BASE_AXIS if gap < clearance else None
+
+
+@dataclass(frozen=True)
+class _Miss:
+    """A candidate turned down: why, and how many survey solutions it passed first."""
+
+    why: Rejection
+    passed: int = 0
 
 
 class _Surveyor:
     """Solves boxes from a home and judges every solution by the survey's rules."""
 
-    def __init__(self, arm: Arm, search: RegionSearch) -> None:
-        self.arm, self.search, self.label = arm, search, arm_label(arm)
+    def __init__(self, arm: Arm, search: RegionSearch, rank: int) -> None:
+        self.arm, self.search, self.label, self.rank = arm, search, arm_label(arm), rank
         # The check's solver: the push is measured for the gains it uses.
         self.solver = OurSolver(arm, continuity=True)
-        inset = _inset(arm.spec, search.limit_margin)
-        self.lower, self.upper = arm.spec.lower + inset, arm.spec.upper - inset
+        spec = arm.spec
+        inset = _inset(spec, search.limit_margin)
+        self.lower, self.upper = spec.lower + inset, spec.upper - inset
+        # Unlimited joints have no middle to settle toward.
+        self.limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)
+        self.middle = np.mean(spec.finite_bounds(), axis=0)
+
+    def conditioning(self, q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        """Sigma [m/rad], the (rank,) nonzero singular values, their (rank, n) right vectors."""
+        _, values, rows = _svd(self.arm, q)
+        return float(values[self.rank - 1]), values[: self.rank], rows[: self.rank]
 
     def measure(self, q: np.ndarray) -> tuple[float, float]:
         """Sigma [m/rad] and the null-space push per waypoint [rad] at q."""
-        sigma, rows = _row_space(self.arm, q)
+        sigma, _, rows = self.conditioning(q)
         solver = self.solver
         push = solver.limit_gain * solver.repulsion(q)
         null_push = push - rows.T @ (rows @ push)
         return sigma, float(np.linalg.norm(null_push)) / solver.seed_gain
+
+    def settle(self, q: np.ndarray) -> np.ndarray:
+        """q (n,) moved along its self-motion toward the ranges' middle, its tool point kept.
+
+        Only while the limit push at q is above half its share of q's own first-order
+        figure: a home so settled starts the push small, and one that needs none stays put.
+        """
+        point, spec = self.arm.mujoco.position(q), self.arm.spec
+        for _ in range(_SETTLE_ROUNDS):
+            sigma, push = self.measure(q)
+            if not self.pushed(push, 2 * sigma):  # twice the floor: half the share
+                break
+            rows = self.conditioning(q)[2]
+            towards = np.where(self.limited, self.middle - q, 0.0)
+            seed = np.clip(q + towards - rows.T @ (rows @ towards), spec.lower, spec.upper)
+            result = self.solver.solve(point, seed)
+            if not result.converged:
+                break
+            q = result.q
+        return q
+
+    def room(self, q: np.ndarray) -> float:
+        """How far [m] the tool moves from q (n,) before a joint reaches the limit margin.
+
+        To first order: each joint's clearance over the norm of its row of ``J^+`` [rad/m].
+        """
+        sigma, values, rows = self.conditioning(q)
+        if not sigma > 0:
+            return 0.0  # singular: no room in some direction
+        rate = np.linalg.norm(rows.T / values, axis=1)
+        clearance = np.minimum(q - self.lower, self.upper - q)  # inf for unlimited joints
+        return float(
+            np.divide(clearance, rate, out=np.full_like(rate, np.inf), where=rate > 0).min()
+        )
 
     def near_limit(self, q: np.ndarray) -> Rejection | None:
         """NEAR_LIMIT when a joint of q (n,) is within the limit margin of a limit."""
@@ -379,16 +528,16 @@ class _Surveyor:
             start, end = lower + ends * (upper - lower)
             yield from solve_path(self.solver, straight_line(start, end, search.spacing), home)
 
-    def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | Rejection:
+    def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | _Miss:
         """Solve the box's grid from home and walk random segments: the region, or why not.
 
         ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
         """
         grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
-        accepted = []
+        accepted: list[tuple[np.ndarray, float, float]] = []
         for result in self.solutions(home, box, grid):
             if isinstance(judged := self.judge(result, floor), Rejection):
-                return judged
+                return _Miss(judged, len(accepted))
             accepted.append((result.q, *judged))
         solutions, sigmas, pushes = zip(*accepted, strict=True)
         region = JumpRegion(
@@ -403,34 +552,45 @@ class _Surveyor:
             samples=len(solutions),
         )
         on_grid = np.array(solutions[: len(grid)])
-        return self.overpushed(region) or self.off_branch(region, on_grid, distance) or region
+        why = self.overpushed(region) or self.off_branch(region, on_grid, distance)
+        return region if why is None else _Miss(why, len(accepted))
 
 
 @dataclass(frozen=True, eq=False)
+class _Home:
+    """A candidate home: a draw settled, its tool point, sigma [m/rad] and room [m]."""
+
+    q: np.ndarray
+    point: np.ndarray
+    sigma: float
+    room: float
+
+
 class _Draws:
-    """The configurations drawn to rank homes by, and the best-conditioned, best first."""
+    """The draws, best-conditioned first, each settled into a home when first asked for.
 
-    q: np.ndarray  # (k, n) the homes [rad or m]
-    points: np.ndarray  # (k, 3) their tool points [m]
-    sigmas: np.ndarray  # (k,) their sigma [m/rad]
-    best: float  # the best sigma of all the draws [m/rad]
-    reach: float  # the arm's scale: the draws' farthest tool point from the base anchor [m]
-    tried: str  # what was drawn, as messages say it
+    Attributes:
+        q: (k, n) the draws [rad or m], ranked by sigma.
+        best: the best sigma of the draws [m/rad].
+        reach: the arm's scale: the draws' farthest tool point from the base anchor [m].
+    """
 
-    @classmethod
-    def of(cls, arm: Arm, search: RegionSearch, anchor: np.ndarray) -> _Draws:
-        """Draw inside the joint ranges, clear of each limit by twice the limit margin."""
-        spec = arm.spec
-        lower, upper = spec.finite_bounds()
-        inset = _inset(spec, 2 * search.limit_margin)
-        rng = np.random.default_rng(search.seed)
-        draws = rng.uniform(lower + inset, upper - inset, size=(search.draws, spec.n_joints))
-        sigmas = np.array([_row_space(arm, q)[0] for q in draws])
-        points = np.array([arm.mujoco.position(q) for q in draws])
-        ranked = np.argsort(-sigmas, kind="stable")[: search.homes]
-        reach = float(np.max(np.linalg.norm(points - anchor, axis=1)))
-        tried = f"{search.draws} configurations drawn (seed {search.seed})"
-        return cls(draws[ranked], points[ranked], sigmas[ranked], float(sigmas.max()), reach, tried)
+    def __init__(self, surveyor: _Surveyor, draws: np.ndarray, anchor: np.ndarray) -> None:
+        self.surveyor = surveyor
+        sigmas = np.array([surveyor.conditioning(q)[0] for q in draws])
+        self.q, self.best = draws[np.argsort(-sigmas, kind="stable")], float(sigmas.max())
+        points = np.array([surveyor.arm.mujoco.position(q) for q in draws])
+        self.reach = float(np.max(np.linalg.norm(points - anchor, axis=1)))
+        self._homes: dict[int, _Home] = {}
+
+    def home(self, index: int) -> _Home:
+        """The draw of that rank, settled (once)."""
+        if index not in self._homes:
+            surveyor = self.surveyor
+            q = surveyor.settle(self.q[index])
+            sigma = surveyor.conditioning(q)[0]
+            self._homes[index] = _Home(q, surveyor.arm.mujoco.position(q), sigma, surveyor.room(q))
+        return self._homes[index]
 
 
 def measure_region(
@@ -445,17 +605,20 @@ def measure_region(
     Args:
         arm: the arm.
         lower: (3,) lowest corner [m].
-        upper: (3,) highest corner [m].
+        upper: (3,) highest corner [m] (equal to ``lower`` along axes a planar tool cannot
+            move along).
         home: (n,) configuration the box is solved from [rad or m], its tool point inside
             the box (so the straight line from it to any point of the box stays inside).
-        search: spacing, margins, push share, grid, segments and seed of the survey (the
-            fields that rank homes and size cubes are not used).
+        search: spacing, margins, push share, grid, segments and seed of the survey, and the
+            draws that find the tool's rank (the fields that rank homes and size cubes are
+            not used).
 
     Raises:
         ParameterError: not a box, or home's tool point outside it.
         JointVectorError: home is not a joint vector of the arm inside its limits.
         RegionNotFoundError: a point not reached, or a solution near a limit, singular,
             pushed beyond its share or on another branch.
+        NoStraightSegmentsError: the tool cannot follow straight segments (a subclass).
     """
     search = search or RegionSearch()
     box = _box(lower, upper)
@@ -465,87 +628,160 @@ def measure_region(
         raise ParameterError(
             "home", q.tolist(), f"its tool point {tool.tolist()} is not in the box"
         )
-    found = _Surveyor(arm, search).survey(q, box, 0.0)
-    if isinstance(found, Rejection):
-        raise RegionNotFoundError(arm_label(arm), f"the given box has {found.value}")
+    rank = _Motion.of(arm, search, _draw(arm, search)).rank
+    found = _Surveyor(arm, search, rank).survey(q, box, 0.0)
+    if isinstance(found, _Miss):
+        raise RegionNotFoundError(arm_label(arm), f"the given box has {found.why.value}")
     return found
 
 
-def find_jump_region(arm: Arm, search: RegionSearch | None = None) -> JumpRegion:
+def find_jump_region(
+    arm: Arm,
+    search: RegionSearch | None = None,
+    *,
+    box: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+) -> JumpRegion:
     """Choose the jump check's region for any arm from its own conditioning.
 
     Args:
         arm: the arm.
         search: the search's parameters (defaults: :class:`RegionSearch`).
+        box: (3,) lowest and highest corners [m] of a box to use instead of a cube (the
+            arm's own region): only a home for it is searched.
 
     Returns:
-        The best-conditioned cube at the largest edge any home passes.
+        The best-conditioned cube at the largest edge any home passes; with a box, the box
+        on the home that gives it the highest floor.
 
     Raises:
-        RegionNotFoundError: the tool cannot move in 3-D, or no home passes at any edge (the
-            message names the arm, what was tried and why it failed).
+        ParameterError: the box is not a box.
+        RegionNotFoundError: no home passes at any edge (the message names the arm, what was
+            tried, why it failed and the candidate that came nearest).
+        NoStraightSegmentsError: the tool cannot follow straight segments (a subclass).
     """
     finder = _Finder(arm, search or RegionSearch())
+    if box is not None:
+        given = _box(*box)
+        chosen = finder.choose(finder.centred(given), 0.0)
+        if chosen is not None:
+            return chosen
+        raise finder.not_found(given)
     for edge in finder.edges:
-        if (chosen := finder.choose(edge)) is not None:
+        if (chosen := finder.choose(finder.cubes(edge), finder.needed)) is not None:
             return chosen
     raise finder.not_found()
+
+
+# A home and its box, or why there is none.
+_Candidate = tuple[_Home, _Box] | Rejection
 
 
 class _Finder:
     """One search: its base, surveyor, draws and edges, and the rejections counted so far."""
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
-        self.search, self.base, self.surveyor = search, _Base.of(arm), _Surveyor(arm, search)
-        self.draws = _Draws.of(arm, search, self.base.anchor)
-        if not self.draws.best > 0:
-            raise RegionNotFoundError(
-                self.surveyor.label,
-                f"the position Jacobian has rank < 3 at all {self.draws.tried}: "
-                "the tool cannot move in 3-D",
-            )
+        self.search, self.base = search, _Base.of(arm)
+        draws = _draw(arm, search)
+        self.motion = _Motion.of(arm, search, draws)
+        self.surveyor = _Surveyor(arm, search, self.motion.rank)
+        self.draws = _Draws(self.surveyor, draws, self.base.anchor)
         self.needed = search.keep * self.draws.best
         self.rejections: Counter[Rejection] = Counter()
+        self.nearest: tuple[_Miss, np.ndarray, _Box] | None = None
         # The cube edges to try [m], from `edge` down to `min_edge` of the reach.
         self.edges, edge = [], search.edge * self.draws.reach
         while edge >= search.min_edge * self.draws.reach * (1 - 1e-9):
             self.edges.append(edge)
             edge *= _EDGE_SHRINK
 
-    def judge(self, home: int, edge: float, floor: float) -> JumpRegion | Rejection:
-        """The cube of this edge on a home by the rules in turn, the costly survey last."""
-        draws, base = self.draws, self.base
-        box = (draws.points[home] - edge / 2, draws.points[home] + edge / 2)
-        return (
-            _ill_conditioned(draws.sigmas[home], floor)  # the home is below the floor to beat
+    def cubes(self, edge: float) -> Iterator[_Candidate]:
+        """The best-conditioned homes with room for a cube of this edge, and their cubes.
+
+        Homes without room fill the ``homes`` tried when too few have it.
+        """
+        half = edge / 2 * self.motion.moves
+        roomy: list[_Home] = []
+        cramped: list[_Home] = []
+        for index in range(len(self.draws.q)):
+            home = self.draws.home(index)
+            (roomy if home.room >= np.linalg.norm(half) else cramped).append(home)
+            if len(roomy) == self.search.homes:
+                break
+        for home in [*roomy, *cramped][: self.search.homes]:
+            yield home, (home.point - half, home.point + half)
+
+    def centred(self, box: _Box) -> Iterator[_Candidate]:
+        """The box's centre solved from the best-conditioned draws (restarts allowed), settled."""
+        surveyor = self.surveyor
+        solver = OurSolver(surveyor.arm)
+        for seed in self.draws.q[: self.search.homes]:
+            result = solver.solve((box[0] + box[1]) / 2, seed)
+            if rejection := _unreached(result):
+                yield rejection
+                continue
+            q = surveyor.settle(result.q)
+            yield (
+                _Home(q, surveyor.arm.mujoco.position(q), surveyor.conditioning(q)[0], math.inf),
+                box,
+            )
+
+    def judge(self, candidate: _Candidate, floor: float) -> JumpRegion | _Miss:
+        """A candidate by the rules in turn, the costly survey last."""
+        if isinstance(candidate, Rejection):
+            return _Miss(candidate)
+        home, box = candidate
+        base, clearance = self.base, self.search.axis_clearance * self.draws.reach
+        rejection = (
+            _cramped(home.room, box)
+            or _ill_conditioned(home.sigma, floor)  # the home is below the floor to beat
             or base.below_face(*box)
-            or base.near_axis(*box, self.search.axis_clearance * draws.reach)
-            or self.surveyor.survey(draws.q[home], box, floor)
+            or base.near_axis(*box, clearance)
         )
+        return _Miss(rejection) if rejection else self.surveyor.survey(home.q, box, floor)
 
-    def choose(self, edge: float) -> JumpRegion | None:
-        """The region with the highest floor at this edge, or None; rejections are counted.
+    def choose(self, candidates: Iterator[_Candidate], needed: float) -> JumpRegion | None:
+        """The region with the highest floor among the candidates, or None.
 
-        Each home must beat the floor of the last one passed.
+        Rejections are counted and the nearest miss kept. Each home must beat ``needed``
+        [m/rad] and the floor of the last one passed.
         """
         best: JumpRegion | None = None
-        for home in range(len(self.draws.q)):
-            floor = self.needed if best is None else max(self.needed, best.sigma_min)
-            found = self.judge(home, edge, floor)
-            if isinstance(found, Rejection):
-                self.rejections[found] += 1
-            else:
+        for candidate in candidates:
+            floor = needed if best is None else max(needed, best.sigma_min)
+            found = self.judge(candidate, floor)
+            if isinstance(found, JumpRegion):
                 best = found
+                continue
+            self.rejections[found.why] += 1
+            if not isinstance(candidate, Rejection) and (
+                self.nearest is None or found.passed > self.nearest[0].passed
+            ):
+                self.nearest = (found, candidate[0].q, candidate[1])
         return best
 
-    def not_found(self) -> RegionNotFoundError:
-        """The error when no home passed at any edge: what was tried, every rejection."""
+    def not_found(self, box: _Box | None = None) -> RegionNotFoundError:
+        """The error when no home passed: what was tried, every rejection, the nearest miss."""
         search, draws = self.search, self.draws
+        homes = f"the {search.homes} best-conditioned of {_tried(search)}"
+        if box is None:
+            edges = ", ".join(f"{e:.3f}" for e in self.edges)
+            tried = (
+                f"tried as homes {homes} (settled, those with room for the cube first) for "
+                f"cubes of edge {edges} m{self.motion.flat} (reach {draws.reach:.3f} m), needing "
+                f"sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, {draws.best:.4f})"
+            )
+        else:
+            tried = (
+                f"tried as homes the centre of the box {_box_text(*box)} m solved from each of "
+                f"{homes}, settled"
+            )
         reasons = ", ".join(f"{n} {why.value}" for why, n in self.rejections.most_common())
-        return RegionNotFoundError(
-            self.surveyor.label,
-            f"tried the {len(draws.q)} best-conditioned of {draws.tried} as homes of cubes "
-            f"of edge {', '.join(f'{e:.3f}' for e in self.edges)} m (reach {draws.reach:.3f} m), "
-            f"needing sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, "
-            f"{draws.best:.4f}); rejected: {reasons or 'none'}",
-        )
+        text = f"{tried}; rejected: {reasons or 'none'}"
+        if self.nearest is not None:
+            miss, home, (lower, upper) = self.nearest
+            degrees = ", ".join(f"{v:.1f}" for v in np.degrees(home))
+            text += (
+                f"; nearest miss: box {_box_text(lower, upper)} m on home q = [{degrees}] deg, "
+                f"{miss.passed} survey solutions passed, then {miss.why.value}"
+            )
+        return RegionNotFoundError(self.surveyor.label, text)
