@@ -7,17 +7,24 @@ region for every arm).
 
 from __future__ import annotations
 
+import re
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.ik import SolverName, make_solver
 from arm_kinematics_gate.model.task import load_task
 from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straight_line
-from tests.arms import CX4_TASK
+from arm_kinematics_gate.verify.junit import Outcome, parse_junit
+from tests.arms import CX4_TASK, MANIPULATOR, OTHER_ARMS, REACHER
 from tests.chapter_figures import IKPY_JUMPS_DEG, JUMP_PATH_POINTS
 
 SPACING = 0.005  # 5 mm between waypoints
+UR5E = OTHER_ARMS[0]
 
 
 def chapter_path(points: int | None = None) -> np.ndarray:
@@ -50,3 +57,48 @@ def test_position_only_ikpy_jumps_as_the_chapter_found(
     )
     assert jumps.max_norm_deg > 10.0
     np.testing.assert_allclose(jumps.norm_deg, IKPY_JUMPS_DEG, atol=0.05)
+
+
+def test_the_jump_check_runs_in_a_planar_arms_plane_and_on_a_declared_region(
+    nested_pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Three arms of a host repository: the planar reacher, and two with a [[region]].
+
+    The reacher passes in its plane; the UR5e's [[region]] is used instead of a search; the
+    manipulator's, out of reach, skips naming it, the reason given once.
+    """
+    monkeypatch.setenv("HYPOTHESIS_PROFILE", "dev")
+    repo = nested_pytester.path
+    tables = {
+        UR5E: "[[region]]\nname = 'bench'\nlower = [0.40, -0.05, 0.30]\nupper = [0.55, 0.10, 0.45]",
+        MANIPULATOR: "[[region]]\nname = 'far'\nlower = [2.0, -0.1, 2.0]\nupper = [2.1, 0.1, 2.1]",
+    }
+    for case in (REACHER, UR5E, MANIPULATOR):
+        folder = shutil.copytree(case.mjcf.parent, repo / "models" / case.mjcf.parent.name)
+        mjcf = (Path(folder) / case.mjcf.name).relative_to(repo)
+        assert main(["init", str(mjcf), "--ee", case.end_effector]) == 0
+        if case in tables:
+            task = repo / mjcf.with_name(f"{mjcf.stem}.task.toml")
+            task.write_text(f"format = 1\n\n{tables[case]}\n", encoding="utf-8")
+    junit = repo / "junit.xml"
+    nested_pytester.runpytest_inprocess(
+        "-q", "-p", "no:cacheprovider", "-k", "trajectory_jumps", f"--junitxml={junit}"
+    )
+    checks = {c.name.partition("[")[2].rstrip("]"): c for c in parse_junit(junit).checks}
+    planar = checks["reacher"]
+    assert planar.outcome is Outcome.PASSED
+    assert (planar.get("jump_region_box_m") or "").endswith("z [0.010, 0.010]")
+    assert float(planar.get("jump_worst_step_deg") or "inf") < float(
+        planar.get("jump_step_bound_deg") or "0"
+    )
+    declared = checks["ur5e_kinematic"]
+    assert declared.outcome is Outcome.PASSED
+    assert declared.get("jump_region_from") == "[[region]] 'bench'"
+    assert (
+        declared.get("jump_region_box_m") == "x [0.400, 0.550] y [-0.050, 0.100] z [0.300, 0.450]"
+    )
+    skipped = checks["manipulator"]
+    assert skipped.outcome is Outcome.SKIPPED
+    table = r"\[\[region\]\] 'far' of \S*models/dm_control_manipulator/manipulator\.task\.toml"
+    assert re.search(table, skipped.message)
+    assert skipped.message.count("no well-conditioned jump region") == 1

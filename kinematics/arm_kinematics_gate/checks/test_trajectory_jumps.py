@@ -1,12 +1,15 @@
 """Trajectories do not make the joints jump: the jump limit on the arm's own region.
 
-Every arm gets this check, with or without a task table: the region is a box chosen from the
-arm's own conditioning (:func:`arm_kinematics_gate.trajectory.region.find_jump_region`), and the
-per-step bound follows from it. On a straight segment solved every ``spacing`` metres, the
-minimum-norm step moves the joints by at most ``spacing / sigma_min`` (``sigma_min`` the
-smallest singular value of the position Jacobian over the region); the bound adds a 10 %
-margin for second-order effects and for the solver's null-space push away from the joint
-limits. A step above it is a jump: the solver left the branch it was following.
+Every arm gets this check, with or without a task table: the region is the table's first
+``[[region]]`` when it declares one, else a box chosen from the arm's own conditioning
+(:func:`arm_kinematics_gate.trajectory.region.find_jump_region`; for a planar arm, a square in
+its plane), and the per-step bound follows from it. On a straight segment solved every
+``spacing`` metres, the minimum-norm step moves the joints by at most ``spacing / sigma_min``
+(``sigma_min`` the smallest nonzero singular value of the position Jacobian over the region);
+the bound adds a 10 % margin for second-order effects and for the solver's null-space push
+away from the joint limits. A step above it is a jump: the solver left the branch it was
+following. An arm where no region qualifies skips, saying how near the best came and how to
+declare one.
 """
 
 from __future__ import annotations
@@ -23,10 +26,16 @@ from hypothesis import strategies as st
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.checks.profiles import budget, check_settings
 from arm_kinematics_gate.checks.strategies import box_points
-from arm_kinematics_gate.errors import KinematicsError
+from arm_kinematics_gate.config import ArmConfig
+from arm_kinematics_gate.errors import (
+    KinematicsError,
+    NoStraightSegmentsError,
+    RegionNotFoundError,
+)
 from arm_kinematics_gate.ik import SolverName, make_solver
+from arm_kinematics_gate.model.task import TaskRegion, TaskTable, task_path_for
 from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straight_line
-from arm_kinematics_gate.trajectory.region import JumpRegion, find_jump_region
+from arm_kinematics_gate.trajectory.region import JumpRegion, RegionSearch, find_jump_region
 from arm_kinematics_gate.verify.junit import RecordFigure
 
 # Segments are 5 cm long at least (shorter ones on a box too small for that: half its edge).
@@ -36,12 +45,46 @@ WAYPOINT_TOLERANCE_M = 1e-6
 
 
 @pytest.fixture(scope="session")
-def jump_region(arm: Arm) -> JumpRegion:
-    """The arm's jump region, found once per arm; none found is a failure, never a skip."""
+def declared_region(task_table: TaskTable | None) -> TaskRegion | None:
+    """The first [[region]] of the arm's task table, which the check uses instead of searching."""
+    return task_table.regions[0] if task_table is not None and task_table.regions else None
+
+
+def _region(arm: Arm, declared: TaskRegion | None) -> JumpRegion | KinematicsError:
+    """The declared region on its best home, or a region found; or why there is none."""
     try:
-        return find_jump_region(arm)
+        if declared is None:
+            return find_jump_region(arm)
+        search = RegionSearch(spacing=declared.spacing)
+        return find_jump_region(arm, search, box=(declared.lower, declared.upper))
     except KinematicsError as exc:
-        pytest.fail(str(exc), pytrace=False)
+        return exc
+
+
+@pytest.fixture(scope="session")
+def jump_region(arm: Arm, arm_config: ArmConfig, declared_region: TaskRegion | None) -> JumpRegion:
+    """The arm's jump region, once per arm.
+
+    None found is a skip saying how to declare one, bad input a failure; both are raised
+    here, not in an ``except``, so that pytest prints the reason once.
+    """
+    found = _region(arm, declared_region)
+    if isinstance(found, JumpRegion):
+        return found
+    if not isinstance(found, RegionNotFoundError):
+        pytest.fail(str(found), pytrace=False)
+    if isinstance(found, NoStraightSegmentsError):
+        pytest.skip(f"{found}; the check does not apply to this arm")
+    table = task_path_for(arm_config.spec) if arm_config.spec else "the arm's task table"
+    if declared_region is None:
+        pytest.skip(
+            f"{found}. To check it in a box of your own, declare a [[region]] (name, lower, "
+            f"upper) in {table} (docs/task-table.md): the check then uses it instead of searching"
+        )
+    pytest.skip(
+        f"{found}. That box is the [[region]] {declared_region.name!r} of {table}: move or "
+        "shrink it to where the arm solves it clear of its limits"
+    )
 
 
 @dataclass
@@ -54,10 +97,15 @@ class JumpTally:
 
 
 @pytest.fixture
-def jump_tally(jump_region: JumpRegion, record_figure: RecordFigure) -> Iterator[JumpTally]:
+def jump_tally(
+    jump_region: JumpRegion, declared_region: TaskRegion | None, record_figure: RecordFigure
+) -> Iterator[JumpTally]:
     """A tally the examples add to; the region, its bound and the tally become figures."""
     tally = JumpTally()
     yield tally
+    declared = declared_region
+    source = "the arm's conditioning" if declared is None else f"[[region]] {declared.name!r}"
+    record_figure("jump_region_from", source)
     record_figure("jump_region_box_m", jump_region.box)
     record_figure(
         "jump_region_home_deg", [round(float(v), 2) for v in np.degrees(jump_region.home)]
@@ -87,7 +135,8 @@ def test_straight_segments_in_the_arms_own_region_never_jump(
     region = jump_region
     start = data.draw(box_points(region.lower, region.upper), label="start")
     end = data.draw(box_points(region.lower, region.upper), label="end")
-    shortest = min(SHORTEST_SEGMENT_M, float(region.size.min()) / 2)
+    # A planar tool's box is flat: its edges in the plane bound the segments.
+    shortest = min(SHORTEST_SEGMENT_M, float(region.size[region.size > 0].min()) / 2)
     assume(float(np.linalg.norm(end - start)) >= shortest)
     path = straight_line(start, end, region.spacing)
     # Seeded from home, each waypoint from the previous solution: the path stays on its branch.
