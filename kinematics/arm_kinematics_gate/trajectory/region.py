@@ -60,7 +60,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 
 import numpy as np
@@ -182,10 +182,12 @@ class JumpRegion:
     Attributes:
         arm: the arm it belongs to (MJCF file and end effector), for messages.
         lower: (3,) lowest corner of the box [m], world frame.
-        upper: (3,) highest corner of the box [m].
+        upper: (3,) highest corner of the box [m]; equal to ``lower`` along the world axes a
+            planar tool cannot move along.
         home: (n,) configuration [rad or m] whose IK branch the box belongs to; its tool
             point is inside the box (the centre, for a region found by the search).
-        sigma_min: smallest singular value of the position Jacobian over the survey [m/rad].
+        sigma_min: smallest nonzero singular value of the position Jacobian over the survey
+            [m/rad].
         push: largest null-space motion per waypoint the solver's limit push adds over the
             survey [rad].
         spacing: distance between waypoints [m].
@@ -472,6 +474,11 @@ class _Surveyor:
             q = result.q
         return q
 
+    def home(self, q: np.ndarray) -> _Home:
+        """A candidate home: q (n,) settled, its tool point, sigma and room."""
+        q = self.settle(q)
+        return _Home(q, self.arm.mujoco.position(q), self.conditioning(q)[0], self.room(q))
+
     def room(self, q: np.ndarray) -> float:
         """How far [m] the tool moves from q (n,) before a joint reaches the limit margin.
 
@@ -586,10 +593,7 @@ class _Draws:
     def home(self, index: int) -> _Home:
         """The draw of that rank, settled (once)."""
         if index not in self._homes:
-            surveyor = self.surveyor
-            q = surveyor.settle(self.q[index])
-            sigma = surveyor.conditioning(q)[0]
-            self._homes[index] = _Home(q, surveyor.arm.mujoco.position(q), sigma, surveyor.room(q))
+            self._homes[index] = self.surveyor.home(self.q[index])
         return self._homes[index]
 
 
@@ -711,19 +715,15 @@ class _Finder:
             yield home, (home.point - half, home.point + half)
 
     def centred(self, box: _Box) -> Iterator[_Candidate]:
-        """The box's centre solved from the best-conditioned draws (restarts allowed), settled."""
-        surveyor = self.surveyor
-        solver = OurSolver(surveyor.arm)
+        """The box's centre solved from the best-conditioned draws (restarts allowed), settled.
+
+        The box is the arm's own: its homes are not judged by their first-order room.
+        """
+        solver = OurSolver(self.surveyor.arm)
         for seed in self.draws.q[: self.search.homes]:
             result = solver.solve((box[0] + box[1]) / 2, seed)
-            if rejection := _unreached(result):
-                yield rejection
-                continue
-            q = surveyor.settle(result.q)
-            yield (
-                _Home(q, surveyor.arm.mujoco.position(q), surveyor.conditioning(q)[0], math.inf),
-                box,
-            )
+            home = _unreached(result) or replace(self.surveyor.home(result.q), room=math.inf)
+            yield home if isinstance(home, Rejection) else (home, box)
 
     def judge(self, candidate: _Candidate, floor: float) -> JumpRegion | _Miss:
         """A candidate by the rules in turn, the costly survey last."""
