@@ -22,6 +22,7 @@ from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straigh
 from arm_kinematics_gate.verify.junit import Outcome, parse_junit
 from tests.arms import CX4_TASK, MANIPULATOR, OTHER_ARMS, REACHER
 from tests.chapter_figures import IKPY_JUMPS_DEG, JUMP_PATH_POINTS
+from tests.test_region import TWO_HINGES
 
 SPACING = 0.005  # 5 mm between waypoints
 UR5E = OTHER_ARMS[0]
@@ -62,10 +63,11 @@ def test_position_only_ikpy_jumps_as_the_chapter_found(
 def test_the_jump_check_runs_in_a_planar_arms_plane_and_on_a_declared_region(
     nested_pytester: pytest.Pytester, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """Three arms of a host repository: the planar reacher, and two with a [[region]].
+    """Four arms of a host repository: two planar ones without a task table, two with one.
 
-    The reacher passes in its plane; the UR5e's [[region]] is used instead of a search; the
-    manipulator's, out of reach, skips naming it, the reason given once.
+    The reacher passes in its plane; an elbow of +-1 degree has no room for any cube and skips
+    saying how near the best came and how to declare a [[region]]; the UR5e's [[region]] is
+    used instead of a search; the manipulator's, out of reach, skips naming it.
     """
     monkeypatch.setenv("HYPOTHESIS_PROFILE", "dev")
     repo = nested_pytester.path
@@ -80,6 +82,10 @@ def test_the_jump_check_runs_in_a_planar_arms_plane_and_on_a_declared_region(
         if case in tables:
             task = repo / mjcf.with_name(f"{mjcf.stem}.task.toml")
             task.write_text(f"format = 1\n\n{tables[case]}\n", encoding="utf-8")
+    stiff = repo / "models" / "stiff" / "stiff.xml"
+    stiff.parent.mkdir()
+    stiff.write_text(TWO_HINGES.replace("{axis}", "0 1 0").replace("{range}", "-1 1"), "utf-8")
+    assert main(["init", str(stiff.relative_to(repo)), "--ee", "tip"]) == 0
     junit = repo / "junit.xml"
     nested_pytester.runpytest_inprocess(
         "-q", "-p", "no:cacheprovider", "-k", "trajectory_jumps", f"--junitxml={junit}"
@@ -91,6 +97,10 @@ def test_the_jump_check_runs_in_a_planar_arms_plane_and_on_a_declared_region(
     assert float(planar.get("jump_worst_step_deg") or "inf") < float(
         planar.get("jump_step_bound_deg") or "0"
     )
+    cramped = checks["stiff"]
+    assert cramped.outcome is Outcome.SKIPPED
+    for part in ("nearest miss: box", "declare a [[region]]", "models/stiff/stiff.task.toml"):
+        assert part in cramped.message
     declared = checks["ur5e_kinematic"]
     assert declared.outcome is Outcome.PASSED
     assert declared.get("jump_region_from") == "[[region]] 'bench'"

@@ -75,7 +75,11 @@ def jump_region(arm: Arm, arm_config: ArmConfig, declared_region: TaskRegion | N
         pytest.fail(str(found), pytrace=False)
     if isinstance(found, NoStraightSegmentsError):
         pytest.skip(f"{found}; the check does not apply to this arm")
-    table = task_path_for(arm_config.spec) if arm_config.spec else "the arm's task table"
+    table = (
+        task_path_for(arm_config.spec)
+        if arm_config.spec
+        else "the task table beside the arm's reviewed spec, <arm>.task.toml"
+    )
     if declared_region is None:
         pytest.skip(
             f"{found}. To check it in a box of your own, declare a [[region]] (name, lower, "

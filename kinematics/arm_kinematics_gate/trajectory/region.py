@@ -766,7 +766,7 @@ class _Finder:
         if box is None:
             edges = ", ".join(f"{e:.3f}" for e in self.edges)
             tried = (
-                f"tried as homes {homes} (settled, those with room for the cube first) for "
+                f"tried as homes {homes}, settled, those with room for the cube first, for "
                 f"cubes of edge {edges} m{self.motion.flat} (reach {draws.reach:.3f} m), needing "
                 f"sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, {draws.best:.4f})"
             )
