@@ -12,6 +12,8 @@ CX4_MJCF = ROOT / "models" / "cx4_a601c_simulation.xml"
 CX4_SPEC = ROOT / "models" / "cx4_a601c.kinematics.toml"
 CX4_TASK = ROOT / "models" / "cx4_a601c.task.toml"
 CX4_EE = "end_effector"
+# A pinned copy of the CX4 for claims about its exact text (tests/models/README.md).
+CX4_PINNED = ROOT / "tests" / "models" / "cx4_a601c_simulation.xml"
 THIRD_PARTY = ROOT / "tests" / "models" / "third_party"
 
 

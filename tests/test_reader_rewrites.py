@@ -40,7 +40,7 @@ from arm_kinematics_gate.readers.pinocchio_reader import (
 )
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.run import NotRun, Unreadable, reading
-from tests.arms import ARX_L5, CX4_EE, CX4_MJCF, GATE_ARMS
+from tests.arms import ARX_L5, CX4_EE, CX4_PINNED, GATE_ARMS
 from tests.gate_rewrites import (
     REWRITE_KINDS,
     FormDraws,
@@ -202,7 +202,7 @@ def test_mujocos_writing_of_the_unedited_cx4_is_misread_by_ikpy_at_j1_only(
 ) -> None:
     """MuJoCo's writer leaves out j1's axis (0 0 1, its default): ikpy reads 0 1 0 there only."""
     mjcf = tmp_path / "cx4.xml"
-    mjcf.write_text(authored_spec(CX4_MJCF).to_xml(), encoding="utf-8")
+    mjcf.write_text(authored_spec(CX4_PINNED).to_xml(), encoding="utf-8")
     arm = Arm.load(mjcf, CX4_EE)
     why = outcome(ReaderName.IKPY_MJCF, arm).explanation
     assert why is not None
@@ -317,7 +317,7 @@ def test_the_shipped_check_xfails_a_body_in_a_zero_frame_naming_it(
     tmp_path: Path, nested_pytester: pytest.Pytester
 ) -> None:
     """CX4 with link3 in a zero <frame>: both MJCF readers xfail naming body 'link3', no error."""
-    spec = authored_spec(CX4_MJCF)
+    spec = authored_spec(CX4_PINNED)
     wrap_in_frame("body", "link3").apply(spec)
     mjcf = tmp_path / "cx4_framed.xml"
     mjcf.write_text(spec.to_xml(), encoding="utf-8")

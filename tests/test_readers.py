@@ -28,7 +28,7 @@ from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.run import NotRun, reading
 from arm_kinematics_gate.readers.text import describe_transform
 from arm_kinematics_gate.transforms import rotation_angle
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
+from tests.arms import CX4_EE, CX4_PINNED, OTHER_ARMS
 from tests.nested_runs import run_shipped_check
 from tests.urdf_twins import (
     PANDA,
@@ -67,7 +67,7 @@ def turn_about_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-ARMS = [(CX4_MJCF, CX4_EE), *((a.mjcf, a.end_effector) for a in OTHER_ARMS)]
+ARMS = [(CX4_PINNED, CX4_EE), *((a.mjcf, a.end_effector) for a in OTHER_ARMS)]
 ARM_IDS = ["cx4", *(a.id for a in OTHER_ARMS)]
 
 

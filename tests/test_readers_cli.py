@@ -12,7 +12,7 @@ import pytest
 from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.errors import SpecFormatError
 from arm_kinematics_gate.model.spec_file import read_spec_file
-from tests.arms import CX4_EE, CX4_MJCF, OTHER_ARMS
+from tests.arms import CX4_EE, CX4_PINNED, OTHER_ARMS
 from tests.urdf_twins import FER_URDF, PANDA, PANDA_TWIN_FIELDS, UR5E_URDF, twin_spec
 
 UR5E = OTHER_ARMS[0]
@@ -21,7 +21,7 @@ FEW = ["--samples", "20"]
 
 def test_readers_exit_zero_when_every_reader_agrees(capsys: pytest.CaptureFixture[str]) -> None:
     """On the CX4 ikpy's and pinocchio's MJCF readers agree; the URDF readers say why not run."""
-    assert main(["readers", str(CX4_MJCF), "--ee", CX4_EE, *FEW]) == 0
+    assert main(["readers", str(CX4_PINNED), "--ee", CX4_EE, *FEW]) == 0
     out = capsys.readouterr().out
     assert "ikpy-mjcf" in out
     assert "every reader agrees with MuJoCo" in out
