@@ -28,7 +28,7 @@ from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.run import NotRun, reading
 from arm_kinematics_gate.readers.text import describe_transform
 from arm_kinematics_gate.transforms import rotation_angle
-from tests.arms import CX4_EE, CX4_PINNED, OTHER_ARMS
+from tests.arms import CX4_EE, CX4_PINNED, JACO, OTHER_ARMS
 from tests.nested_runs import run_shipped_check
 from tests.urdf_twins import (
     PANDA,
@@ -119,6 +119,18 @@ def test_ikpy_mjcf_reader_drops_ranges_inherited_from_a_parent_default_class() -
     ]
     assert report.note is not None
     assert "class 'size1'), ikpy unlimited" in _line(report.note, "joint 'wrist_1_joint'")
+
+
+def test_a_rule_many_elements_break_is_stated_once_then_each_element_listed() -> None:
+    """JACO's six joints take their axis from classes ikpy skips: the rule once, six lines."""
+    arm = Arm.load(JACO.mjcf, JACO.end_effector)
+    note = measured(IkpyMjcfReading(arm), arm).note
+    assert note is not None
+    assert note.count("MJCF gives a joint what it does not write") == 1
+    assert note.count("its fallback when neither the joint") == 1
+    for k in range(1, 7):
+        assert "ikpy [0, 1, 0]" in _line(note, f"joint 'joint_{k}'")
+    assert "joint 'joint_5', joint 'joint_6' each written with its own axis" in note
 
 
 @needs_pinocchio

@@ -148,6 +148,17 @@ def explain_ikpy(arm: Arm, q: np.ndarray) -> Explanation | None:
 
 _FALLBACK_AXIS = (0.0, 1.0, 0.0)
 _IKPY_TYPES = {JointType.HINGE: "revolute", JointType.SLIDE: "prismatic"}
+# ikpy's behaviour behind each kind of joint difference (module docstring).
+_AXIS = (
+    "ikpy's axis [0, 1, 0] is its fallback when neither the joint nor the one class it looks "
+    "in (the joint's class attribute or its own body's childclass, that class's own <joint>) "
+    "writes an axis"
+)
+_UNLIMITED = (
+    'ikpy keeps a range only with limited="true" or none, and only one written on the joint '
+    "or its own class's <joint>"
+)
+_DEG = "ikpy converts from degrees only a range written on the joint, not one from a class"
 _DEFAULTS_RULE = (
     "MJCF gives a joint what it does not write from its default class (inherited through "
     "parent classes, and from a childclass on any ancestor body), else MuJoCo's built-in "
@@ -273,27 +284,28 @@ def _joint(arm: Arm, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitati
     joint = next(j for j in arm.spec.joints if j.name == name)
     cls = spec.joint(name).classname.name or "main"
     written = np.asarray(link.rotation if link.rotation is not None else link.translation)
-    found: list[str] = []
+    # What differs at this joint, and ikpy's behaviour behind it (the same for every joint).
+    found: list[tuple[str, str | None]] = []
     length = float(np.linalg.norm(written)) if written.ndim else 0.0
     axis = written / length if length > 0 else written
     if link.joint_type != _IKPY_TYPES[joint.type]:
-        found.append(f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}")
+        found.append(
+            (f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}", None)
+        )
     elif float(vector_angle(axis, mj.axis)) > TOLERANCE.rotation:
         if not np.array_equal(written, _FALLBACK_AXIS):
             return []
-        found.append(
-            f"axis: MuJoCo {fmt_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0], its fallback when "
-            "neither the joint nor the one class it looks in (the joint's class attribute or "
-            "its own body's childclass, that class's own <joint>) writes an axis"
-        )
+        found.append((f"axis: MuJoCo {fmt_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0]", _AXIS))
     ranges = _range(spec, joint.range, (float(link.bounds[0]), float(link.bounds[1])), cls, mj)
     if ranges is None:
         return []
     found += ranges
     out = []
     if found:
-        out.append(Limitation("joint", name, _DEFAULTS_RULE, "; ".join(found), Fix.EXPLICIT_JOINT))
-    if abs(length - 1.0) > 1e-12 and not (found and found[0].startswith("type")):
+        reads = "; ".join(what for what, _ in found)
+        how = tuple(dict.fromkeys(h for _, h in found if h is not None))
+        out.append(Limitation("joint", name, _DEFAULTS_RULE, reads, Fix.EXPLICIT_JOINT, how=how))
+    if abs(length - 1.0) > 1e-12 and not (found and found[0][0].startswith("type")):
         out.append(
             Limitation(
                 "joint",
@@ -313,8 +325,8 @@ def _range(
     bounds: tuple[float, float],
     cls: str,
     mj: Any,
-) -> list[str] | None:
-    """The range difference ikpy's gaps account for: [] none, None an unexplained one."""
+) -> list[tuple[str, str | None]] | None:
+    """The range difference ikpy's gaps account for, and the gap: [] none, None unexplained."""
     unlimited = all(math.isinf(b) for b in bounds)
     if limits is None:
         return [] if unlimited else None
@@ -322,15 +334,11 @@ def _range(
         return []
     limited = ("false", "true", "auto")[int(spec.joint(mj.name).limited)]
     if unlimited:
-        return [
-            f"range: MuJoCo {fmt_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy "
-            'unlimited: it keeps a range only with limited="true" or none, and only one '
-            "written on the joint or its own class's <joint>"
-        ]
+        what = f"range: MuJoCo {fmt_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy"
+        return [(f"{what} unlimited", _UNLIMITED)]
     degrees = tuple(math.degrees(v) for v in limits)
     if spec.compiler.degree and np.allclose(bounds, degrees, rtol=1e-12, atol=0):
         return [
-            f"range: MuJoCo {fmt_vec(limits)} rad (class {cls!r}), ikpy {fmt_vec(bounds)}: it "
-            "converts from degrees only a range written on the joint, not one from a class"
+            (f"range: MuJoCo {fmt_vec(limits)} rad (class {cls!r}), ikpy {fmt_vec(bounds)}", _DEG)
         ]
     return None

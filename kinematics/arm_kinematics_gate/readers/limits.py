@@ -78,6 +78,8 @@ class Limitation:
         fix: the rewrite that puts the element in a form the reader reads right.
         value: for :attr:`Fix.AS_READ`, the body's quaternion (w, x, y, z) as the reader
             reads it.
+        how: what the reader does instead of the rule, behind ``reads`` (the same for every
+            element it misreads so: stated once for them all).
     """
 
     kind: str
@@ -86,6 +88,7 @@ class Limitation:
     reads: str
     fix: Fix
     value: tuple[float, ...] | None = None
+    how: tuple[str, ...] = ()
 
     @property
     def element(self) -> str:
@@ -93,7 +96,7 @@ class Limitation:
         return f"{self.kind} {self.name!r}"
 
     def __str__(self) -> str:
-        return f"{self.element}: {self.rule}; {self.reads}"
+        return "; ".join((f"{self.element}: {self.rule}", *self.how, self.reads))
 
     @classmethod
     def in_frame(cls, kind: str, name: str, reads: str) -> Limitation:
@@ -118,14 +121,15 @@ class Limitation:
             name,
             f"MJCF's eulerseq {eulerseq(spec)!r} turns about the moving axes for a lower-case "
             "letter and about the fixed axes for an upper-case one",
-            f"{reader} turns about the moving axes for every letter, reading a rotation "
-            f"{turn:.6g} rad away from MuJoCo's",
+            f"it reads a rotation {turn:.6g} rad away from MuJoCo's",
             Fix.QUAT,
+            how=(f"{reader} turns about the moving axes for every letter",),
         )
 
 
 Detect = Callable[[Arm], list[Limitation]]
 _R = TypeVar("_R", bound=Reading)
+_K = TypeVar("_K")
 
 
 @dataclass(frozen=True)
@@ -150,11 +154,20 @@ class Explanation:
         return frozenset(f.fix for f in self.limitations)
 
     def text(self) -> str:
-        """The limitations, one a line, and the proof."""
+        """Each rule the reader breaks once, then every element it misreads so; the proof."""
         after, reader = self.after, self.reader
-        fixes = "; ".join(f"{f.element} {f.fix.value}" for f in self.limitations)
+        fixes = "; ".join(
+            ", ".join(f.element for f in same) + (" each " if len(same) > 1 else " ") + fix.value
+            for fix, same in _grouped(self.limitations, lambda f: f.fix).items()
+        )
         lines = [f"{reader} misreads {len(self.limitations)} element(s) of this valid MJCF:"]
-        lines += [f"    - {f}" for f in self.limitations]
+        for rule, same in _grouped(self.limitations, lambda f: f.rule).items():
+            if len(same) == 1:
+                lines.append(f"    - {same[0]}")
+                continue
+            how = dict.fromkeys(h for f in same for h in f.how)
+            lines.append(f"    - {'; '.join((rule, *how))}; so it misreads:")
+            lines += [f"      - {f.element}: {f.reads}" for f in same]
         verdict = (
             f"agrees with MuJoCo on {after.samples} configurations (worst "
             f"{after.worst_position:.2g} m, {after.worst_rotation:.2g} rad)"
@@ -167,6 +180,16 @@ class Explanation:
             f"by {reader}, which then {verdict}"
         )
         return "\n".join(lines)
+
+
+def _grouped(
+    limitations: Iterable[Limitation], key: Callable[[Limitation], _K]
+) -> dict[_K, list[Limitation]]:
+    """The limitations grouped by ``key``, groups and members in their first order."""
+    out: dict[_K, list[Limitation]] = {}
+    for item in limitations:
+        out.setdefault(key(item), []).append(item)
+    return out
 
 
 def explain_by_rewriting(
