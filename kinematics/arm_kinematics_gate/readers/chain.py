@@ -13,7 +13,6 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import StrEnum
-from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -131,7 +130,7 @@ class Reading(Protocol):
 
     Attributes:
         reader: which reader.
-        source: the file it read (the MJCF or the URDF twin).
+        source: the file it read (the MJCF or the URDF twin), as reports name it.
         joint_names: MuJoCo's joint names, base to tip; the reader's joints in the same order.
         reader_joint_names: the reader's own names of those joints.
         lower: (n,) lower limits the reader found [rad or m] (-inf: unlimited).
@@ -144,7 +143,7 @@ class Reading(Protocol):
     """
 
     reader: ReaderName
-    source: Path
+    source: str
     joint_names: tuple[str, ...]
     reader_joint_names: tuple[str, ...]
     lower: np.ndarray

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 import warnings
-from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -96,6 +95,7 @@ class IkpyMjcfReading:
 
     Args:
         arm: the arm; its MJCF file is read again by ikpy along ``arm.spec``'s bodies.
+        source: the file's name in reports (default: its path).
 
     Raises:
         ReaderMismatchError: ikpy's chain lacks one of the arm's joints.
@@ -104,9 +104,9 @@ class IkpyMjcfReading:
     reader = ReaderName.IKPY_MJCF
     tolerance = TOLERANCE
 
-    def __init__(self, arm: Arm) -> None:
+    def __init__(self, arm: Arm, source: str | None = None) -> None:
         self.arm = arm
-        self.source = Path(arm.mjcf)
+        self.source = str(arm.mjcf) if source is None else source
         self.declared = Declared()
         bodies = [f for f in arm.spec.frames if f.kind is FrameKind.BODY]
         self.chain = read_chain(arm)

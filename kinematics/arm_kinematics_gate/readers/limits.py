@@ -61,6 +61,9 @@ class Fix(StrEnum):
     QUAT = "orientation written as quat"
     UNIT_AXISANGLE = "written with a unit axisangle axis"
     CLASS_REF = "its default class's ref set to 0 (every joint keeps its own)"
+    # No edit: MuJoCo's writer writes every class in one <default>, and every rewrite is its text.
+    ONE_DEFAULT = "written in the one top-level <default> MuJoCo's writer writes"
+    FIRST_BODY = "moved to be the first <body> of <worldbody>"
     # Not a rewrite of the file: no MJCF form avoids it. MuJoCo's model is given the value
     # the reader reads (Limitation.value) for the comparison of the proof.
     AS_READ = "given to MuJoCo as the reader reads it (no form of the file avoids it)"
@@ -349,6 +352,9 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
     text = spec.to_xml()
     if unframe:
         text = _out_of_frames(text, unframe)
+    for item in found:
+        if item.fix is Fix.FIRST_BODY:
+            text = _first_in_world(text, item.name)
     path = folder / f"rewritten-{len(list(folder.iterdir()))}-{Path(arm.mjcf).name}"
     path.write_text(text, encoding="utf-8")
     last = arm.spec.frames[-1]
@@ -415,6 +421,17 @@ def _out_of_frames(text: str, moved: Sequence[tuple[str, str]]) -> str:
         frame.remove(node)
         body.insert(list(body).index(outer), node)
         parents[node] = body
+    return ET.tostring(root, encoding="unicode")
+
+
+def _first_in_world(text: str, name: str) -> str:
+    """MuJoCo's written text with body ``name`` moved before every other body of <worldbody>."""
+    root = ET.fromstring(text)
+    world = root.find("worldbody")
+    assert world is not None  # MuJoCo's writer always writes one
+    body = next(b for b in world.findall("body") if b.get("name") == name)
+    world.remove(body)
+    world.insert(next(i for i, e in enumerate(world) if e.tag == "body"), body)
     return ET.tostring(root, encoding="unicode")
 
 

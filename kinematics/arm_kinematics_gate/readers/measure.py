@@ -18,6 +18,7 @@ command's ``--json``.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
@@ -405,7 +406,10 @@ def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
     """The base and tool transforms that best map the reader's raw poses onto MuJoCo's."""
     u_raw = raw.axes.reshape(-1, 3)
     u_mj = mj.axes.reshape(-1, 3)
-    turn, _ = Rotation.align_vectors(u_mj, u_raw)
+    with warnings.catch_warnings():
+        # Parallel axes (a planar arm) leave the turn about them free: any is as good a fit.
+        warnings.filterwarnings("ignore", message="Optimal rotation is not uniquely")
+        turn, _ = Rotation.align_vectors(u_mj, u_raw)
     rot = turn.as_matrix()
     # Translation: the reader's anchors, turned, must lie on MuJoCo's axis lines.
     projectors = np.eye(3) - u_mj[:, :, None] * u_mj[:, None, :]

@@ -19,14 +19,21 @@ proven by :mod:`arm_kinematics_gate.readers.limits`):
   rotation (det 0.99999 for an axis 7.3e-6 rad from -z);
 - a joint's range is shifted by its default class's ``ref`` (MJCF: a range bounds qpos
   itself, and the joint's own ``ref`` overrides its class's), converted from degrees by the
-  class's joint type, not the joint's.
+  class's joint type, not the joint's;
+- only the first top-level ``<default>`` is read: a class of another (onshape-to-robot writes
+  two) is unknown, and the parse fails where it is used (``IndexError: unordered_map::at``);
+- only the first ``<body>`` of ``<worldbody>`` is read, with its subtree: an arm after another
+  body (a table, the other arm of a bimanual scene) is not in the model.
+
+Where a class is declared (which top-level ``<default>``) and which body comes first are read
+from the file's element structure, never a value of it.
 """
 
 from __future__ import annotations
 
 import importlib
 import importlib.util
-from pathlib import Path
+import xml.etree.ElementTree as ET
 from types import ModuleType
 from typing import Any
 
@@ -98,7 +105,7 @@ class PinocchioReading:
     Args:
         reader: which of pinocchio's parsers built ``model``.
         model: the pinocchio model.
-        source: the file it was read from.
+        source: the file it was read from, as reports name it.
         arm: the MuJoCo arm whose joints are matched.
         reader_joint_names: pinocchio's names of the arm's joints, base to tip.
         tip_name: pinocchio's frame that is the tip.
@@ -115,7 +122,7 @@ class PinocchioReading:
         self,
         reader: ReaderName,
         model: Any,
-        source: Path,
+        source: str,
         arm: Arm,
         reader_joint_names: tuple[str, ...],
         tip_name: str,
@@ -169,8 +176,11 @@ class PinocchioReading:
         self.arm = arm
 
     @classmethod
-    def from_mjcf(cls, arm: Arm) -> PinocchioReading:
-        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name."""
+    def from_mjcf(cls, arm: Arm, source: str | None = None) -> PinocchioReading:
+        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name.
+
+        ``source`` names the file in reports (default: its path).
+        """
         pin = _pinocchio()
         model = build_from_mjcf(arm)
         kinds = {FrameKind.BODY: pin.FrameType.BODY, FrameKind.SITE: pin.FrameType.OP_FRAME}
@@ -189,7 +199,7 @@ class PinocchioReading:
         return cls(
             ReaderName.PINOCCHIO_MJCF,
             model,
-            Path(arm.mjcf),
+            str(arm.mjcf) if source is None else source,
             arm,
             arm.spec.joint_names,
             arm.spec.end_effector,
@@ -213,7 +223,7 @@ class PinocchioReading:
         return cls(
             ReaderName.PINOCCHIO_URDF,
             model,
-            twin.urdf,
+            str(twin.urdf),
             arm,
             names,
             twin.tip,
@@ -268,9 +278,10 @@ def build_from_mjcf(arm: Arm) -> Any:
     try:
         return _pinocchio().buildModelFromMJCF(str(arm.mjcf))
     except (RuntimeError, ValueError) as exc:
-        raise ReaderMismatchError(
-            ReaderName.PINOCCHIO_MJCF, arm.mjcf, f"pinocchio cannot build a model ({exc})"
-        ) from None
+        problem = f"pinocchio cannot build a model ({exc})"
+    except IndexError as exc:  # a C++ std::out_of_range: a name its parser did not record
+        problem = f"pinocchio cannot build a model (IndexError: {exc})"
+    raise ReaderMismatchError(ReaderName.PINOCCHIO_MJCF, arm.mjcf, problem)
 
 
 def explain_pinocchio(arm: Arm, q: np.ndarray) -> Explanation | None:
@@ -309,9 +320,48 @@ def pinocchio_limitations(arm: Arm) -> list[Limitation]:
             )
             out.append(Limitation.in_frame(kind, frame.name, reads))
         out += _orientation_limitations(spec, kind, frame.name, item)
+    root, first = arm.spec.frames[0].name, spec.worldbody.first_body()
+    if first is not None and first.name != root and (model is None or not model.existFrame(root)):
+        out.append(
+            Limitation(
+                "body",
+                root,
+                "MJCF's <worldbody> holds any number of bodies, each the root of a tree",
+                f"pinocchio reads only its first <body>, {first.name!r}, and its subtree: this "
+                "arm is not in its model",
+                Fix.FIRST_BODY,
+            )
+        )
+    if failure is not None:
+        out += _default_block_limitations(arm, failure)
     if model is not None:
         out += _class_ref_limitations(spec, arm, model)
     return out
+
+
+def _default_block_limitations(arm: Arm, failure: str) -> list[Limitation]:
+    """The classes of a second or later top-level ``<default>``, which pinocchio never reads."""
+    try:
+        blocks = ET.parse(arm.mjcf).getroot().findall("default")
+    except (ET.ParseError, OSError):
+        return []
+    how = (
+        "pinocchio reads the classes of the first top-level <default> only, and its parse "
+        f"fails where another's is used ({failure})",
+    )
+    return [
+        Limitation(
+            "class",
+            cls,
+            "MJCF reads every top-level <default>: each one's classes are the model's",
+            f"declared in top-level <default> {k} of {len(blocks)}",
+            Fix.ONE_DEFAULT,
+            how=how,
+        )
+        for k, block in enumerate(blocks[1:], start=2)
+        for cls in (d.get("class") for d in block.iter("default"))
+        if cls
+    ]
 
 
 def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list[Limitation]:

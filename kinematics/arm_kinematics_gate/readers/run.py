@@ -2,9 +2,11 @@
 
 ikpy's MJCF reader always runs; pinocchio's readers run when pinocchio is installed (the
 ``[readers]`` extra), and the URDF readers when the arm has a URDF twin. A reader that cannot
-run is reported as :class:`NotRun` with the reason, never silently left out; an MJCF reader
-that cannot read a valid file because of a known limitation of its own is :class:`Unreadable`,
-with the limitation explained and proven (:mod:`arm_kinematics_gate.readers.limits`).
+run is reported as :class:`NotRun` with the reason, never silently left out. An MJCF reader
+that cannot read a file with an ``<include>`` reads MuJoCo's writing of it instead, includes
+resolved (:mod:`arm_kinematics_gate.readers.writing`); one that cannot read a valid file (or
+that writing) because of a known limitation of its own is :class:`Unreadable`, with the
+limitation explained and proven (:mod:`arm_kinematics_gate.readers.limits`).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from arm_kinematics_gate.readers.pinocchio_reader import (
 )
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.urdf import IkpyUrdfReading
+from arm_kinematics_gate.readers.writing import described, flattened, includes
 
 NO_TWIN = "the arm names no URDF twin (urdf and urdf_tip in its spec, or --urdf FILE --tip LINK)"
 # Configurations the rewritten arm of an unreadable file is compared at (a fixed sample).
@@ -62,11 +65,13 @@ class Unreadable:
         reader: the reader.
         problem: how its reading fails.
         why: the limitation, explained and proven.
+        source: the text it could not read, when not the file itself (MuJoCo's writing of it).
     """
 
     reader: ReaderName
     problem: str
     why: Explanation
+    source: str | None = None
 
     @property
     def agrees(self) -> bool:
@@ -75,9 +80,8 @@ class Unreadable:
 
     def text(self) -> str:
         """Lines for a terminal or an xfail reason."""
-        return (
-            f"{self.reader}: cannot read this valid MJCF ({self.problem})\n  why: {self.why.text()}"
-        )
+        what = "this valid MJCF" if self.source is None else self.source
+        return f"{self.reader}: cannot read {what} ({self.problem})\n  why: {self.why.text()}"
 
     def to_json(self) -> dict[str, Any]:
         """The outcome as JSON-ready fields (``note``: the explanation, as in a report)."""
@@ -85,6 +89,7 @@ class Unreadable:
             "reader": str(self.reader),
             "agrees": False,
             "readable": False,
+            "source": self.source,
             "problem": self.problem,
             "limitations": [str(f) for f in self.why.limitations],
             "note": self.why.text(),
@@ -103,19 +108,36 @@ def reading(name: ReaderName, arm: Arm, twin: UrdfTwin | None) -> Reading | NotR
     if name in (ReaderName.PINOCCHIO_MJCF, ReaderName.PINOCCHIO_URDF) and not pinocchio_available():
         return NotRun(name, MISSING)
     if name in (ReaderName.IKPY_MJCF, ReaderName.PINOCCHIO_MJCF):
-        ikpy = name is ReaderName.IKPY_MJCF
-        try:
-            return IkpyMjcfReading(arm) if ikpy else PinocchioReading.from_mjcf(arm)
-        except ReaderMismatchError as exc:
-            q = uniform_configs(arm.spec, np.random.default_rng(0), PROOF_SAMPLES)
-            why = (explain_ikpy if ikpy else explain_pinocchio)(arm, q)
-            if why is None:
-                raise
-            return Unreadable(name, exc.problem, why)
+        return _mjcf_reading(name, arm)
     assert twin is not None  # checked above, for the URDF readers
     if name is ReaderName.IKPY_URDF:
         return IkpyUrdfReading(arm, twin)
     return PinocchioReading.from_urdf(arm, twin)
+
+
+def _mjcf_reading(name: ReaderName, arm: Arm) -> Reading | Unreadable:
+    """An MJCF reader's reading of the arm's file, or of MuJoCo's writing of it (``writing``).
+
+    Raises:
+        ReaderMismatchError: the reader fails on the file for no known reason.
+    """
+    ikpy = name is ReaderName.IKPY_MJCF
+    build = IkpyMjcfReading if ikpy else PinocchioReading.from_mjcf
+    try:
+        return build(arm)
+    except ReaderMismatchError as exc:
+        failure = exc
+    source = None
+    if includes(arm.mjcf) and (flat := flattened(arm)) is not None:
+        try:
+            return build(flat, described(arm, str(name), failure.problem))
+        except ReaderMismatchError as exc:
+            arm, failure, source = flat, exc, described(arm, str(name))
+    q = uniform_configs(arm.spec, np.random.default_rng(0), PROOF_SAMPLES)
+    why = (explain_ikpy if ikpy else explain_pinocchio)(arm, q)
+    if why is None:
+        raise failure
+    return Unreadable(name, failure.problem, why, source)
 
 
 def read_all(

@@ -161,7 +161,7 @@ class IkpyUrdfReading:
         import_ikpy()
         from ikpy.chain import Chain
 
-        self.source = twin.urdf
+        self.source = str(twin.urdf)
         chain_path = urdf_path(twin.urdf, twin.tip)
         self.joint_names = arm.spec.joint_names
         self.reader_joint_names = match_joints(arm, twin, chain_path, self.reader)
