@@ -67,6 +67,11 @@ def test_readers_take_the_twin_from_the_spec_file(
         ('urdf = "x.urdf"\nurdf_tip = "t"\nurdf_base = [0, 0, 0]\n', "six finite numbers"),
         ('urdf = "x.urdf"\nurdf_tip = "t"\nurdf_joints = { a = 1 }\n', "urdf_joints"),
         ('urdf_tipp = "t"\n', r"unknown field\(s\) 'urdf_tipp'"),
+        (
+            'urdf = "x.urdf"\nurdf_tip = "t"\nurdf_tolerance = [1e-5]\n',
+            "urdf_tolerance: expected two",
+        ),
+        ('urdf = "x.urdf"\nurdf_tip = "t"\nurdf_tolerance = [0, 1e-5]\n', "two positive numbers"),
     ],
 )
 def test_a_malformed_twin_field_is_refused_naming_it(
@@ -86,6 +91,7 @@ def test_a_malformed_twin_field_is_refused_naming_it(
         (["--urdf", str(FER_URDF), "--tip", "nope"], "no link 'nope'; links: .*'fer_link7'"),
         (["--urdf", str(FER_URDF), "--tip", "fer_link7"], "declare urdf_joints"),
         (["--urdf", str(FER_URDF), "--tip", "fer_link7", "--joint", "joint1"], "MJCF_JOINT=URDF"),
+        (["--urdf", str(FER_URDF), "--tip", "t", "--tolerance", "0", "1"], "both must be > 0"),
     ],
 )
 def test_readers_bad_input_is_one_line_and_exit_two(

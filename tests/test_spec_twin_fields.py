@@ -1,9 +1,10 @@
 """A spec's URDF twin fields survive regeneration, in one canonical form, ignored by the gate.
 
-A user adds ``urdf = "..."`` (and ``urdf_tip``, ``urdf_joints``, ``urdf_base``, ``urdf_tool``)
-to a reviewed spec once; ``kinematics init --force`` and ``kinematics spec -o`` over it after
-an intended kinematic change keep them (and ``mjcf``), written after ``end_effector`` in a
-fixed order and form, so the same kinematics and fields always give the same text.
+A user adds ``urdf = "..."`` (and ``urdf_tip``, ``urdf_joints``, ``urdf_base``, ``urdf_tool``,
+``urdf_tolerance``) to a reviewed spec once, or has ``kinematics init --urdf`` write them;
+``kinematics init --force`` and ``kinematics spec -o`` over it after an intended kinematic change
+keep them (and ``mjcf``), written after ``end_effector`` in a fixed order and form, so the same
+kinematics and fields always give the same text.
 """
 
 from __future__ import annotations
@@ -29,9 +30,11 @@ from arm_kinematics_gate.model.spec_file import (
     spec_to_toml,
 )
 from arm_kinematics_gate.model.twin import Origin, TwinFields, UrdfTwin
-from tests.arms import CX4_EE, CX4_MJCF
+from arm_kinematics_gate.readers.pinocchio_reader import pinocchio_available
+from tests.arms import CX4_EE, CX4_MJCF, SO101
 from tests.cli_runs import run_captured
 from tests.model_edits import edit_in_place, shift_body
+from tests.nested_runs import run_shipped_check
 
 TWIN_TEXT = (
     "urdf_tool = [0, -0.0, 0.0, 0, 0, 1]\n"
@@ -202,3 +205,51 @@ def test_twin_fields_round_trip_and_give_one_text_however_they_were_written(
     assert spec_to_toml(read.spec, mjcf="cx4.xml", twin=kept) == text
     assert "-0.0," not in text
     assert "-0.0]" not in text
+
+
+def test_init_fits_the_twins_tool_turn_and_the_shipped_check_passes_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, nested_pytester: pytest.Pytester
+) -> None:
+    """SO101's exported URDF: init writes the twin, its tool's quarter turn fitted and snapped.
+
+    The spec's urdf_tolerance is what the URDF readers then hold it to, and their figures
+    record; init --force without --urdf keeps the fields (not the comment saying they were
+    fitted: that was for the first review).
+    """
+    shutil.copytree(SO101.mjcf.parent, tmp_path / "so101")
+    monkeypatch.chdir(tmp_path)
+    mjcf = f"so101/{SO101.mjcf.name}"
+    urdf = ["--urdf", "so101/so101_new_calib.urdf", "--tip", "gripper_frame_link"]
+    status, out = run_captured(
+        ["init", mjcf, "--ee", SO101.end_effector, *urdf, "--tolerance", "1e-5", "5e-5"]
+    )
+    assert status == 0
+    assert "the URDF twin agrees with the MJCF to 1e-05 m, 5e-05 rad" in out
+    spec_file = tmp_path / "so101" / "so101_new_calib_kinematic.kinematics.toml"
+    text = spec_file.read_text(encoding="utf-8")
+    fields = (
+        'urdf = "so101_new_calib.urdf"\nurdf_tip = "gripper_frame_link"\n'
+        "# fitted by kinematics init: xyz [0, 0, 0] rpy [0, 1.5708, 0] (turn 1.5708 rad about "
+        "[0, 1, 0]), snapped to the clean value within tolerance; review it\n"
+        "urdf_tool = [0.0, 0.0, 0.0, 0.0, 1.5707963267948966, 0.0]\n"
+        "urdf_tolerance = [1e-05, 5e-05]\n"
+    )
+    assert fields in text
+    junit = tmp_path / "junit.xml"
+    result = run_shipped_check(
+        nested_pytester,
+        "test_readers.py",
+        f"--spec={spec_file}",
+        "-k",
+        "urdf",
+        f"--junitxml={junit}",
+    )
+    ran = 4 if pinocchio_available() else 2
+    assert result.parseoutcomes().get("passed") == ran, result.stdout.str()
+    assert 'name="ikpy_urdf_tolerance" value="1e-05 m, 5e-05 rad"' in junit.read_text(
+        encoding="utf-8"
+    )
+    assert run_captured(["init", mjcf, "--ee", SO101.end_effector, "--force"])[0] == 0
+    kept = spec_file.read_text(encoding="utf-8")
+    assert fields.replace(fields.splitlines(keepends=True)[2], "") in kept
+    assert "fitted by" not in kept

@@ -49,7 +49,8 @@ def panda_twin(
 def edited_urdf(path: Path, joint: str, edit: JointEdit, source: Path = FER_URDF) -> Path:
     """A copy of ``source`` with one joint element edited (through ElementTree, not text)."""
     tree = ET.parse(source)
-    (element,) = [j for j in tree.getroot().iter("joint") if j.get("name") == joint]
+    # Top-level joints only: a <transmission> names its joint in a <joint> element too.
+    (element,) = [j for j in tree.getroot().findall("joint") if j.get("name") == joint]
     edit(element)
     tree.write(path, encoding="unicode")
     return path

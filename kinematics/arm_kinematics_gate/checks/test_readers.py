@@ -4,14 +4,16 @@ The three-way FK agreement proves the extraction and the FK arithmetic, but its 
 chain are built from MuJoCo's reading of the file. These checks read the arm again with independent
 parsers (:mod:`arm_kinematics_gate.readers`): ikpy's own MJCF reader, pinocchio's MJCF reader (the
 ``[readers]`` extra; skipped with the reason when it is not installed), and the arm's URDF twin
-through ikpy's and pinocchio's URDF readers (when the spec names one: ``urdf`` and ``urdf_tip``). A
-failure names the first joint or body where the readings part, what differs and by how much, and the
-constant base or tool transform that would explain it. A disagreement that a known limitation of the
-reader explains (ikpy's default classes, pinocchio's root body, either's ``<frame>`` or
-``eulerseq``: :mod:`arm_kinematics_gate.readers.limits`) is an xfail that carries the same
-explanation, proven by reading an equivalent rewrite of the file: the reader's fault, not the arm's.
-So is a valid MJCF a reader cannot read at all. A URDF twin's differences always fail: they are the
-two files'.
+through ikpy's and pinocchio's URDF readers (when the spec names one: ``urdf`` and ``urdf_tip``), to
+the spec's ``urdf_tolerance`` (default: round-off), recorded with the figures. An MJCF reader given
+a file with an ``<include>`` it cannot follow reads MuJoCo's writing of it (includes resolved; the
+figures record it). A failure names the first joint or body where the readings part, what differs
+and by how much, and the constant base or tool transform that would explain it. A disagreement that
+a known limitation of the reader explains (ikpy's default classes, pinocchio's root body, first
+body and first ``<default>``, either's ``<frame>`` or ``eulerseq``:
+:mod:`arm_kinematics_gate.readers.limits`) is an xfail that carries the same explanation, proven by
+reading an equivalent rewrite of the file: the reader's fault, not the arm's. So is a valid MJCF a
+reader cannot read at all. A URDF twin's differences always fail: they are the two files'.
 """
 
 from __future__ import annotations
@@ -96,5 +98,10 @@ def test_reader_reads_the_arm_as_mujoco_does_on_a_uniform_sample(
     record_figure(f"{name}_configurations", count)
     record_figure(f"{name}_worst_position_m", report.worst_position)
     record_figure(f"{name}_worst_rotation_rad", report.worst_rotation)
+    if reader_reading.reader in (ReaderName.IKPY_URDF, ReaderName.PINOCCHIO_URDF):
+        tolerance = reader_reading.tolerance
+        record_figure(f"{name}_tolerance", f"{tolerance.position:g} m, {tolerance.rotation:g} rad")
+    elif reader_reading.source != str(arm.mjcf):
+        record_figure(f"{name}_read", reader_reading.source)  # MuJoCo's writing of the file
     if not report.agrees:
         judge(report)

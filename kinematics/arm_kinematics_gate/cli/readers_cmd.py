@@ -2,7 +2,8 @@
 
 ``kinematics readers ARM [--urdf FILE --tip LINK]`` (ARM: a spec file, or an MJCF with
 ``--ee NAME``) compares every independent reader with MuJoCo and explains each disagreement
-(exit 0 all agree, 1 one disagrees, 2 bad input).
+(exit 0 all agree, 1 one disagrees, 2 bad input). The twin's options are ``init``'s too
+(:func:`add_twin_arguments`, :func:`twin_from`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.arms import arm_config
 from arm_kinematics_gate.errors import ParameterError
 from arm_kinematics_gate.model.sampling import uniform_configs
-from arm_kinematics_gate.model.spec_file import SpecFile
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.run import NotRun, read_all
 from arm_kinematics_gate.readers.urdf import urdf_path
@@ -49,15 +49,7 @@ def add_parser(subcommands: Any) -> None:
     readers.add_argument(
         "--ee", help="end-effector site or body name (site:NAME / body:NAME); for an MJCF ARM"
     )
-    readers.add_argument("--urdf", type=Path, help="the arm's URDF twin")
-    readers.add_argument("--tip", help="the URDF link that is the end effector (with --urdf)")
-    readers.add_argument(
-        "--joint",
-        action="append",
-        default=[],
-        metavar="MJCF=URDF",
-        help="URDF name of an MJCF joint whose names differ (repeat per joint)",
-    )
+    add_twin_arguments(readers)
     for name, what in (
         ("base", "URDF root in the MJCF world"),
         ("tool", "URDF tip in the MJCF end-effector frame"),
@@ -80,14 +72,34 @@ def add_parser(subcommands: Any) -> None:
     readers.set_defaults(handler=cmd_readers)
 
 
+def add_twin_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the URDF twin's options: ``--urdf``, ``--tip``, ``--joint``, ``--tolerance``."""
+    parser.add_argument("--urdf", type=Path, help="the arm's URDF twin")
+    parser.add_argument("--tip", help="the URDF link that is the end effector (with --urdf)")
+    parser.add_argument(
+        "--joint",
+        action="append",
+        default=[],
+        metavar="MJCF=URDF",
+        help="URDF name of an MJCF joint whose names differ (repeat per joint)",
+    )
+    parser.add_argument(
+        "--tolerance",
+        type=float,
+        nargs=2,
+        metavar=("M", "RAD"),
+        help="what the twin agrees with the MJCF to, metres and radians (the spec's "
+        "urdf_tolerance; default: round-off, 1e-9)",
+    )
+
+
 def cmd_readers(args: argparse.Namespace) -> int:
     """``kinematics readers``: every reader against MuJoCo; exit 1 when one disagrees."""
-    if (args.urdf is None) != (args.tip is None):
-        raise ParameterError("--urdf / --tip", args.urdf or args.tip, "give both or neither")
+    twin = twin_from(args)
     if args.samples < 1:
         raise ParameterError("--samples", args.samples, "must be >= 1")
     arm = Arm.configured(arm_config(args))
-    twin = _twin(args, arm.reviewed)
+    twin = twin or (None if arm.reviewed is None else arm.reviewed.urdf)
     if twin is not None:
         urdf_path(twin.urdf, twin.tip)  # a missing file or tip fails before any reading
     q = uniform_configs(arm.spec, np.random.default_rng(args.rng_seed), args.samples)
@@ -117,20 +129,31 @@ def cmd_readers(args: argparse.Namespace) -> int:
     return ExitStatus.OK if agree else ExitStatus.FAILED
 
 
-def _twin(args: argparse.Namespace, spec_file: SpecFile | None) -> UrdfTwin | None:
-    """The twin the options name, else the one the arm's spec file names, if any."""
-    if args.urdf is not None:
-        joints = []
-        for item in args.joint:
-            mjcf, sep, urdf = item.partition("=")
-            if not (sep and mjcf and urdf):
-                raise ParameterError("--joint", item, "write MJCF_JOINT=URDF_JOINT")
-            joints.append((mjcf, urdf))
-        return UrdfTwin(
-            urdf=args.urdf,
-            tip=args.tip,
-            joints=tuple(joints),
-            base=None if args.base is None else tuple(args.base),
-            tool=None if args.tool is None else tuple(args.tool),
-        )
-    return None if spec_file is None else spec_file.urdf
+def twin_from(args: argparse.Namespace) -> UrdfTwin | None:
+    """The twin the options of :func:`add_twin_arguments` (and ``--base``/``--tool``) name.
+
+    Raises:
+        ParameterError: ``--urdf`` without ``--tip`` or the reverse, a malformed ``--joint``,
+            a tolerance not above 0.
+    """
+    if (args.urdf is None) != (args.tip is None):
+        raise ParameterError("--urdf / --tip", args.urdf or args.tip, "give both or neither")
+    if args.urdf is None:
+        return None
+    joints = []
+    for item in args.joint:
+        mjcf, sep, urdf = item.partition("=")
+        if not (sep and mjcf and urdf):
+            raise ParameterError("--joint", item, "write MJCF_JOINT=URDF_JOINT")
+        joints.append((mjcf, urdf))
+    if args.tolerance is not None and not min(args.tolerance) > 0:
+        raise ParameterError("--tolerance", args.tolerance, "both must be > 0")
+    base, tool = getattr(args, "base", None), getattr(args, "tool", None)
+    return UrdfTwin(
+        urdf=args.urdf,
+        tip=args.tip,
+        joints=tuple(joints),
+        base=None if base is None else tuple(base),
+        tool=None if tool is None else tuple(tool),
+        tolerance=None if args.tolerance is None else tuple(args.tolerance),
+    )

@@ -17,13 +17,13 @@ from typing import Any
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs, load_arm
+from arm_kinematics_gate.cli.readers_cmd import add_twin_arguments, twin_from
 from arm_kinematics_gate.config import SPEC_SUFFIX, add_spec_to_pyproject
 from arm_kinematics_gate.errors import (
     ArgumentError,
     ExistingSpecError,
     KinematicsError,
 )
-from arm_kinematics_gate.model.extract import extract_spec, load_model
 from arm_kinematics_gate.model.gate import mismatch_report
 from arm_kinematics_gate.model.spec_file import (
     kept_twin,
@@ -34,6 +34,7 @@ from arm_kinematics_gate.model.spec_file import (
 )
 from arm_kinematics_gate.model.twin import TwinFields
 from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.readers.twin_fit import twin_fields
 from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
 
@@ -79,7 +80,10 @@ def _add_init(subcommands: Any) -> None:
         description="Extract the kinematic spec of MJCF to <MJCF folder>/<MJCF stem>"
         ".kinematics.toml (it names the MJCF and the end effector) and list it in "
         "[tool.kinematics] specs of ./pyproject.toml (created if missing; nothing else in it "
-        "changes). Then `pytest` runs the arm checks on it. Review and commit both files.",
+        "changes). Then `pytest` runs the arm checks on it. Review and commit both files. "
+        "With --urdf FILE --tip LINK it names the arm's URDF twin, with the constant base and "
+        "tool transforms the twin's frames differ by fitted (snapped to a clean value within "
+        "--tolerance, commented for review).",
     )
     init.add_argument("mjcf", metavar="MJCF", help="MJCF file of the arm")
     init.add_argument(
@@ -92,6 +96,7 @@ def _add_init(subcommands: Any) -> None:
         action="store_true",
         help="replace an existing spec file (after an intended kinematic change)",
     )
+    add_twin_arguments(init)
     init.set_defaults(handler=cmd_init)
 
 
@@ -138,14 +143,19 @@ def cmd_spec(args: argparse.Namespace) -> int:
 
 def cmd_init(args: argparse.Namespace) -> int:
     """``kinematics init``: write the arm's spec beside its MJCF and list it in pyproject.toml."""
+    given = twin_from(args)
     mjcf = Path(args.mjcf)
-    spec = extract_spec(load_model(mjcf), args.ee, source=mjcf)
+    arm = Arm.load(mjcf, args.ee)
+    spec = arm.spec
     path = init_spec_path(mjcf, spec.end_effector)
     if path.exists() and not args.force:
         raise ExistingSpecError(path)
-    twin = kept_twin(path)
+    twin, said = kept_twin(path), ""
+    if given is not None:  # the twin named here, its transforms fitted (what it says after)
+        twin, fitted = twin_fields(arm, given, path)
+        said = "".join(f"\n{line}" for line in fitted)
     save_spec(spec, path, header=spec_header(mjcf, args.ee), mjcf=mjcf, twin=twin)
-    print(f"wrote {path}: {_chain(spec)}{_kept(twin)}")
+    print(f"wrote {path}: {_chain(spec)}{said or _kept(twin)}")
     pyproject = Path(PYPROJECT)
     if add_spec_to_pyproject(pyproject, path):
         print(f"listed it in [tool.kinematics] specs of {pyproject}")

@@ -7,9 +7,12 @@
     urdf_joints = { joint1 = "fer_joint1" }  # MJCF joint -> URDF joint, where names differ
     urdf_base = [0, 0, 0, 0, 0, 3.141592653589793]  # URDF root in the MJCF world: x y z r p y
     urdf_tool = [0, 0, 0, 0, 0, 0]      # URDF tip in the MJCF end-effector frame: x y z r p y
+    urdf_tolerance = [1e-05, 5e-05]     # what the two files agree to: metres, radians
 
 Only ``urdf`` and ``urdf_tip`` are required (together). The two transforms are declared
 differences: without them the twin must match the MJCF frame for frame at the base and tool.
+Without ``urdf_tolerance`` it must match to the spec gate's round-off (1e-9 m and rad); an
+exporter that rounds (onshape-to-robot writes 6 significant digits) declares what it keeps.
 
 They are the user's, not the MJCF's: regenerating a spec over an existing file keeps them
 (:class:`TwinFields`), written in one canonical place and form (:meth:`TwinFields.toml_lines`):
@@ -29,7 +32,9 @@ from typing import Any
 
 from arm_kinematics_gate.errors import SpecFormatError
 
-TWIN_KEYS = frozenset({"urdf", "urdf_tip", "urdf_joints", "urdf_base", "urdf_tool"})
+TWIN_KEYS = frozenset(
+    {"urdf", "urdf_tip", "urdf_joints", "urdf_base", "urdf_tool", "urdf_tolerance"}
+)
 
 Origin = tuple[float, float, float, float, float, float]
 
@@ -45,6 +50,8 @@ class UrdfTwin:
         base: declared pose of the URDF root link in the MJCF world (x y z roll pitch yaw
             [m, rad]), or None for none.
         tool: declared pose of the URDF tip link in the MJCF end-effector frame, or None.
+        tolerance: declared agreement of the two files, (metres, radians), or None for the
+            readers' default.
     """
 
     urdf: Path
@@ -52,6 +59,7 @@ class UrdfTwin:
     joints: tuple[tuple[str, str], ...] = ()
     base: Origin | None = None
     tool: Origin | None = None
+    tolerance: tuple[float, float] | None = None
 
     def urdf_joint(self, mjcf_joint: str) -> str:
         """The URDF name of an MJCF joint (the same name unless mapped)."""
@@ -65,10 +73,13 @@ class TwinFields:
     Attributes:
         urdf: the ``urdf`` field's text (relative to the spec file's folder, or absolute).
         twin: the twin it names.
+        notes: (field, comment) pairs: a comment to write above a field (``kinematics init``
+            says what it fitted); not read back, so a regenerated spec drops them.
     """
 
     urdf: str
     twin: UrdfTwin
+    notes: tuple[tuple[str, str], ...] = ()
 
     def normalised(self) -> TwinFields:
         """The fields with a relative ``urdf`` normalised and ``/``-separated.
@@ -90,10 +101,16 @@ class TwinFields:
             order += sorted(set(mapping) - set(order))
             pairs = ", ".join(f"{toml_key(k)} = {toml_str(mapping[k])}" for k in order)
             lines.append(f"urdf_joints = {{ {pairs} }}")
-        for key, origin in (("urdf_base", twin.base), ("urdf_tool", twin.tool)):
-            if origin is not None:
+        notes = dict(self.notes)
+        for key, values in (
+            ("urdf_base", twin.base),
+            ("urdf_tool", twin.tool),
+            ("urdf_tolerance", twin.tolerance),
+        ):
+            if values is not None:
+                lines += [f"# {notes[key]}"] if key in notes else []
                 # + 0.0: no negative zero; repr: the shortest text of the same float.
-                lines.append(f"{key} = [{', '.join(repr(float(v) + 0.0) for v in origin)}]")
+                lines.append(f"{key} = [{', '.join(repr(float(v) + 0.0) for v in values)}]")
         return lines
 
 
@@ -157,23 +174,44 @@ def read_twin(doc: Mapping[str, Any], source: str, folder: Path) -> UrdfTwin | N
         joints=tuple((str(k), str(v)) for k, v in joints.items()),
         base=_origin(doc, "urdf_base", source),
         tool=_origin(doc, "urdf_tool", source),
+        tolerance=_tolerance(doc, source),
     )
+
+
+def _numbers(doc: Mapping[str, Any], key: str, size: int) -> list[float] | None:
+    """The field's ``size`` finite numbers, or None when it is not that."""
+    values = doc[key]
+    numbers = (
+        isinstance(values, list)
+        and len(values) == size
+        and all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            for v in values
+        )
+    )
+    return [float(v) for v in values] if numbers else None
 
 
 def _origin(doc: Mapping[str, Any], key: str, source: str) -> Origin | None:
     if key not in doc:
         return None
-    values = doc[key]
-    if not (
-        isinstance(values, list)
-        and len(values) == 6
-        and all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-            for v in values
-        )
-    ):
+    values = _numbers(doc, key, 6)
+    if values is None:
         raise SpecFormatError(
-            source, key, f"expected six finite numbers x y z roll pitch yaw, got {values!r}"
+            source, key, f"expected six finite numbers x y z roll pitch yaw, got {doc[key]!r}"
         )
-    x, y, z, roll, pitch, yaw = (float(v) for v in values)
+    x, y, z, roll, pitch, yaw = values
     return (x, y, z, roll, pitch, yaw)
+
+
+def _tolerance(doc: Mapping[str, Any], source: str) -> tuple[float, float] | None:
+    if "urdf_tolerance" not in doc:
+        return None
+    values = _numbers(doc, "urdf_tolerance", 2)
+    if values is None or min(values) <= 0:
+        raise SpecFormatError(
+            source,
+            "urdf_tolerance",
+            f"expected two positive numbers [metres, radians], got {doc['urdf_tolerance']!r}",
+        )
+    return (values[0], values[1])

@@ -10,6 +10,7 @@ the reader read the MJCF itself, its body and site frames are compared too, by n
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -37,7 +38,7 @@ class Tolerance:
     Attributes:
         position: positions and distances between axis lines [m].
         rotation: frame rotations and axis directions [rad].
-        range: joint limits [rad or m].
+        range: hinge joint limits [rad] (a slide's are held to ``position``).
         reason: one sentence justifying the sizes.
     """
 
@@ -93,7 +94,9 @@ def transform_from_xyz_rpy(values: tuple[float, ...] | list[float]) -> np.ndarra
 def xyz_rpy(pose: np.ndarray) -> tuple[float, ...]:
     """The URDF-style ``x y z roll pitch yaw`` of a (4, 4) transform [m, rad]."""
     try:
-        with np.errstate(all="ignore"):
+        # A pitch of a quarter turn is gimbal lock: scipy warns, and its angles are still exact.
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Gimbal lock detected")
             rpy = Rotation.from_matrix(pose[:3, :3]).as_euler("xyz")
     except ValueError:  # no rotation (a misread axis can make one): no angles to give
         rpy = np.full(3, np.nan)

@@ -360,8 +360,10 @@ def _ranges(reading: Reading, reference: MujocoReference) -> tuple[Difference, .
         with np.errstate(invalid="ignore"):
             gaps = [0.0 if a == b else abs(a - b) for a, b in zip(mine, theirs, strict=True)]
         size = float(max(gaps))
-        if size > reading.tolerance.range:
-            unit = "rad" if joint.type is JointType.HINGE else "m"
+        # A slide's range is in metres: at the position tolerance (the same size but declared).
+        hinge = joint.type is JointType.HINGE
+        if size > (reading.tolerance.range if hinge else reading.tolerance.position):
+            unit = "rad" if hinge else "m"
             mujoco, reader = fmt_range(mine), fmt_range(theirs)
             where = f"joint {joint.name!r}"
             out.append(Difference(where, k, Quantity.RANGE, mujoco, reader, size, unit, joint.name))

@@ -59,8 +59,7 @@ from arm_kinematics_gate.readers.limits import (
     quat_matrix,
 )
 from arm_kinematics_gate.readers.measure import ReaderReport
-from arm_kinematics_gate.readers.urdf import TOLERANCE as URDF_TOLERANCE
-from arm_kinematics_gate.readers.urdf import declared, match_joints, urdf_path
+from arm_kinematics_gate.readers.urdf import declared, match_joints, twin_tolerance, urdf_path
 from arm_kinematics_gate.transforms import rotation_angle
 
 EXTRA = "readers"
@@ -230,7 +229,7 @@ class PinocchioReading:
             {},
             model.getFrameId(twin.tip, pin.FrameType.BODY),
             declared(twin),
-            URDF_TOLERANCE,
+            twin_tolerance(twin),
         )
 
     def root_note(self, report: ReaderReport) -> str | None:

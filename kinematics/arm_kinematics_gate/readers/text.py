@@ -11,8 +11,8 @@ from arm_kinematics_gate.readers.chain import xyz_rpy
 
 
 def fmt_vec(values: Iterable[float]) -> str:
-    """Values as ``[a, b, ...]``, six significant digits (the readers' reports)."""
-    return "[" + ", ".join(f"{float(v):.6g}" for v in values) + "]"
+    """Values as ``[a, b, ...]``, six significant digits (the readers' reports), no ``-0``."""
+    return "[" + ", ".join(f"{float(v) + 0.0:.6g}" for v in values) + "]"
 
 
 def fmt_range(limits: tuple[float, float]) -> str:

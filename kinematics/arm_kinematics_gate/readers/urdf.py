@@ -41,6 +41,10 @@ TOLERANCE = Tolerance(
     "so it must match only as closely as the gate requires of an unedited MJCF; 10 "
     "significant digits pass, a 0.1 mm or 0.1 degree edit is 1e5 times larger",
 )
+DECLARED = (
+    "declared in the arm's spec (urdf_tolerance): what the twin's exporter keeps of the "
+    "arm; a hinge's range to the radians, a slide's to the metres"
+)
 MOVABLE = ("revolute", "continuous", "prismatic")
 
 
@@ -103,6 +107,14 @@ def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
     return UrdfPath(root=link, elements=tuple(elements), movable=tuple(movable))
 
 
+def twin_tolerance(twin: UrdfTwin) -> Tolerance:
+    """The twin's declared tolerance (``urdf_tolerance``), else :data:`TOLERANCE`."""
+    if twin.tolerance is None:
+        return TOLERANCE
+    metres, radians = twin.tolerance
+    return Tolerance(position=metres, rotation=radians, range=radians, reason=DECLARED)
+
+
 def declared(twin: UrdfTwin) -> Declared:
     """The twin's declared base and tool transforms (identity where it declares none)."""
     return Declared(
@@ -154,7 +166,6 @@ class IkpyUrdfReading:
     """
 
     reader = ReaderName.IKPY_URDF
-    tolerance = TOLERANCE
     frame_names: tuple[str, ...] = ()
 
     def __init__(self, arm: Arm, twin: UrdfTwin) -> None:
@@ -166,6 +177,7 @@ class IkpyUrdfReading:
         self.joint_names = arm.spec.joint_names
         self.reader_joint_names = match_joints(arm, twin, chain_path, self.reader)
         self.declared = declared(twin)
+        self.tolerance = twin_tolerance(twin)
         self.tip_name = twin.tip
         self.tip_frame = arm.spec.end_effector
         with warnings.catch_warnings():
@@ -173,6 +185,8 @@ class IkpyUrdfReading:
             # matters to ikpy's IK, and only FK is used here. (ikpy follows the tree past the
             # tip when the path ends, so a mask could not be sized before reading.)
             warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
+            # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too.
+            warnings.filterwarnings("ignore", message=".*type: fixed, but has an 'axis'")
             self.chain = Chain.from_urdf_file(
                 str(twin.urdf), base_elements=list(chain_path.elements), symbolic=False
             )
