@@ -92,6 +92,7 @@ def test_a_malformed_twin_field_is_refused_naming_it(
         (["--urdf", str(FER_URDF), "--tip", "fer_link7"], "declare urdf_joints"),
         (["--urdf", str(FER_URDF), "--tip", "fer_link7", "--joint", "joint1"], "MJCF_JOINT=URDF"),
         (["--urdf", str(FER_URDF), "--tip", "t", "--tolerance", "0", "1"], "both must be > 0"),
+        (["--tolerance", "1e-5", "1e-5"], "goes with --urdf FILE --tip LINK"),
     ],
 )
 def test_readers_bad_input_is_one_line_and_exit_two(

@@ -139,6 +139,8 @@ def twin_from(args: argparse.Namespace) -> UrdfTwin | None:
     if (args.urdf is None) != (args.tip is None):
         raise ParameterError("--urdf / --tip", args.urdf or args.tip, "give both or neither")
     if args.urdf is None:
+        if args.tolerance is not None:
+            raise ParameterError("--tolerance", args.tolerance, "goes with --urdf FILE --tip LINK")
         return None
     joints = []
     for item in args.joint:

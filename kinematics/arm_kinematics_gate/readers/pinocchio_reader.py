@@ -331,7 +331,7 @@ def pinocchio_limitations(arm: Arm) -> list[Limitation]:
                 Fix.FIRST_BODY,
             )
         )
-    if failure is not None:
+    if failure is not None and "IndexError" in failure:  # an unknown class name
         out += _default_block_limitations(arm, failure)
     if model is not None:
         out += _class_ref_limitations(spec, arm, model)
