@@ -179,7 +179,9 @@ def arm(arm_config: ArmConfig) -> Arm:
     try:
         return Arm.configured(arm_config)
     except KinematicsError as exc:
-        pytest.fail(f"arm {arm_config.name!r}: {exc}", pytrace=False)
+        problem = str(exc)
+    # Outside the except: the failure is this line alone, not chained to the error it reports.
+    pytest.fail(f"arm {arm_config.name!r}: {problem}", pytrace=False)
 
 
 @pytest.fixture(scope="session")

@@ -60,10 +60,14 @@ def mujoco_reference(arm: Arm) -> MujocoReference:
 def reader_reading(request: pytest.FixtureRequest, arm: Arm) -> Reading:
     """The arm as one independent reader reads it (skips, with the reason, a reader not run)."""
     twin = None if arm.reviewed is None else arm.reviewed.urdf
+    failure = None
     try:
         built = reading(request.param, arm, twin)
     except KinematicsError as exc:
-        pytest.fail(f"arm {arm.name!r}: {exc}", pytrace=False)
+        failure = f"arm {arm.name!r}: {exc}"
+    if failure is not None:
+        # Outside the except: the failure is this line alone, not chained to the error.
+        pytest.fail(failure, pytrace=False)
     if isinstance(built, NotRun):
         pytest.skip(f"{built.reader} not run: {built.reason}")
     if isinstance(built, Unreadable):
