@@ -9,7 +9,10 @@ Menagerie arm, and compares -n 2 with one process.
 from __future__ import annotations
 
 import itertools
+import os
+import re
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 from typing import Any
@@ -397,3 +400,46 @@ def test_parallel_run_gives_the_same_results_as_one_process() -> None:
     ]
     serial, parallel = ({c.nodeid: c.outcome for c in run.result.checks} for run in runs)
     assert serial == parallel
+
+
+@pytest.fixture(scope="module")
+def passing_verify(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The output folder of a real `kinematics verify` of the CX4 (the gate and the FK batch)."""
+    out = tmp_path_factory.mktemp("passing")
+    command = [sys.executable, "-m", "arm_kinematics_gate", "verify", str(CX4_SPEC), "-q"]
+    command += ["--profile", "dev", "-k", "spec_gate or hand_fk_batch", "--output-dir", str(out)]
+    run = subprocess.run(command, env=child_pytest_env(), capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return out
+
+
+def test_the_merge_of_real_runs_gives_each_arms_verdict_counts_and_figures(
+    altered_verify: CommandRun,
+    passing_verify: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """--merge of two runs' folders: one table, each row its run's verdict, counts, figures."""
+    folders = [altered_verify.output_dir, passing_verify]
+    assert main(["verify", "--merge", *map(str, folders), "--output-dir", str(tmp_path)]) == 1
+    assert capsys.readouterr().out.startswith("merged 2 arm(s) into ")
+    summary = (tmp_path / "verify-summary.md").read_text()
+    assert "**FAILED**: 1 of 2 arm(s) passed." in summary
+    for folder in folders:
+        (report,) = folder.glob("verify-*.md")
+        text = report.read_text()
+        link = f"]({Path(os.path.relpath(report, tmp_path)).as_posix()})"
+        (row,) = [line for line in summary.splitlines() if link in line]
+        worst = next(line for line in text.splitlines() if line.startswith("| `fk_worst_pos"))
+        assert f" {worst.split('|')[2].strip()} |" in row
+        counts = re.search(r"(\d+) passed, (\d+) failed, (\d+) errors, (\d+) skipped", text)
+        assert counts is not None
+        assert f"| {' | '.join(counts.groups())} |" in row
+
+
+def test_merging_a_folder_without_summaries_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A folder with no verify-*.json: one line naming it, exit 2."""
+    assert main(["verify", "--merge", str(tmp_path), "--output-dir", str(tmp_path)]) == 2
+    assert f"no verify-*.json under {str(tmp_path)!r}" in capsys.readouterr().err

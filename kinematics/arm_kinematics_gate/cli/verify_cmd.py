@@ -10,9 +10,12 @@ from typing import Any
 
 from arm_kinematics_gate.checks.profiles import Profile
 from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_configs
+from arm_kinematics_gate.errors import ArgumentError
+from arm_kinematics_gate.files import ensure_dir, write_atomic
 from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.verify.run import VerifyRequest, verify
 from arm_kinematics_gate.verify.suite import SuiteOptions
+from arm_kinematics_gate.verify.summary import read_summaries, render_merged
 
 
 def add_parser(subcommands: Any) -> None:
@@ -27,6 +30,14 @@ def add_parser(subcommands: Any) -> None:
         "checks passed, 1 a check failed, 2 bad input.",
     )
     add_arm_arguments(check, optional=True)
+    check.add_argument(
+        "--merge",
+        nargs="+",
+        type=Path,
+        metavar="DIR",
+        help="run nothing: merge the verify-*.json summaries under these folders (one per arm, "
+        "from separate runs) into OUTPUT_DIR/verify-summary.md",
+    )
     gate = check.add_mutually_exclusive_group()
     gate.add_argument("--spec", help="the reviewed spec to gate an MJCF given as ARM against")
     gate.add_argument(
@@ -79,6 +90,8 @@ def _workers(text: str) -> str:
 
 def cmd_verify(args: argparse.Namespace) -> int:
     """``kinematics verify``: run the checks on each arm named and write its report."""
+    if args.merge is not None:
+        return _merge(args)
     options = SuiteOptions(Profile(args.profile), args.workers, args.select)
     status = ExitStatus.OK
     for config in arm_configs(args):
@@ -105,3 +118,19 @@ def cmd_verify(args: argparse.Namespace) -> int:
         print(f"report: {outcome.report} (plots: {', '.join(p.name for p in outcome.plots)})")
         status = max(status, ExitStatus(run.status))
     return status
+
+
+def _merge(args: argparse.Namespace) -> int:
+    """``verify --merge DIR...``: one summary of many arms' runs; exit 1 when one failed."""
+    if args.arm is not None:
+        raise ArgumentError("--merge runs no check: give folders of reports, not ARM")
+    summaries = read_summaries(list(args.merge))
+    out = ensure_dir(Path(args.output_dir))
+    path = out / "verify-summary.md"
+    write_atomic(path, render_merged(summaries, out))
+    failed = [doc["arm"] for _, doc in summaries if doc["status"] != 0]
+    print(
+        f"merged {len(summaries)} arm(s) into {path}"
+        + (f"; FAILED: {', '.join(failed)}" if failed else "")
+    )
+    return ExitStatus.FAILED if failed else ExitStatus.OK

@@ -200,7 +200,7 @@ def _failure(check: Check) -> list[str]:
 
 def _figures(checks: Sequence[Check], profile: Profile) -> list[str]:
     rows = [
-        f"| `{name}` | {_value(value)} | `{check.name}` |"
+        f"| `{name}` | {figure_text(value)} | `{check.name}` |"
         for check in checks
         for name, value in check.figures
     ]
@@ -225,7 +225,7 @@ def _check_table(file: str, checks: Sequence[Check]) -> list[str]:
         if c.outcome is not Outcome.PASSED and c.message:
             text += f"<br>{c.message.splitlines()[0]}"
         figures = [f"{c.examples} examples"] if c.examples is not None else []
-        figures += [f"{k} = {_value(v)}" for k, v in c.figures]
+        figures += [f"{k} = {figure_text(v)}" for k, v in c.figures]
         rows.append(
             f"| {_RESULT[c.outcome]} | {_cell(text)} | {_cell('; '.join(figures))} "
             f"| {c.duration_s:.2f} |"
@@ -239,8 +239,8 @@ def _check_table(file: str, checks: Sequence[Check]) -> list[str]:
     ]
 
 
-def _value(text: str) -> str:
-    """A property value for display: numbers to 4 significant digits, other text as is."""
+def figure_text(text: str) -> str:
+    """A recorded figure as reports show it: numbers to 4 significant digits, other text as is."""
     try:
         number = float(text)
     except ValueError:

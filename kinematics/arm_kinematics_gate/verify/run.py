@@ -2,12 +2,14 @@
 
 Bad input (a missing or broken MJCF, an unknown end effector, a malformed spec or one of
 another arm) is refused with a typed error before the suite starts. Every file is written
-atomically, the PNGs before the report that links them, so an interrupted run leaves the
+atomically, the PNGs before the report that links them and the JSON summary
+(:mod:`~arm_kinematics_gate.verify.summary`) after it, so an interrupted run leaves the
 previous report whole.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -33,6 +35,7 @@ from arm_kinematics_gate.verify.plots import (
 )
 from arm_kinematics_gate.verify.report import Plot, VerifyRun, read_benchmark, render_verify_report
 from arm_kinematics_gate.verify.suite import SuiteOptions, run_suite
+from arm_kinematics_gate.verify.summary import run_summary
 
 
 @dataclass(frozen=True)
@@ -119,6 +122,8 @@ def verify(request: VerifyRequest) -> VerifyOutcome:
     report = out / f"{stem}.md"
     benchmark = read_benchmark(bench_paths(out, request.arm.name).markdown)
     write_atomic(report, render_verify_report(run, [p for p, _ in plots], benchmark))
+    summary = run_summary(run, request.arm.name, report.name)
+    write_atomic(out / f"{stem}.json", json.dumps(summary, indent=2) + "\n")
     return VerifyOutcome(run=run, report=report, plots=tuple(out / p.file for p, _ in plots))
 
 
