@@ -358,7 +358,7 @@ def test_verify_fails_on_an_altered_copy_with_the_diff_in_the_report(
     plots = [run.output_dir / f"verify-altered-{name}.png" for name in ("chain", "jump-path")]
     assert all(plot.read_bytes().startswith(PNG_SIGNATURE) for plot in plots)
     written = sorted(p.name for p in run.output_dir.iterdir())
-    assert written == sorted([*(p.name for p in plots), "verify-altered.md"])
+    assert written == sorted([*(p.name for p in plots), "verify-altered.md", "verify-altered.json"])
 
 
 @pytest.mark.slow
