@@ -15,7 +15,7 @@ from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, Check, Outcome
 from arm_kinematics_gate.verify.plots import (
     DPI,
     chain_figure,
-    joint_path_figure,
+    jump_comparison_figure,
     png_bytes,
     recorded_path,
     sample_pose,
@@ -51,16 +51,22 @@ def test_chain_plot_ends_on_mujocos_end_effector(arm: Arm) -> None:
     np.testing.assert_allclose(spans, spans[0], rtol=1e-12)
 
 
-def test_joint_path_plot_draws_each_joint_in_degrees(arm: Arm) -> None:
-    """One line per joint over the waypoints: hinges in degrees, slides in millimetres."""
-    path = np.random.default_rng(8).uniform(-1.0, 1.0, (7, arm.spec.n_joints))
-    (ax,) = joint_path_figure(path, arm.spec).axes
-    lines = ax.get_lines()
-    assert [line.get_label().split(" ")[0] for line in lines] == list(arm.spec.joint_names)
-    for column, (line, joint) in enumerate(zip(lines, arm.spec.joints, strict=True)):
-        scale = np.degrees(1.0) if joint.type is JointType.HINGE else 1000.0
-        np.testing.assert_array_equal(line.get_xdata(), np.arange(7))
-        np.testing.assert_allclose(line.get_ydata(), scale * path[:, column], rtol=1e-15)
+def test_the_jump_plot_draws_every_method_per_hinge_and_names_its_largest_step(arm: Arm) -> None:
+    """A panel per hinge, a line per method in degrees; each legend entry its largest step."""
+    rng = np.random.default_rng(8)
+    series = [(name, rng.uniform(-1.0, 1.0, (7, arm.spec.n_joints))) for name in ("a", "b")]
+    fig = jump_comparison_figure(arm.spec, series, "a path")
+    axes = fig.axes
+    assert len(axes) == sum(j.type is JointType.HINGE for j in arm.spec.joints)
+    for name, q in series:
+        degrees = np.degrees(q)
+        norms = np.linalg.norm(np.diff(degrees, axis=0), axis=1)
+        step = int(np.argmax(norms))
+        label = f"{name}: largest step {norms[step]:.1f} deg ({step} -> {step + 1})"
+        for column, ax in enumerate(axes):
+            line = [ln for ln in ax.get_lines() if ln.get_label() == label]
+            assert len(line) == 1, [ln.get_label() for ln in ax.get_lines()]
+            np.testing.assert_allclose(line[0].get_ydata(), degrees[:, column], rtol=1e-15)
 
 
 def test_figures_render_as_png_of_their_size_and_leave_pyplot_alone(arm: Arm) -> None:

@@ -47,7 +47,13 @@ def test_report_lists_every_cure_for_every_path_set(tmp_path: Path) -> None:
     assert text.count("| success | branch switches |") == 2
     for method in methods():
         assert text.count(f"| {method.label} | ") == 2
-    assert [p.name for p in out.parent.iterdir()] == ["trajectories.md"]
+    # The report and its jump plot, nothing else (each written atomically); the report links it.
+    assert sorted(p.name for p in out.parent.iterdir()) == [
+        "trajectories-jump.png",
+        "trajectories.md",
+    ]
+    assert "](trajectories-jump.png)" in text
+    assert (out.parent / "trajectories-jump.png").read_bytes().startswith(b"\x89PNG")
 
 
 def test_an_arm_without_a_decomposition_gets_an_unavailable_analytic_row() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -14,6 +15,7 @@ from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.task import find_task
 from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.trajectory import cures
+from arm_kinematics_gate.verify.plots import jump_comparison_figure, png_bytes
 
 
 def add_parser(subcommands: Any) -> None:
@@ -90,6 +92,14 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
         np.random.default_rng(args.rng_seed),
     )
     rows = [cures.measure(arm, method, paths) for paths in sets for method in cures.methods()]
-    write_atomic(args.output, cures.render_cures(arm, rows))
-    print(f"wrote {args.output}")
+    # The reference path as the chapter sampled it, where position-only ikpy's jump shows.
+    reference = sets[0]
+    figure = jump_comparison_figure(
+        arm.spec, cures.compared_paths(arm, reference.paths[0]), f"the {reference.label}"
+    )
+    output = Path(args.output)
+    plot = output.with_name(f"{output.stem}-jump.png")
+    write_atomic(plot, png_bytes(figure))
+    write_atomic(output, cures.render_cures(arm, rows, plot=plot.name))
+    print(f"wrote {output} and {plot}")
     return ExitStatus.OK

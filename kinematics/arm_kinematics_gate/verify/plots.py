@@ -68,33 +68,48 @@ def chain_figure(arm: Arm, q: npt.ArrayLike) -> Figure:
     return fig
 
 
-def joint_path_figure(path_q: npt.ArrayLike, spec: KinematicSpec) -> Figure:
-    """Joint values along a trajectory: one line per joint over the waypoint index.
+# Line styles of the compared methods, in compared_paths order.
+STYLES = ("--", "-", ":")
+
+
+def jump_comparison_figure(
+    spec: KinematicSpec, series: Sequence[tuple[str, npt.ArrayLike]], path: str
+) -> Figure:
+    """Several methods' joint values along one path, one panel per hinge, largest steps marked.
+
+    A step's size is the norm of its joint change (the chapter's measure); each method's
+    largest step is shaded across the panels, its joints' values at both ends marked, and its
+    size given in the legend.
 
     Args:
-        path_q: (m, n) joint values at m waypoints [rad or m].
-        spec: the chain (joint names and types).
-
-    Returns:
-        The figure; hinges are drawn in degrees, slides in millimetres.
+        spec: the chain.
+        series: (label, (m, n) joint values [rad or m]) per method, as
+            :func:`arm_kinematics_gate.trajectory.cures.compared_paths` gives them.
+        path: what the path is, for the title.
     """
-    q = np.atleast_2d(spec.check_q(path_q))
-    fig = Figure(figsize=(8.0, 4.5), dpi=DPI)
+    hinges = [i for i, j in enumerate(spec.joints) if j.type is JointType.HINGE]
+    columns = 2 if len(hinges) > 1 else 1
+    rows = -(-len(hinges) // columns)
+    fig = Figure(figsize=(10.0, 2.2 * rows + 1.2), dpi=DPI)
     FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    steps = np.arange(q.shape[0])
-    for column, joint in enumerate(spec.joints):
-        hinge = joint.type is JointType.HINGE
-        values = np.degrees(q[:, column]) if hinge else 1000 * q[:, column]
-        ax.plot(steps, values, marker=".", label=f"{joint.name} [{'deg' if hinge else 'mm'}]")
-    units = sorted({"deg" if j.type is JointType.HINGE else "mm" for j in spec.joints})
-    ax.set_xlabel("waypoint")
-    ax.set_ylabel(f"joint value [{' or '.join(units)}]")
-    ax.set_title(f"{spec.model}: joint values along the jump-test path")
-    ax.grid(True, alpha=0.3)
-    # Outside the axes: inside, the legend hides some of the lines it names.
-    ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize="small")
-    fig.subplots_adjust(right=0.8)
+    axes = [fig.add_subplot(rows, columns, k + 1) for k in range(len(hinges))]
+    for (label, raw), style in zip(series, STYLES, strict=False):
+        degrees = np.degrees(np.atleast_2d(spec.check_q(raw))[:, hinges])
+        norms = np.linalg.norm(np.diff(degrees, axis=0), axis=1)
+        k = int(np.argmax(norms))
+        name = f"{label}: largest step {norms[k]:.1f} deg ({k} -> {k + 1})"
+        for ax, values in zip(axes, degrees.T, strict=True):
+            (line,) = ax.plot(values, style, label=name)
+            ax.axvspan(k, k + 1, color=line.get_color(), alpha=0.15)
+            ax.plot(np.array([k, k + 1]), values[k : k + 2], "o", color=line.get_color(), ms=3)
+    for ax, index in zip(axes, hinges, strict=True):
+        ax.set_title(f"{spec.joints[index].name} [deg]", fontsize="small")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-columns:]:
+        ax.set_xlabel("waypoint")
+    fig.suptitle(f"{spec.model}: joint values along {path}")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", fontsize="small")
+    fig.tight_layout(rect=(0, 0.04 + 0.035 * len(series), 1, 0.97))
     return fig
 
 

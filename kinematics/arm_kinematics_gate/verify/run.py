@@ -25,10 +25,11 @@ from arm_kinematics_gate.model.diff import check_same_arm
 from arm_kinematics_gate.model.spec_file import save_spec, spec_header
 from arm_kinematics_gate.model.task import describe_task
 from arm_kinematics_gate.progress import Progress
+from arm_kinematics_gate.trajectory.cures import compared_paths
 from arm_kinematics_gate.verify.junit import Check
 from arm_kinematics_gate.verify.plots import (
     chain_figure,
-    joint_path_figure,
+    jump_comparison_figure,
     png_bytes,
     recorded_path,
     sample_pose,
@@ -162,11 +163,21 @@ def _gated_arm(request: VerifyRequest, out: Path) -> tuple[Arm, ArmConfig]:
 
 
 def _plots(arm: Arm, checks: Sequence[Check], stem: str) -> list[tuple[Plot, bytes]]:
-    """The report's PNGs: the chain, and the joint path the jump test recorded (if any)."""
+    """The report's PNGs: the chain, and the jump-test path (when a check recorded one).
+
+    On the path the task-path check followed, position-only ikpy and the analytic solver
+    holding one branch are solved beside ours, waypoint after waypoint, so the jump ours cures
+    is seen: each method's largest step is marked.
+    """
     chain = Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range")
     plots = [(chain, png_bytes(chain_figure(arm, sample_pose(arm.spec))))]
     path = recorded_path(checks, arm.spec.n_joints)
     if path is not None:
-        jump = Plot(f"{stem}-jump-path.png", "joint values along the jump-test path")
-        plots.append((jump, png_bytes(joint_path_figure(path, arm.spec))))
+        waypoints = arm.hand.forward(path)[:, :3, 3]
+        series = compared_paths(arm, waypoints)
+        what = "the jump-test path: position-only ikpy, ours and the analytic branch held"
+        figure = jump_comparison_figure(arm.spec, series, "the jump-test path")
+        plots.append(
+            (Plot(f"{stem}-jump-path.png", f"joint values along {what}"), png_bytes(figure))
+        )
     return plots
