@@ -157,6 +157,27 @@ def test_json_lists_every_arm_with_its_changes_and_review(
     assert arms["ur5e"]["review"] == {"spec": UR5E_SPEC, "regenerated": False, "gate_passes": False}
 
 
+def test_plot_writes_one_linked_png_per_arm_whose_tcp_moves_and_none_for_cosmetics(
+    at: At, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """--plot DIR: a PNG per moved arm, linked from markdown and text; nothing when cosmetic."""
+    at("moved")
+    status, out = run_cli(
+        capsys, "diff", "--rev", "HEAD~1", "--format", "markdown", "--plot", str(tmp_path / "p")
+    )
+    plots = sorted((tmp_path / "p").iterdir())
+    assert (status, [p.name for p in plots]) == (1, ["tcp-effect-scene.png", "tcp-effect-ur5e.png"])
+    assert all(p.read_bytes().startswith(b"\x89PNG\r\n\x1a\n") for p in plots)
+    assert f"![TCP effect of `ur5e`, sampled]({tmp_path / 'p' / 'tcp-effect-ur5e.png'})" in out
+    status, out = run_cli(
+        capsys, "diff", "--rev", "HEAD~1", UR5E_SPEC, "--plot", str(tmp_path / "q")
+    )
+    assert f"TCP effect plot: {tmp_path / 'q' / 'tcp-effect-ur5e.png'}\n" in out
+    at("recoloured")
+    status, out = run_cli(capsys, "diff", "--rev", "HEAD~1", "--plot", str(tmp_path / "r"))
+    assert (status, list((tmp_path / "r").iterdir()), "plot" in out) == (0, [], False)
+
+
 def test_an_arm_added_or_removed_since_the_revision_is_reported_as_such(
     at: At, capsys: pytest.CaptureFixture[str]
 ) -> None:

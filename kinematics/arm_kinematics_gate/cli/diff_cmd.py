@@ -13,16 +13,18 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import json
+import re
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from arm_kinematics_gate.cli.arms import arm_config, is_spec_file, pyproject_arms
 from arm_kinematics_gate.config import ArmConfig, read_pyproject
 from arm_kinematics_gate.errors import ArgumentError, ParameterError
-from arm_kinematics_gate.model.arm_diff import Side, compare_arm
+from arm_kinematics_gate.model.arm_diff import ArmDiff, Side, compare_arm
 from arm_kinematics_gate.model.diff_report import (
     arm_fields,
     diff_fields,
@@ -30,6 +32,7 @@ from arm_kinematics_gate.model.diff_report import (
     diff_text,
     history_text,
 )
+from arm_kinematics_gate.model.effect import tcp_sample
 from arm_kinematics_gate.model.extract import extract_spec, load_model
 from arm_kinematics_gate.model.history import TrackedArm, diff_revision, kinematic_log
 from arm_kinematics_gate.model.revisions import Repository, Snapshot
@@ -37,6 +40,7 @@ from arm_kinematics_gate.model.spec_file import read_spec_file
 from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
+from arm_kinematics_gate.verify.plots import png_bytes, tcp_effect_figure
 
 FORMATS = ("text", "json", "markdown")
 
@@ -55,8 +59,8 @@ def add_parsers(subcommands: Any) -> None:
         "--rev, whether the reviewed spec was regenerated with it. --format markdown writes a "
         "pull-request comment. Exit status: 0 nothing kinematic changed, 1 something did, 2 "
         "bad input.",
-        usage="%(prog)s OLD NEW [--ee NAME] [--format FORMAT]\n"
-        "       %(prog)s --rev REV [ARM ...] [--ee NAME] [--format FORMAT]",
+        usage="%(prog)s OLD NEW [--ee NAME] [--format FORMAT] [--plot DIR]\n"
+        "       %(prog)s --rev REV [ARM ...] [--ee NAME] [--format FORMAT] [--plot DIR]",
     )
     diff.add_argument(
         "files",
@@ -72,6 +76,13 @@ def add_parsers(subcommands: Any) -> None:
     diff.add_argument("--format", choices=FORMATS, default="text", help="default: text")
     diff.add_argument(
         "--json", action="store_const", dest="format", const="json", help="--format json"
+    )
+    diff.add_argument(
+        "--plot",
+        metavar="DIR",
+        type=Path,
+        help="write DIR/tcp-effect-<arm>.png (histograms of the TCP displacement and turn over "
+        "the sampled configurations) for each arm whose change moves the TCP, and link it",
     )
     diff.set_defaults(handler=_diff_handler(diff))
     log = subcommands.add_parser(
@@ -117,6 +128,7 @@ def cmd_diff(args: argparse.Namespace) -> int:
             for spec, (path, snapshot) in zip(specs, located, strict=True)
         ]
     diff = compare_arm(Path(new).name, Side(old, kinematics[0]), Side(new, kinematics[1]))
+    (diff,) = _with_plots([diff], args.plot)
     if args.format == "json":
         print(json.dumps(diff_fields(diff)))
     elif args.format == "markdown":
@@ -124,6 +136,28 @@ def cmd_diff(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(diff_text(diff))
     return ExitStatus.FAILED if diff.changed else ExitStatus.OK
+
+
+def _with_plots(diffs: Sequence[ArmDiff], directory: Path | None) -> list[ArmDiff]:
+    """The diffs, each whose change moves the TCP with its plot written to ``directory``."""
+    if directory is None:
+        return list(diffs)
+    directory.mkdir(parents=True, exist_ok=True)
+    plotted = []
+    for diff in diffs:
+        if diff.kinematics is not None and diff.effect is not None and diff.effect.moves_tcp:
+            path = directory / f"tcp-effect-{_file_stem(diff.name)}.png"
+            figure = tcp_effect_figure(tcp_sample(*diff.kinematics), diff.effect, diff.name)
+            path.write_bytes(png_bytes(figure))
+            diff = dataclasses.replace(diff, plot=str(path))
+        plotted.append(diff)
+    return plotted
+
+
+def _file_stem(name: str) -> str:
+    """An arm's name in a file name: without .xml/.toml, each character not in [A-Za-z0-9.-] _."""
+    stem = Path(name).stem if Path(name).suffix in (".xml", ".toml") else name
+    return re.sub(r"[^A-Za-z0-9.-]", "_", stem)
 
 
 def _locate(stack: contextlib.ExitStack, argument: str) -> tuple[Path, Snapshot | None]:
@@ -165,6 +199,7 @@ def _diff_revision(args: argparse.Namespace) -> int:
     found = diff_revision(repo, args.rev, today, pyproject)
     if not found.arms:
         pyproject_arms(Path(PYPROJECT))  # raises: no arm configured, with how to configure one
+    found = dataclasses.replace(found, arms=tuple(_with_plots(found.arms, args.plot)))
     if args.format == "json":
         fields = {"rev": found.rev, "commit": found.commit, "changed": found.changed}
         print(json.dumps({**fields, "arms": [arm_fields(d) for d in found.arms]}))

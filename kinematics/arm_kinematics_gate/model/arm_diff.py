@@ -65,6 +65,9 @@ class ArmDiff:
         effect: the changes' TCP effect, None without changes.
         hint: the angle-unit hint, when every hinge range changed by the degree factor.
         review: what the arm's reviewed spec says of it, None for an arm without one.
+        kinematics: (before, after) when something kinematic changed on a kept arm, for a
+            plot of the TCP effect; else None.
+        plot: where ``diff --plot`` wrote the plot of the TCP effect, else None.
     """
 
     name: str
@@ -74,6 +77,8 @@ class ArmDiff:
     effect: TcpEffect | None = None
     hint: str | None = None
     review: Review | None = None
+    kinematics: tuple[KinematicSpec, KinematicSpec] | None = None
+    plot: str | None = None
 
     @property
     def presence(self) -> Presence:
@@ -125,4 +130,5 @@ def compare_arm(name: str, old: Side | None, new: Side | None) -> ArmDiff:
         tcp_effect(old.spec, new.spec),
         angle_unit_hint(old.spec, new.spec),
         review,
+        (old.spec, new.spec),
     )

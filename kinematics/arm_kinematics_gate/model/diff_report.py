@@ -34,7 +34,8 @@ def diff_text(diff: ArmDiff, *, named: bool = False) -> str:
 
 def _details(diff: ArmDiff, indent: str = "") -> str:
     """The changes, the hint, the TCP effect and the review, one per line."""
-    lines = [format_diff(diff.changes), diff.hint, str(diff.effect)]
+    plot = diff.plot and f"TCP effect plot: {diff.plot}"
+    lines = [format_diff(diff.changes), diff.hint, str(diff.effect), plot]
     if diff.review is not None:
         lines.append(str(diff.review))
     return "".join(f"{indent}{line}\n" for text in lines if text for line in text.splitlines())
@@ -48,6 +49,7 @@ def diff_fields(diff: ArmDiff) -> dict[str, object]:
         "changed": diff.changed,
         "changes": [_change_fields(c) for c in diff.changes],
         "tcp_effect": None if diff.effect is None else diff.effect.to_json(),
+        "tcp_effect_plot": diff.plot,
     }
 
 
@@ -121,6 +123,8 @@ def _arm_markdown(diff: ArmDiff) -> list[str]:
         lines += ["", f"**TCP effect**: {diff.effect.headline()}."]
         if diff.effect.ranges:
             lines += ["", "Ranges that moved:", *(f"- {r}" for r in diff.effect.ranges)]
+    if diff.plot:
+        lines += ["", f"![TCP effect of `{diff.name}`, sampled]({diff.plot})"]
     review = diff.review
     if review is not None:
         lines += ["", f"**{review.verdict.capitalize()}**: `{review.spec}` {review.detail}."]

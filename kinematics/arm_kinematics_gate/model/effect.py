@@ -133,6 +133,44 @@ class TcpEffect:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class TcpSample:
+    """How far a change moves and turns the TCP at each configuration of a sample.
+
+    Attributes:
+        q: (N, n) joint values inside both chains' ranges [rad or m].
+        moved: (N,) TCP displacement at each [m].
+        turned: (N,) TCP turn at each [rad].
+    """
+
+    q: np.ndarray
+    moved: np.ndarray
+    turned: np.ndarray
+
+
+def tcp_sample(
+    old: KinematicSpec,
+    new: KinematicSpec,
+    *,
+    samples: int = SAMPLES,
+    rng: np.random.Generator | None = None,
+) -> TcpSample:
+    """The TCP's displacement and turn between two chains of the same joints, sampled.
+
+    Args:
+        old: the spec before.
+        new: the spec after (the same joint names as ``old``).
+        samples: joint configurations to draw inside both ranges.
+        rng: the generator to draw them with (default: a fixed seed, :func:`tcp_effect`'s).
+    """
+    rng = rng or np.random.default_rng(0)
+    lower, upper = _common_bounds(old, new)
+    q = rng.uniform(lower, upper, size=(samples, old.n_joints))
+    a, b = HandFK(old).forward(q), HandFK(new).forward(q)
+    moved = np.linalg.norm(a[..., :3, 3] - b[..., :3, 3], axis=-1)
+    return TcpSample(q, moved, rotation_angle(a[..., :3, :3], b[..., :3, :3]))
+
+
 def tcp_effect(
     old: KinematicSpec,
     new: KinematicSpec,
@@ -156,9 +194,8 @@ def tcp_effect(
     zero = np.zeros(old.n_joints)
     if old.joint_names != new.joint_names:
         return TcpEffect(0.0, zero, 0.0, zero, 0, ranges, comparable=False)
-    rng = rng or np.random.default_rng(0)
+    sample = tcp_sample(old, new, samples=samples, rng=rng)
     lower, upper = _common_bounds(old, new)
-    q = rng.uniform(lower, upper, size=(samples, old.n_joints))
     before, after = HandFK(old), HandFK(new)
 
     def moved(qs: np.ndarray) -> np.ndarray:
@@ -169,19 +206,19 @@ def tcp_effect(
         a, b = before.forward(qs), after.forward(qs)
         return rotation_angle(a[..., :3, :3], b[..., :3, :3])
 
-    position, position_q = _largest(moved, q, lower, upper)
-    rotation, rotation_q = _largest(turned, q, lower, upper)
+    position, position_q = _largest(moved, sample.q, sample.moved, lower, upper)
+    rotation, rotation_q = _largest(turned, sample.q, sample.turned, lower, upper)
     return TcpEffect(position, position_q, rotation, rotation_q, samples, ranges)
 
 
 def _largest(
     measure: Callable[[np.ndarray], np.ndarray],
     q: np.ndarray,
+    values: np.ndarray,
     lower: np.ndarray,
     upper: np.ndarray,
 ) -> tuple[float, np.ndarray]:
-    """The largest ``measure`` over the sample, refined by a bounded search from its worst."""
-    values = measure(q)
+    """The largest ``measure`` (``values`` at q), refined by a bounded search from its worst."""
     start = q[int(np.argmax(values))]
     result = minimize(
         lambda x: -float(measure(x[None, :])[0]),

@@ -1,4 +1,4 @@
-"""Figures of a verification report, drawn with matplotlib's Agg canvas into PNG bytes.
+"""Figures of the reports (verify, trajectories, diff), drawn with matplotlib's Agg canvas.
 
 Each figure gets its own ``FigureCanvasAgg``: the backend is chosen explicitly per figure, so
 nothing here calls ``matplotlib.use`` or touches pyplot's global state, and importing this
@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.model.effect import TcpEffect, TcpSample
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
 from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, Check
 
@@ -110,6 +111,35 @@ def jump_comparison_figure(
     fig.suptitle(f"{spec.model}: joint values along {path}")
     fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", fontsize="small")
     fig.tight_layout(rect=(0, 0.04 + 0.035 * len(series), 1, 0.97))
+    return fig
+
+
+def tcp_effect_figure(sample: TcpSample, effect: TcpEffect, arm: str) -> Figure:
+    """Histograms of how far a change moves and turns the TCP over the sampled configurations.
+
+    Args:
+        sample: the TCP's displacement and turn per sampled configuration
+            (:func:`arm_kinematics_gate.model.effect.tcp_sample`).
+        effect: the change's largest effect, refined from the sample's worst (marked).
+        arm: the arm's name, for the title.
+    """
+    fig = Figure(figsize=(9.0, 3.6), dpi=DPI)
+    FigureCanvasAgg(fig)
+    panels = (
+        (1000 * sample.moved, 1000 * effect.position, "TCP displacement [mm]"),
+        (np.degrees(sample.turned), np.degrees(effect.rotation), "TCP turn [deg]"),
+    )
+    for k, (values, largest, label) in enumerate(panels):
+        ax = fig.add_subplot(1, 2, k + 1)
+        ax.hist(values, bins=40)
+        ax.axvline(float(largest), color="C3", linestyle="--", label=f"largest {largest:.3g}")
+        ax.set_xlabel(label)
+        ax.set_ylabel("configurations")
+        ax.set_title(f"median {np.median(values):.3g}", fontsize="small")
+        ax.legend(fontsize="small")
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{arm}: the change's effect over {len(sample.moved)} configurations")
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     return fig
 
 
