@@ -8,7 +8,13 @@ from pathlib import Path
 
 import pytest
 
-from arm_kinematics_gate.progress import LOG_EVERY_S, Progress, run_watched
+from arm_kinematics_gate.config import ArmConfig
+from arm_kinematics_gate.progress import LOG_EVERY_S, PLUGIN, Progress, run_watched
+from arm_kinematics_gate.verify.junit import Outcome
+from arm_kinematics_gate.verify.suite import SuiteOptions, run_suite
+from tests.arms import OTHER_ARMS
+
+UR5E = OTHER_ARMS[0]
 
 
 class Clock:
@@ -67,14 +73,29 @@ def test_a_child_run_reports_its_tests_as_they_finish(tmp_path: Path) -> None:
     assert "2 passed, 1 skipped" in run.stdout
 
 
+def test_progress_changes_no_figure_of_the_derandomised_checks() -> None:
+    """With or without progress the child imports the same modules: the same examples, figures."""
+    arm = ArmConfig(mjcf=UR5E.mjcf, end_effector=UR5E.end_effector)
+    options = SuiteOptions(select="never_jump")
+    runs = [
+        run_suite(arm=arm, options=options, progress=progress)
+        for progress in (None, Progress("ur5e", io.StringIO(), live=False))
+    ]
+    (quiet,), (shown,) = (run.result.checks for run in runs)
+    assert quiet.outcome is Outcome.PASSED
+    assert quiet.properties == shown.properties
+
+
 @pytest.mark.parametrize("quiet", [False, True])
-def test_without_progress_the_child_runs_alone(tmp_path: Path, quiet: bool) -> None:
-    """No progress: the child gets no plugin option and its output is still captured."""
+def test_without_progress_the_plugin_is_inert_and_the_output_captured(
+    tmp_path: Path, quiet: bool
+) -> None:
+    """No progress: the child loads the plugin all the same and its output is captured."""
     (tmp_path / "test_a.py").write_text("def test_1():\n    pass\n")
     command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)]
     env = {"PATH": "", "PYTHONPATH": ":".join(sys.path)}
     progress = None if quiet else Progress("x", io.StringIO(), live=False)
     run = run_watched(command, env, progress, capture=True)
     assert run.returncode == 0
-    assert ("arm_kinematics_gate.progress" in run.args) is not quiet
+    assert PLUGIN in run.args
     assert "1 passed" in run.stdout

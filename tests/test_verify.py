@@ -383,12 +383,15 @@ def test_verify_passes_every_check_on_every_arm(
     report = outcome.report.read_text()
     assert "**PASSED**" in report
     assert "| checks | every shipped check |" in report
-    if not request.extract_spec:
-        # The CX4: the task-path check records its joint values, drawn beside the chain.
-        assert [p.name for p in outcome.plots] == [
-            "verify-cx4_a601c_simulation-chain.png",
-            "verify-cx4_a601c_simulation-jump-path.png",
-        ]
+    # A task path (the CX4's), else the jump region's worst segment, is drawn beside the chain
+    # whenever the region's jump check ran (it skips where no region qualifies).
+    stem = report_stem(case.mjcf)
+    jump = next(c for c in outcome.run.suite.result.checks if "own_region_never_jump" in c.name)
+    drawn = jump.outcome is Outcome.PASSED or not request.extract_spec
+    assert [p.name for p in outcome.plots] == [
+        f"{stem}-chain.png",
+        *([f"{stem}-jump-path.png"] if drawn else []),
+    ]
 
 
 @pytest.mark.slow

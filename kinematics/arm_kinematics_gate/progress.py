@@ -176,18 +176,20 @@ def run_watched(
     """Run a child pytest, showing its progress; its output captured (``capture``) or not.
 
     Args:
-        command: the child's command line (the plugin is added to it when ``progress``).
+        command: the child's command line (the plugin is added to it).
         env: its environment.
         progress: where to show the progress, or None for none.
         capture: keep the child's standard output and error (else they are this process's).
     """
+    # The plugin is loaded with or without progress: hypothesis draws constants from the modules
+    # a run has imported, so the same derandomised examples need the same modules.
+    args = [*command, "-p", PLUGIN]
     if progress is None:
-        return subprocess.run(command, env=env, capture_output=capture, text=True, check=False)
+        return subprocess.run(args, env=env, capture_output=capture, text=True, check=False)
     with tempfile.TemporaryDirectory(prefix="kinematics-progress-") as tmp:
         folder = Path(tmp)
         events = folder / "events.jsonl"
         events.touch()
-        args = [*command, "-p", PLUGIN]
         with ExitStack() as files:
             out, err = (
                 (files.enter_context(open(folder / name, "w+", encoding="utf-8")) for name in "oe")

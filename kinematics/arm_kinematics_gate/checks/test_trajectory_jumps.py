@@ -14,9 +14,10 @@ declare one.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
@@ -36,7 +37,7 @@ from arm_kinematics_gate.ik import SolverName, make_solver
 from arm_kinematics_gate.model.task import TaskRegion, TaskTable, task_path_for
 from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straight_line
 from arm_kinematics_gate.trajectory.region import JumpRegion, RegionSearch, find_jump_region
-from arm_kinematics_gate.verify.junit import RecordFigure
+from arm_kinematics_gate.verify.junit import REGION_PATH_PROPERTY, RecordFigure
 
 # Segments are 5 cm long at least (shorter ones on a box too small for that: half its edge).
 SHORTEST_SEGMENT_M = 0.05
@@ -93,11 +94,19 @@ def jump_region(arm: Arm, arm_config: ArmConfig, declared_region: TaskRegion | N
 
 @dataclass
 class JumpTally:
-    """What the examples of one run of the property measured, over all its examples."""
+    """What the examples of one run of the property measured, over all its examples.
+
+    Attributes:
+        segments: segments solved.
+        worst_step_deg: the largest step of any segment (norm over the hinges) [deg].
+        worst_error_m: the farthest any waypoint was missed (MuJoCo FK) [m].
+        worst_path: (m, n) joint values along the segment of the largest step [rad or m].
+    """
 
     segments: int = 0
     worst_step_deg: float = 0.0
     worst_error_m: float = 0.0
+    worst_path: list[list[float]] = field(default_factory=list)
 
 
 @pytest.fixture
@@ -121,6 +130,9 @@ def jump_tally(
     record_figure("jump_segments", tally.segments)
     record_figure("jump_worst_step_deg", tally.worst_step_deg)
     record_figure("jump_worst_waypoint_error_m", tally.worst_error_m)
+    if tally.worst_path:
+        # For verify's jump plot of an arm without a task path.
+        record_figure(REGION_PATH_PROPERTY, json.dumps(tally.worst_path))
 
 
 # The tally is function-scoped on purpose: it gathers every example of one run.
@@ -152,7 +164,9 @@ def test_straight_segments_in_the_arms_own_region_never_jump(
         for r, p in zip(results, path, strict=True)
     ]
     jump_tally.segments += 1
-    jump_tally.worst_step_deg = max(jump_tally.worst_step_deg, float(steps.max()))
+    if float(steps.max()) >= jump_tally.worst_step_deg:
+        jump_tally.worst_step_deg = float(steps.max())
+        jump_tally.worst_path = [r.q.tolist() for r in results]
     jump_tally.worst_error_m = max(jump_tally.worst_error_m, max(errors))
     worst = int(np.argmax(steps))
     assert steps[worst] < region.bound_deg, (

@@ -35,6 +35,7 @@ from arm_kinematics_gate.trajectory.path import joint_jumps, solve_path, straigh
 SPACING = 0.005
 SUCCESS_TOLERANCE = 1e-6
 SEGMENT_LENGTH = (0.05, 0.30)  # [m]
+CONTINUITY = "ours, continuity mode"
 
 
 @dataclass(frozen=True)
@@ -140,7 +141,7 @@ def methods() -> tuple[Method, ...]:
             _seeded(SolverName.DLS_MUJOCO, tolerance=SUCCESS_TOLERANCE),
         ),
         Method("ours, default mode, seeded", _seeded(SolverName.OURS)),
-        Method("ours, continuity mode", _seeded(SolverName.OURS, continuity=True)),
+        Method(CONTINUITY, _seeded(SolverName.OURS, continuity=True)),
         Method("analytic, full pose (orientation held), branch held", _analytic_holding_branch),
     )
 
@@ -148,17 +149,21 @@ def methods() -> tuple[Method, ...]:
 # The methods drawn side by side on one path: the chapter's jump, our cure, the analytic one.
 COMPARED = (
     "ikpy position-only",
-    "ours, continuity mode",
+    CONTINUITY,
     "analytic, full pose (orientation held), branch held",
 )
 
 
-def compared_paths(arm: Arm, waypoints: npt.ArrayLike) -> list[tuple[str, np.ndarray]]:
+def compared_paths(
+    arm: Arm, waypoints: npt.ArrayLike, ours: npt.ArrayLike | None = None
+) -> list[tuple[str, np.ndarray]]:
     """The joint values of the compared methods along one path (the plots' series).
 
     Args:
         arm: the arm.
         waypoints: (m, 3) the path's points [m].
+        ours: (m, n) our continuity mode's joint values along it as a check recorded them (from
+            the check's own seed), drawn instead of solving again; None to solve.
 
     Returns:
         (label, (m, n) joint values) per method in :data:`COMPARED` order; the analytic one
@@ -168,6 +173,9 @@ def compared_paths(arm: Arm, waypoints: npt.ArrayLike) -> list[tuple[str, np.nda
     series = []
     for method in methods():
         if method.label not in COMPARED:
+            continue
+        if ours is not None and method.label == CONTINUITY:
+            series.append((method.label, np.asarray(ours, dtype=float)))
             continue
         try:
             results = method.solve(arm, points)

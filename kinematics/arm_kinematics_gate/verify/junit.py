@@ -19,9 +19,11 @@ from arm_kinematics_gate.errors import SuiteRunError
 DESCRIPTION = "description"
 EXAMPLES = "hypothesis_examples"
 
-# Property a trajectory (jump) check records with the joint values along its path: a JSON list
-# of waypoints, each the n joint values [rad or m]. The report plots it when present.
+# Properties the trajectory (jump) checks record with the joint values along a path: a JSON list
+# of waypoints, each the n joint values [rad or m]. The report plots the task path's when there
+# is one, else the worst segment of the jump region's.
 JUMP_PATH_PROPERTY = "jump_path_q"
+REGION_PATH_PROPERTY = "jump_region_worst_path_q"
 
 # What a check records a figure with: ``record_figure(name, value)`` (the checks' fixture).
 RecordFigure = Callable[[str, object], None]
@@ -81,8 +83,8 @@ class Check:
 
     @property
     def figures(self) -> tuple[tuple[str, str], ...]:
-        """The measured figures: every property but the description, example count and jump path."""
-        not_figures = (DESCRIPTION, EXAMPLES, JUMP_PATH_PROPERTY)
+        """The measured figures: every property but the description, example count and paths."""
+        not_figures = (DESCRIPTION, EXAMPLES, JUMP_PATH_PROPERTY, REGION_PATH_PROPERTY)
         return tuple((k, v) for k, v in self.properties if k not in not_figures)
 
     def get(self, name: str) -> str | None:

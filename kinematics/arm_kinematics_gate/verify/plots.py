@@ -143,13 +143,15 @@ def tcp_effect_figure(sample: TcpSample, effect: TcpEffect, arm: str) -> Figure:
     return fig
 
 
-def recorded_path(checks: Sequence[Check], n_joints: int) -> np.ndarray | None:
-    """The (m, n) waypoints the first check recorded as :data:`JUMP_PATH_PROPERTY`, or None.
+def recorded_path(
+    checks: Sequence[Check], n_joints: int, name: str = JUMP_PATH_PROPERTY
+) -> np.ndarray | None:
+    """The (m, n) joint values the first check recorded as property ``name``, or None.
 
     A value that is not a JSON list of n-vectors is ignored (a plot is not a check).
     """
     for check in checks:
-        value = check.get(JUMP_PATH_PROPERTY)
+        value = check.get(name)
         if value is None:
             continue
         try:

@@ -26,7 +26,7 @@ from arm_kinematics_gate.model.spec_file import save_spec, spec_header
 from arm_kinematics_gate.model.task import describe_task
 from arm_kinematics_gate.progress import Progress
 from arm_kinematics_gate.trajectory.cures import compared_paths
-from arm_kinematics_gate.verify.junit import Check
+from arm_kinematics_gate.verify.junit import REGION_PATH_PROPERTY, Check
 from arm_kinematics_gate.verify.plots import (
     chain_figure,
     jump_comparison_figure,
@@ -165,18 +165,24 @@ def _gated_arm(request: VerifyRequest, out: Path) -> tuple[Arm, ArmConfig]:
 def _plots(arm: Arm, checks: Sequence[Check], stem: str) -> list[tuple[Plot, bytes]]:
     """The report's PNGs: the chain, and the jump-test path (when a check recorded one).
 
-    On the path the task-path check followed, position-only ikpy and the analytic solver
-    holding one branch are solved beside ours, waypoint after waypoint, so the jump ours cures
-    is seen: each method's largest step is marked.
+    On the path a trajectory check followed (a task path, else the jump region's worst
+    segment), position-only ikpy and the analytic solver holding one branch are solved beside
+    ours (the check's own joint values), waypoint after waypoint, so the jump ours cures is
+    seen: each method's largest step is marked.
     """
     chain = Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range")
     plots = [(chain, png_bytes(chain_figure(arm, sample_pose(arm.spec))))]
-    path = recorded_path(checks, arm.spec.n_joints)
+    n = arm.spec.n_joints
+    recorded = (
+        (recorded_path(checks, n), "a task path"),
+        (recorded_path(checks, n, REGION_PATH_PROPERTY), "the jump region's worst segment"),
+    )
+    path, title = next(((p, t) for p, t in recorded if p is not None), (None, ""))
     if path is not None:
         waypoints = arm.hand.forward(path)[:, :3, 3]
-        series = compared_paths(arm, waypoints)
-        what = "the jump-test path: position-only ikpy, ours and the analytic branch held"
-        figure = jump_comparison_figure(arm.spec, series, "the jump-test path")
+        series = compared_paths(arm, waypoints, ours=path)
+        what = f"{title}: position-only ikpy, ours and the analytic branch held"
+        figure = jump_comparison_figure(arm.spec, series, title)
         plots.append(
             (Plot(f"{stem}-jump-path.png", f"joint values along {what}"), png_bytes(figure))
         )
