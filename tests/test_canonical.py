@@ -40,10 +40,18 @@ def satisfies_sign_rule(q: tuple[float, ...]) -> bool:
 def test_canonical_quaternion_is_unit_rounded_and_signed(q: tuple[float, ...]) -> None:
     """Unit to 1e-12, on the 1e-12 grid, w > 0 (or the first non-zero positive), same rotation."""
     c = canonical_quat(q)
-    assert abs(math.sqrt(math.fsum(v * v for v in c)) - 1) <= 1e-12
+    # Rounding moves a unit quaternion's norm by at most 1e-12; 1e-15 is the norm's round-off.
+    assert abs(math.sqrt(math.fsum(v * v for v in c)) - 1) <= 1e-12 + 1e-15
     assert all(v == round(v, DECIMALS) for v in c)
     assert satisfies_sign_rule(c)
     assert quat_angle(c, q) <= 2e-12
+
+
+def test_a_quaternion_on_the_grid_but_off_unit_by_more_than_rounding_is_normalised() -> None:
+    """(1, 1e-6, 1e-6, 1e-6) is 1.5e-12 off unit: its canonical form is within 1e-12."""
+    c = canonical_quat((1.0, 1e-6, 1e-6, 1e-6))
+    assert abs(math.sqrt(math.fsum(v * v for v in c)) - 1) <= 1e-12
+    assert canonical_quat(c) == c
 
 
 @given(q=quaternions, scale=exact_scales, negate=st.booleans())

@@ -40,11 +40,12 @@ from arm_kinematics_gate.model.types import Frame, Joint, KinematicSpec, Quat, V
 
 # Decimal places every spec value is rounded to: a 1e-12 grid (see the module docstring).
 DECIMALS = 12
-# A vector whose norm is this close to 1 is taken as unit and not normalised again. Rounding
-# a unit vector to DECIMALS places moves its norm by at most 1e-12 (4 components of at most
-# 5e-13 each, weighted by components summing to at most 2), so a canonical vector read back
-# is never renormalised, and canonical_spec(canonical_spec(s)) == canonical_spec(s).
-UNIT_SLACK = 2e-12
+# A vector on the DECIMALS grid whose norm is this close to 1 is canonical already and not
+# normalised again. Rounding a unit vector to DECIMALS places moves its norm by at most 1e-12
+# (4 components of at most 5e-13 each, weighted by components summing to at most 2), plus the
+# norm's own round-off (1e-15), so a canonical vector read back is never renormalised, and
+# canonical_spec(canonical_spec(s)) == canonical_spec(s). Every other vector is normalised.
+UNIT_SLACK = 1e-12 + 1e-15
 
 
 def rounded(value: float) -> float:
@@ -60,7 +61,10 @@ def rounded(value: float) -> float:
 
 
 def unit(values: Iterable[float]) -> tuple[float, ...]:
-    """``values`` scaled to unit length, unless it is unit already (within :data:`UNIT_SLACK`).
+    """``values`` scaled to unit length, unless it is canonical already.
+
+    Canonical: on the 1e-12 grid and unit within :data:`UNIT_SLACK` (what rounding a unit
+    vector leaves).
 
     Raises:
         ValueError: the vector is zero or not finite.
@@ -69,7 +73,7 @@ def unit(values: Iterable[float]) -> tuple[float, ...]:
     norm = math.sqrt(math.fsum(v * v for v in vector))
     if not (math.isfinite(norm) and norm > 0):
         raise ValueError(f"cannot make a unit vector of {vector!r}")
-    if abs(norm - 1.0) <= UNIT_SLACK:
+    if abs(norm - 1.0) <= UNIT_SLACK and all(v == rounded(v) for v in vector):
         return vector
     return tuple(v / norm for v in vector)
 
