@@ -275,6 +275,10 @@ CASES: dict[str, tuple[Callable[[Path], list[str]], str]] = {
         f"the MJCF file {CX4!r} needs its end effector: --ee NAME (or name the arm by its spec "
         "file, which names both)",
     ),
+    "bench with an unknown end effector": (
+        lambda p: ["bench", "--mjcf", CX4, "--ee", "nope", "--quick", "--output-dir", str(p)],
+        "unknown end effector 'nope'; sites: 'end_effector'",
+    ),
     "init over a reviewed spec": (
         lambda p: ["init", copy_with_reviewed_spec(p), *EE],
         "spec '{tmp}/arm.kinematics.toml' exists already and a reviewed spec is never overwritten",

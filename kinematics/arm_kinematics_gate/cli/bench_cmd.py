@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.compare import (
     DEFAULT_THRESHOLD_PERCENT,
     compare_runs,
@@ -146,6 +147,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     # With no spec nothing is gated: the benchmarks only need the chain (no task table).
     configs = [named] if named is not None else pyproject_arms(Path(PYPROJECT))
     for config in configs:
+        # Bad input (a missing file, an unknown end effector) is one line and exit 2 here,
+        # not an error in every benchmark of the child run.
+        Arm.configured(config)
         progress = None
         if not args.quiet:
             progress = Progress(f"{config.name} benchmarks", sys.stderr, live=sys.stderr.isatty())
