@@ -55,6 +55,17 @@ def test_check_fails_on_a_kinematic_edit_printing_what_changed(
     assert "kinematics init" in out
 
 
+def test_spec_option_without_arm_names_the_specs_own_arm(
+    repo: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--spec SPEC alone (as bench takes it) is ARM SPEC: the same check, the same verdict."""
+    spec = f"models/{CX4_SPEC.name}"
+    assert main(["spec", "--check", "--spec", spec]) == 0
+    by_option = capsys.readouterr().out
+    assert main(["spec", "--check", spec]) == 0
+    assert by_option == capsys.readouterr().out
+
+
 def test_mjcf_and_ee_options_replace_what_the_spec_names(
     repo: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -75,7 +86,7 @@ def test_mjcf_and_ee_options_replace_what_the_spec_names(
         (["spec", "--check", "missing.toml"], "bad kinematic spec 'missing.toml' at file"),
         (["spec", "--check", "a.toml", "-o", "x.toml"], "--check writes nothing"),
         (["spec", "--check", "m.xml", "--ee", "x"], "--check needs the reviewed spec"),
-        (["spec", "--check", "--ee", "x"], "--ee and --spec need ARM"),
+        (["spec", "--check", "--ee", "x"], "--ee needs ARM (an MJCF file) or --spec SPEC"),
         (["spec"], "extracting a spec needs ARM"),
         (["spec", "m.xml", "--ee", "x", "--spec", "s.toml"], "--spec goes with --check"),
     ],

@@ -65,14 +65,20 @@ def listed_spec(mjcf: Path, end_effector: str) -> Path | None:
 def arm_configs(args: argparse.Namespace) -> list[ArmConfig]:
     """The arm the arguments name, or without ``ARM`` every arm configured in ./pyproject.toml.
 
+    ``--spec SPEC`` without ``ARM`` is the spec's own arm (it names its MJCF), as ``bench``
+    takes it.
+
     Raises:
-        ArgumentError: ``--ee`` / ``--spec`` without ``ARM``.
+        ArgumentError: ``--ee`` without ``ARM`` or ``--spec``.
         ConfigError: no ``ARM`` and no arm configured.
     """
     if args.arm is not None:
         return [arm_config(args)]
-    if args.ee is not None or getattr(args, "spec", None) is not None:
-        raise ArgumentError("--ee and --spec need ARM (an MJCF file)")
+    spec = getattr(args, "spec", None)
+    if spec is not None:
+        return [ArmConfig(Path(spec), None, args.ee)]
+    if args.ee is not None:
+        raise ArgumentError("--ee needs ARM (an MJCF file) or --spec SPEC")
     return pyproject_arms(Path(PYPROJECT))
 
 
