@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import re
 import sys
 
 import mujoco
@@ -20,7 +21,15 @@ from arm_kinematics_gate.fk.tolerance import FK_POSITION_M
 from arm_kinematics_gate.ik import PeerName, Target, default_seed, make_solver
 from arm_kinematics_gate.ik.peers import peer_unavailable
 from arm_kinematics_gate.model.workspace import outer_sphere
-from tests.arms import CX4_SPEC, OTHER_ARMS, MenagerieArm, cx4_pick
+from tests.arms import (
+    ALOHA_LEFT,
+    CX4_SPEC,
+    MANIPULATOR,
+    OTHER_ARMS,
+    SO101,
+    MenagerieArm,
+    cx4_pick,
+)
 
 PEERS = list(PeerName)
 PICK = np.array(cx4_pick().position)
@@ -121,6 +130,27 @@ def test_pinocchio_s_parse_failure_is_a_typed_error_naming_the_file(
     with pytest.raises(PeerModelError, match="pinocchio cannot build a model") as info:
         make_solver(PeerName.PINOCCHIO, arm)
     assert info.match(arm.mjcf.name)
+
+
+@pytest.mark.parametrize(
+    ("case", "problem"),
+    [
+        (MANIPULATOR, "cannot reduce its model to the chain"),  # 'thumb' is two frames
+        (SO101, "cannot build a model (IndexError"),  # its parser's std::out_of_range
+        (ALOHA_LEFT, "model lacks joints ['vx300s_left/waist'"),  # drops the attach prefix
+    ],
+    ids=lambda v: v.id if isinstance(v, MenagerieArm) else "",
+)
+def test_a_real_arm_pinocchio_cannot_model_skips_its_bench_rows_naming_why(
+    case: MenagerieArm, problem: str
+) -> None:
+    """Valid arms pinocchio cannot model: a PeerModelError, and the bench row skips with it."""
+    installed(PeerName.PINOCCHIO)
+    arm = loaded(case)
+    with pytest.raises(PeerModelError, match=re.escape(problem)):
+        make_solver(PeerName.PINOCCHIO, arm)
+    with pytest.raises(pytest.skip.Exception, match=re.escape(problem)):
+        bench_solver("pinocchio", arm)
 
 
 @pytest.mark.parametrize("name", PEERS)

@@ -11,7 +11,7 @@ import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import NoDecompositionError
+from arm_kinematics_gate.errors import NoDecompositionError, PeerModelError
 from arm_kinematics_gate.ik import (
     AnalyticSolver,
     IKResult,
@@ -51,14 +51,15 @@ def bench_solver(name: str, arm: Arm, **params: Any) -> Solver:
     """``make_solver``, or a skip saying why the solver cannot run on this arm.
 
     A peer's package may not be installed (the skip names the extra); the arm's chain may
-    have no known analytic decomposition (the skip is the refusal's message).
+    have no known analytic decomposition, or a peer's own reader cannot model it (the skip is
+    the refusal's message: a finding about that peer, listed in the report).
     """
     key = solver_name(name)
     if isinstance(key, PeerName) and (reason := peer_unavailable(key)) is not None:
         pytest.skip(reason)
     try:
         return make_solver(key, arm, **params)
-    except NoDecompositionError as exc:
+    except (NoDecompositionError, PeerModelError) as exc:
         pytest.skip(str(exc))
 
 

@@ -25,13 +25,14 @@ import numpy as np
 import numpy.typing as npt
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.errors import PeerModelError
+from arm_kinematics_gate.errors import PeerModelError, ReaderMismatchError
 from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, require_count, require_positive
 from arm_kinematics_gate.ik.names import PeerName
 from arm_kinematics_gate.ik.peers import import_peer
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import FrameKind
+from arm_kinematics_gate.readers.pinocchio_reader import build_from_mjcf
 
 # The documentation's damping of the J J^T solve (a regulariser, not a step-size control).
 DAMPING = 1e-12
@@ -190,19 +191,26 @@ def _chain_model(pin: Any, arm: Arm) -> Any:
     """pinocchio's model of the arm's MJCF, reduced to the chain's joints (the others neutral).
 
     Raises:
-        PeerModelError: the arm has no MJCF file, pinocchio cannot read it, or its model lacks
-            a joint of the chain.
+        PeerModelError: the arm has no MJCF file, pinocchio cannot read it, its model lacks
+            a joint of the chain, or it cannot be reduced to the chain.
     """
     name = PeerName.PINOCCHIO
     if not arm.mjcf.is_file():
         raise PeerModelError(name, arm.mjcf, "pinocchio reads the MJCF file; there is none")
     try:
-        full = pin.buildModelFromMJCF(str(arm.mjcf))
-    except (RuntimeError, ValueError) as exc:  # its parser's failures (as the reader's)
-        raise PeerModelError(name, arm.mjcf, f"pinocchio cannot build a model ({exc})") from None
+        full = build_from_mjcf(arm)
+    except ReaderMismatchError as exc:  # its parser's failures, as the reader reports them
+        raise PeerModelError(name, arm.mjcf, exc.problem) from None
     chain = set(arm.spec.joint_names)
     missing = [j for j in arm.spec.joint_names if not full.existJointName(j)]
     if missing:
         raise PeerModelError(name, arm.mjcf, f"pinocchio's model lacks joints {missing}")
     locked = [i for i in range(1, full.njoints) if full.names[i] not in chain]
-    return pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+    if not locked:
+        return full
+    try:
+        return pin.buildReducedModel(full, locked, pin.neutral(full))
+    except ValueError as exc:  # e.g. a name that is two frames of one type: its filter refuses
+        raise PeerModelError(
+            name, arm.mjcf, f"pinocchio cannot reduce its model to the chain ({exc})"
+        ) from None
