@@ -7,10 +7,12 @@ import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pytest_benchmark.utils import get_machine_id
 
 from arm_kinematics_gate.bench.machine import MACHINE_KEY
-from arm_kinematics_gate.bench.results import RUN_KEY, SKIPPED_KEY
+from arm_kinematics_gate.bench.reference import Kernel
+from arm_kinematics_gate.bench.results import REFERENCE_KEY, RUN_KEY, SKIPPED_KEY
 
 # key "group/row" -> (median seconds per benchmarked call, units per call, solved or None)
 Rows = dict[str, tuple[float, int, int | None]]
@@ -58,12 +60,23 @@ WITH_ANALYTIC: Rows = {
 }
 
 
+# Each reference kernel's time next to every row [s]: a row's figure is its median over this.
+REFERENCE_S = 250e-6
+
+
+def spread_around(median: float, count: int, spread: float) -> list[float]:
+    """``count`` times evenly spread over ``median * (1 +- spread)``, whose median is ``median``."""
+    return [float(t) for t in median * (1 + spread * np.linspace(-1, 1, count))]
+
+
 def synthetic_run(
     rows: Rows,
     *,
     cpu: str = "Test CPU 9000",
     cores: int = 8,
     skipped: tuple[tuple[str, str], ...] = (),
+    recorded: bool = True,
+    spread: float = 0.05,
 ) -> dict[str, Any]:
     """A pytest-benchmark JSON document with the given medians and this suite's extra_info.
 
@@ -72,6 +85,9 @@ def synthetic_run(
         cpu: the CPU named in the machine information.
         cores: its core count.
         skipped: (test id, reason) of benchmarks the run skipped.
+        recorded: whether the run kept its rounds (30 a row) and the reference next to each
+            row (20 times of each kernel, 2 % apart), as ``kinematics bench`` records them.
+        spread: the rounds' spread around the median (0.05: 5 % either side).
     """
     benchmarks = []
     for key, (median, units, solved) in rows.items():
@@ -99,7 +115,12 @@ def synthetic_run(
                     "joints": 6 if solved is not None else None,
                     "series": series,
                     "iterations": 8.0 if solved is not None else None,
-                },
+                }
+                | (
+                    {REFERENCE_KEY: {k.value: spread_around(REFERENCE_S, 20, 0.02) for k in Kernel}}
+                    if recorded
+                    else {}
+                ),
                 "options": {
                     "disable_gc": False,
                     "timer": "perf_counter",
@@ -126,7 +147,8 @@ def synthetic_run(
                     "ops": 1.0 / median,
                     "total": 30 * median,
                     "iterations": 1,
-                },
+                }
+                | ({"data": spread_around(median, 30, spread)} if recorded else {}),
             }
         )
     versions = {"numpy": "2.4.6", "scipy": "1.17.1", "ikpy": "4.2.1", "mujoco": "4.0.1"}
@@ -145,6 +167,8 @@ def synthetic_run(
                 "blas": "scipy-openblas 0.3.31",
                 "versions": versions,
                 "load_average": 0.25,
+                "load_average_after": 0.5,
+                "frequency": "governor performance, 3000 of 3000 MHz",
             },
         },
         "commit_info": {"id": "0123456789abcdef0123", "dirty": False},
@@ -156,7 +180,10 @@ def synthetic_run(
 
 
 def slowed(run: dict[str, Any], factor: float, *, only: str | None = None) -> dict[str, Any]:
-    """A copy of a run with the medians (and quartiles) of one row, or all rows, times factor."""
+    """A copy of a run with the medians (quartiles, rounds) of one row, or all rows, times factor.
+
+    All rows slowed is a slower machine: the reference next to each row is slowed too.
+    """
     doctored = copy.deepcopy(run)
     for bench in doctored["benchmarks"]:
         if only is None or f"{bench['group']}/{bench['extra_info']['row']}" == only:
@@ -164,6 +191,12 @@ def slowed(run: dict[str, Any], factor: float, *, only: str | None = None) -> di
             for field in ("median", "mean", "q1", "q3", "iqr", "min", "max"):
                 stats[field] *= factor
             stats["ops"] /= factor
+            if "data" in stats:
+                stats["data"] = [t * factor for t in stats["data"]]
+        if only is None:
+            reference = bench["extra_info"].get(REFERENCE_KEY, {})
+            for kernel, times in reference.items():
+                reference[kernel] = [t * factor for t in times]
     return doctored
 
 

@@ -1,4 +1,8 @@
-"""``kinematics bench compare``: saved runs side by side, regressions by same-run ratios."""
+"""``kinematics bench compare``: saved runs side by side, regressions judged from the rounds.
+
+A row's figure is its median over the reference workload timed next to it; a regression is a
+change whose bootstrap interval lies above zero and which exceeds the threshold.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from arm_kinematics_gate.bench.compare import check_threshold, compare_runs
+from arm_kinematics_gate.bench.compare import Verdict, check_threshold, compare_runs, judge
 from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.cli.main import main
@@ -17,6 +21,18 @@ from tests.bench_runs import MACHINE, TYPICAL, WITH_PEERS, save, slowed, synthet
 
 def compare(tmp_path: Path, *args: str) -> int:
     return main(["bench", "compare", *args, "--output-dir", str(tmp_path)])
+
+
+def cells(out: str, key: str) -> list[str]:
+    """The cells of a row of the printed table, by its key."""
+    (line,) = [x for x in out.splitlines() if x.startswith(f"| {key} |")]
+    return [c.strip() for c in line.strip("|").split("|")]
+
+
+def interval(cell: str) -> tuple[float, float]:
+    """An interval cell ("-1.2 % to +3.4 %") as fractions."""
+    low, high = cell.split(" to ")
+    return float(low.removesuffix(" %")) / 100, float(high.removesuffix(" %")) / 100
 
 
 @pytest.fixture
@@ -36,11 +52,14 @@ def test_two_saved_runs_of_the_same_figures_compare_clean(
     out = capsys.readouterr().out
     assert "0001_base.json" in out.splitlines()[0]
     assert "0002_again.json" in out.splitlines()[1]
-    assert (
-        "| ik-target-pick/ours | 250 µs | 250 µs | 0.01 | 0.01 | +0.0 % | 50 | 50 | +0.0 % | ok |"
-        in out
-    )
-    assert "no figure regressed past +25 %" in out
+    row = cells(out, "ik-target-pick/ours")
+    # 250 us over the 250 us reference next to it, in both runs.
+    assert row[:6] == ["ik-target-pick/ours", "250 µs", "250 µs", "1", "1", "+0.0 %"]
+    low, high = interval(row[6])
+    assert low < 0 < high < 0.25
+    assert row[7] == "ok"
+    assert "no row regressed past +25 %" in out
+    assert "warning" not in out
 
 
 @pytest.mark.parametrize(
@@ -60,31 +79,31 @@ def test_output_dir_may_be_given_before_or_after_compare(
 def test_doctored_slower_run_is_flagged_and_exits_1(
     tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A copy of a run with ours 40 % slower at PICK is a regression of both of its figures."""
+    """A copy of a run with ours 40 % slower at PICK is a regression of that row alone."""
     doctored = slowed(synthetic_run(TYPICAL), 1.4, only="ik-target-pick/ours")
     save(storage, "0003_slower", doctored)
     assert compare(tmp_path, "base", "slower") == 1
     out = capsys.readouterr().out
-    row = "| ik-target-pick/ours | 250 µs | 350 µs | 0.01 | 0.014 | +40.0 % | 50 | 70 | +40.0 % |"
-    assert f"{row} REGRESSED |" in out
-    assert "2 figure(s) regressed past +25 %" in out
-    assert out.count("REGRESSED") == 1
+    row = cells(out, "ik-target-pick/ours")
+    assert row[:6] == ["ik-target-pick/ours", "250 µs", "350 µs", "1", "1.4", "+40.0 %"]
+    assert 0.25 < interval(row[6])[0] < 0.4 < interval(row[6])[1]
+    assert row[7] == "REGRESSED"
+    assert "1 row(s) regressed past +25 %: ik-target-pick/ours +40.0 %" in out
+    assert out.count("| REGRESSED |") == 1
 
 
 def test_doctored_json_file_is_compared_by_path(tmp_path: Path) -> None:
     """Runs can be JSON paths anywhere, e.g. benchmark.json against an edited copy."""
     a = save(tmp_path, "a", synthetic_run(TYPICAL), machine="x")
     b = save(tmp_path, "b", slowed(synthetic_run(TYPICAL), 2.0, only="fk/mujoco"), machine="x")
-    # A slower control makes every other row look relatively faster: only the control regressed.
+    # Each row is over the reference next to it, not over another row: only MuJoCo FK regressed.
     comparison = compare_runs(load_run(a), load_run(b))
-    assert {(f.key, f.figure.value) for f in comparison.regressions} == {
-        ("fk/mujoco", "median / ikpy")
-    }
+    assert [r.key for r in comparison.regressions] == ["fk/mujoco"]
     assert compare(tmp_path, str(a), str(b)) == 1
 
 
 def test_a_uniformly_slower_machine_is_not_a_regression(tmp_path: Path, storage: Path) -> None:
-    """Every median three times longer (another machine) leaves every ratio as it was."""
+    """Every median and the reference three times longer (another machine): no change at all."""
     save(storage, "0003_slow_machine", slowed(synthetic_run(TYPICAL, cpu="Old CPU"), 3.0))
     assert compare(tmp_path, "base", "slow_machine") == 0
 
@@ -168,19 +187,26 @@ def test_runs_from_two_machines_show_both_machines(
     assert out.count("load at start 0.25") == 2
 
 
-def test_peer_and_tolerance_rows_compare_by_both_ratios(
+def test_peer_and_tolerance_rows_compare_by_the_reference_next_to_them(
     tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """The new rows carry both figures; a slower pinocchio row relative to ikpy is flagged."""
+    """The peers' rows and the tolerance group's (no ikpy row) are judged like any other."""
     save(storage, "0003_peers", synthetic_run(WITH_PEERS))
     doctored = slowed(synthetic_run(WITH_PEERS), 1.5, only="ik-tolerance/ours @ 1e-12 m")
     save(storage, "0004_slower", doctored)
     assert compare(tmp_path, "peers", "slower") == 1
     out = capsys.readouterr().out
-    assert "| ik-target-pick/pinocchio | 400 µs | 400 µs | 0.016 | 0.016 | +0.0 % |" in out
-    # No ikpy row in the tolerance group: its rows are compared by the MuJoCo FK ratio alone.
-    row = "| ik-tolerance/ours @ 1e-12 m | 160 µs | 240 µs | — | — | — | 32 | 48 | +50.0 % |"
-    assert f"{row} REGRESSED |" in out
+    assert cells(out, "ik-target-pick/pinocchio")[:6] == [
+        "ik-target-pick/pinocchio",
+        "400 µs",
+        "400 µs",
+        "1.6",
+        "1.6",
+        "+0.0 %",
+    ]
+    row = cells(out, "ik-tolerance/ours @ 1e-12 m")
+    assert row[1:6] == ["160 µs", "240 µs", "0.64", "0.96", "+50.0 %"]
+    assert row[7] == "REGRESSED"
 
 
 def test_a_run_without_the_peers_extra_lists_their_rows_as_absent(
@@ -192,3 +218,90 @@ def test_a_run_without_the_peers_extra_lists_their_rows_as_absent(
     out = capsys.readouterr().out
     assert "| ik-sampled/mink | 600 µs | — |" in out
     assert out.count("only in A") == len(WITH_PEERS) - len(TYPICAL)
+
+
+@pytest.mark.parametrize(
+    ("change", "interval", "verdict"),
+    [
+        (0.40, (0.30, 0.50), Verdict.REGRESSED),  # significant and past the threshold
+        (0.40, (-0.05, 0.90), Verdict.TOO_NOISY),  # past the threshold, not significant
+        (0.10, (0.08, 0.12), Verdict.OK),  # significant, under the threshold
+        (0.00, (-0.20, 0.20), Verdict.TOO_NOISY),  # wider than the threshold
+        (-0.40, (-0.50, -0.30), Verdict.FASTER),
+        (0.30, None, Verdict.REGRESSED),  # no rounds: the change alone
+        (0.20, None, Verdict.OK),
+    ],
+)
+def test_a_row_regresses_only_when_significant_and_past_the_threshold(
+    change: float, interval: tuple[float, float] | None, verdict: Verdict
+) -> None:
+    """The verdict from a change, its interval and the 25 % threshold."""
+    assert judge(change, interval, 0.25) is verdict
+
+
+def test_rows_whose_rounds_spread_widely_are_too_noisy_to_judge_not_flagged(
+    tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rounds spread +-80 % in B: ours 30 % slower at PICK is said to be too noisy, exit 0."""
+    noisy = slowed(synthetic_run(TYPICAL, spread=0.8), 1.3, only="ik-target-pick/ours")
+    save(storage, "0003_noisy", noisy)
+    assert compare(tmp_path, "base", "noisy") == 0
+    out = capsys.readouterr().out
+    assert cells(out, "ik-target-pick/ours")[7] == "too noisy to judge"
+    assert f"{len(TYPICAL)} row(s) too noisy to judge (interval wider than 25 %)" in out
+
+
+def test_a_significant_change_under_the_threshold_is_ok(
+    tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Ours 10 % slower with rounds 5 % apart: the interval excludes zero, the verdict is ok."""
+    save(storage, "0003_10pc", slowed(synthetic_run(TYPICAL), 1.1, only="ik-sampled/ours"))
+    assert compare(tmp_path, "base", "10pc") == 0
+    row = cells(capsys.readouterr().out, "ik-sampled/ours")
+    assert interval(row[6])[0] > 0
+    assert row[7] == "ok"
+
+
+def test_runs_saved_without_rounds_or_reference_are_judged_on_medians_with_a_warning(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An older run: figures over its MuJoCo FK median, no interval, and the warnings say so."""
+    folder = tmp_path / "benchmarks"
+    save(folder, "0001_old", synthetic_run(TYPICAL, recorded=False))
+    doctored = slowed(synthetic_run(TYPICAL, recorded=False), 1.4, only="ik-sampled/ours")
+    save(folder, "0002_older", doctored)
+    assert compare(tmp_path, "old", "older") == 1
+    out = capsys.readouterr().out
+    # 10 ms / 50 targets over MuJoCo FK's 5 us.
+    assert cells(out, "ik-sampled/ours")[1:8] == [
+        "200 µs",
+        "280 µs",
+        "40",
+        "56",
+        "+40.0 %",
+        "—",
+        "REGRESSED",
+    ]
+    for name in ("A", "B"):
+        assert f"warning: {name} has no reference workload next to its rows" in out
+        assert f"warning: {name} kept no rounds (saved without --benchmark-save-data)" in out
+
+
+def test_runs_that_differ_in_versions_or_ran_busy_are_warned_of(
+    tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Another numpy, a load above half the cores and a noisy reference: one warning each."""
+    other = synthetic_run(TYPICAL, cores=2)
+    ours = other["machine_info"]["kinematics"]
+    ours["versions"]["numpy"] = "2.5.0"
+    ours["load_average_after"] = 1.9
+    for bench in other["benchmarks"]:
+        bench["extra_info"]["reference_s"]["python"] = [1e-3, 2e-3, 3e-3]
+    save(storage, "0003_other", other)
+    assert compare(tmp_path, "base", "other") == 0
+    out = capsys.readouterr().out
+    assert "warning: A and B differ in numpy 2.4.6 vs 2.5.0" in out
+    assert "warning: B ran on a busy machine (load 0.25 at start, 1.90 at end, 2 cores)" in out
+    assert "warning: B's reference kernels spread 100.0 % (IQR / median)" in out
+    assert out.count("warning") == 3
+    assert "frequency governor performance, 3000 of 3000 MHz" in out

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from arm_kinematics_gate.bench.compare import compare_runs
+from arm_kinematics_gate.bench.reference import REPEATS, Kernel
 from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.runner import SUITE, Mode, Timing, pytest_command, run_benchmarks
 from arm_kinematics_gate.cli.main import main
@@ -69,6 +70,16 @@ def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) 
     run = load_run(tmp_path / "benchmark-cx4.json")
     assert {r.row for r in run.rows} == {"ikpy", "mujoco", "hand", "hand-batched"}
     assert run.machine.version("mujoco") != "unknown"
+    assert run.machine.load_average_after is not None
+    # What bench compare judges from, in the report's JSON and in the saved run: every round,
+    # and each reference kernel timed REPEATS times before the row and as many after it.
+    for recorded in (run, load_run(outcome.saved[0])):
+        assert all(len(r.data) == r.rounds for r in recorded.rows)
+        assert all(
+            sorted(r.reference) == sorted(k.value for k in Kernel)
+            and {len(v) for v in r.reference.values()} == {2 * REPEATS}
+            for r in recorded.rows
+        )
     assert "| hand-batched |" in (tmp_path / "benchmark-cx4.md").read_text()
     # The real JSON, doctored: MuJoCo FK 3x slower relative to ikpy must be flagged.
     real = json.loads((tmp_path / "benchmark-cx4.json").read_text())

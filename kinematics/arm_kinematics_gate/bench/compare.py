@@ -1,63 +1,76 @@
 """Two runs side by side, by figures that hold across machines, and the regressions between them.
 
-A row's raw median says as much about the machine as about the code, so runs are compared by
-two ratios measured within each run: the median over its group's ikpy median, and over MuJoCo
-FK's median (a compiled-C control). A figure regressed when run B's value exceeds run A's by
-more than the threshold (B is slower relative to the same reference).
+A row's raw median says as much about the machine as about the code, so a row's figure is its
+median over the reference workload timed just before and after it in the same run
+(:mod:`arm_kinematics_gate.bench.reference`); a run made without the reference falls back on
+its MuJoCo FK median. The change of a row is B's figure over A's, minus one, with a 95 %
+bootstrap interval drawn from both runs' rounds and reference times. A row regressed when the
+change is significant (the interval lies above zero) and larger than the threshold; a row
+whose interval is wider than the threshold, and not a regression, is too noisy to judge.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 
+import numpy as np
+
+from arm_kinematics_gate.bench.comparable import (
+    comparability_warnings,
+    describe_run,
+    kernel_medians,
+)
+from arm_kinematics_gate.bench.reference import reference_time
 from arm_kinematics_gate.bench.results import BenchRow, BenchRun
+from arm_kinematics_gate.bench.schema import CONTROL_GROUP, CONTROL_ROW
 from arm_kinematics_gate.bench.text import DASH, duration, markdown_table, ratio, signed_percent
 from arm_kinematics_gate.errors import BenchmarkOptionError
 
 DEFAULT_THRESHOLD_PERCENT = 25.0
+# Bootstrap draws per row, and the generator's seed: the same runs always give the same intervals.
+DRAWS = 2_000
+BOOTSTRAP_SEED = 20_261_218
+CONFIDENCE = 0.95
 
 
-class Figure(StrEnum):
-    """A machine-independent figure of a row."""
+class Verdict(StrEnum):
+    """What the comparison says of one row."""
 
-    PER_IKPY = "median / ikpy"
-    PER_MUJOCO_FK = "median / MuJoCo FK"
-
-
-@dataclass(frozen=True)
-class FigureChange:
-    """One figure of one row in both runs.
-
-    Attributes:
-        key: the row, ``group/row``.
-        figure: which ratio.
-        a: its value in run A, or None when A cannot compute it.
-        b: its value in run B, or None.
-    """
-
-    key: str
-    figure: Figure
-    a: float | None
-    b: float | None
-
-    @property
-    def change(self) -> float | None:
-        """Relative change from A to B (+0.3 = 30 % slower relative to the reference)."""
-        if self.a is None or self.b is None or self.a <= 0:
-            return None
-        return self.b / self.a - 1.0
+    REGRESSED = "REGRESSED"
+    FASTER = "faster"
+    OK = "ok"
+    TOO_NOISY = "too noisy to judge"
+    ONLY_A = "only in A"
+    ONLY_B = "only in B"
 
 
 @dataclass(frozen=True)
 class RowComparison:
-    """One row in both runs (None where a run lacks it)."""
+    """One row in both runs.
+
+    Attributes:
+        key: the row, ``group/row``.
+        a: the row in run A, or None.
+        b: the row in run B, or None.
+        figure_a: A's median over the reference next to it, or None.
+        figure_b: B's, or None.
+        change: figure_b / figure_a - 1 (+0.3 = 30 % slower), or None.
+        interval: the 95 % bootstrap interval of the change, or None when a run kept no
+            rounds of the row.
+        verdict: the judgement.
+    """
 
     key: str
     a: BenchRow | None
     b: BenchRow | None
-    figures: tuple[FigureChange, ...]
+    figure_a: float | None
+    figure_b: float | None
+    change: float | None
+    interval: tuple[float, float] | None
+    verdict: Verdict
 
 
 @dataclass(frozen=True)
@@ -67,24 +80,21 @@ class Comparison:
     Attributes:
         a: the baseline run.
         b: the run under review.
-        threshold: the largest allowed relative increase of a figure (0.25 = 25 %).
+        threshold: the smallest relative increase that can be a regression (0.25 = 25 %).
         rows: every row of either run, by group in report order, A's rows first.
+        warnings: what makes the two runs less comparable (versions, load, missing data).
     """
 
     a: BenchRun
     b: BenchRun
     threshold: float
     rows: tuple[RowComparison, ...]
+    warnings: tuple[str, ...] = ()
 
     @property
-    def regressions(self) -> list[FigureChange]:
-        """The figures that grew by more than the threshold."""
-        return [
-            f
-            for row in self.rows
-            for f in row.figures
-            if f.change is not None and f.change > self.threshold
-        ]
+    def regressions(self) -> list[RowComparison]:
+        """The rows that regressed."""
+        return [r for r in self.rows if r.verdict is Verdict.REGRESSED]
 
 
 def check_threshold(percent: float) -> float:
@@ -108,12 +118,13 @@ def compare_runs(
     Args:
         a: the baseline.
         b: the run under review.
-        threshold_percent: largest allowed increase of a figure [%], > 0.
+        threshold_percent: smallest increase of a figure that is a regression [%], > 0.
 
     Raises:
         BenchmarkOptionError: bad threshold.
     """
     threshold = check_threshold(threshold_percent)
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
     keys = list(
         dict.fromkeys(r.key for run in (a, b) for g in run.groups() for r in run.in_group(g))
     )
@@ -121,76 +132,138 @@ def compare_runs(
     for key in keys:
         row_a = next((r for r in a.rows if r.key == key), None)
         row_b = next((r for r in b.rows if r.key == key), None)
-        figures = tuple(
-            FigureChange(key, figure, _figure(a, row_a, figure), _figure(b, row_b, figure))
-            for figure in Figure
+        rows.append(_compare_row(key, (a, row_a), (b, row_b), threshold, rng))
+    return Comparison(a, b, threshold, tuple(rows), tuple(comparability_warnings(a, b)))
+
+
+def _compare_row(
+    key: str,
+    side_a: tuple[BenchRun, BenchRow | None],
+    side_b: tuple[BenchRun, BenchRow | None],
+    threshold: float,
+    rng: np.random.Generator,
+) -> RowComparison:
+    (run_a, row_a), (run_b, row_b) = side_a, side_b
+    fig_a = None if row_a is None else _figure(run_a, row_a, rng)
+    fig_b = None if row_b is None else _figure(run_b, row_b, rng)
+    if row_a is None or row_b is None or fig_a is None or fig_b is None:
+        only = Verdict.ONLY_B if row_a is None else Verdict.ONLY_A if row_b is None else Verdict.OK
+        return RowComparison(
+            key,
+            row_a,
+            row_b,
+            None if fig_a is None else fig_a[0],
+            None if fig_b is None else fig_b[0],
+            None,
+            None,
+            only,
         )
-        rows.append(RowComparison(key, row_a, row_b, figures))
-    return Comparison(a, b, threshold, tuple(rows))
+    change = fig_b[0] / fig_a[0] - 1.0
+    interval = None
+    if fig_a[1] is not None and fig_b[1] is not None:
+        tail = 100 * (1 - CONFIDENCE) / 2
+        low, high = np.percentile(fig_b[1] / fig_a[1] - 1.0, [tail, 100 - tail])
+        interval = (float(low), float(high))
+    verdict = judge(change, interval, threshold)
+    return RowComparison(key, row_a, row_b, fig_a[0], fig_b[0], change, interval, verdict)
 
 
-def _figure(run: BenchRun, row: BenchRow | None, figure: Figure) -> float | None:
-    if row is None:
-        return None
-    return run.per_reference(row) if figure is Figure.PER_IKPY else run.per_control(row)
+def judge(change: float, interval: tuple[float, float] | None, threshold: float) -> Verdict:
+    """The verdict on a row's change.
+
+    Args:
+        change: relative change of the figure (B / A - 1).
+        interval: its 95 % interval, or None (no rounds kept: judged on the change alone).
+        threshold: the smallest change that can be a regression (0.25 = 25 %).
+    """
+    if interval is None:
+        low, high = change, change
+    else:
+        low, high = interval
+    if low > 0 and change > threshold:
+        return Verdict.REGRESSED
+    if high < 0 and change < -threshold:
+        return Verdict.FASTER
+    if high - low > threshold:
+        return Verdict.TOO_NOISY
+    return Verdict.OK
+
+
+def _figure(
+    run: BenchRun, row: BenchRow, rng: np.random.Generator
+) -> tuple[float, np.ndarray | None] | None:
+    """A row's median over its reference, and bootstrap draws of it (None without rounds)."""
+    if row.reference:
+        reference = reference_time(row.reference)
+        samples: list[Sequence[float]] = list(row.reference.values())
+    else:
+        control = run.find(CONTROL_GROUP, CONTROL_ROW)
+        if control is None:
+            return None
+        reference, samples = control.median_s, [control.data]
+    value = row.median_s / reference
+    if len(row.data) < 2 or any(len(s) < 2 for s in samples):
+        return value, None
+    kernels = np.array([_medians(s, rng) for s in samples])
+    # The geometric mean over the kernels, as reference_time takes it.
+    return value, _medians(row.data, rng) / np.exp(np.log(kernels).mean(axis=0))
+
+
+def _medians(values: Sequence[float], rng: np.random.Generator) -> np.ndarray:
+    """(DRAWS,) medians of bootstrap resamples of ``values``."""
+    x = np.asarray(values, dtype=float)
+    return np.median(x[rng.integers(0, len(x), (DRAWS, len(x)))], axis=1)
 
 
 def render_comparison(comparison: Comparison) -> str:
-    """The comparison as Markdown: both machines, one table, and the verdict."""
+    """The comparison as Markdown: both machines, the reference, one table, and the verdict."""
     a, b = comparison.a, comparison.b
-    header = ["row", "A median", "B median"]
-    for figure in Figure:
-        header += [f"A {figure.value}", f"B {figure.value}", "change"]
-    header.append("verdict")
-    limit = comparison.threshold
-    table = []
-    for row in comparison.rows:
-        cells = [
+    header = ["row", "A median", "B median", "A / ref", "B / ref", "change", "95 % interval"]
+    table = [
+        [
             row.key,
             DASH if row.a is None else duration(row.a.median_s),
             DASH if row.b is None else duration(row.b.median_s),
+            ratio(row.figure_a),
+            ratio(row.figure_b),
+            signed_percent(row.change),
+            DASH
+            if row.interval is None
+            else f"{signed_percent(row.interval[0])} to {signed_percent(row.interval[1])}",
+            row.verdict.value,
         ]
-        for f in row.figures:
-            cells += [ratio(f.a), ratio(f.b), signed_percent(f.change)]
-        cells.append(_verdict(row, limit))
-        table.append(cells)
+        for row in comparison.rows
+    ]
+    limit = f"+{100 * comparison.threshold:g} %"
     regressions = comparison.regressions
     if regressions:
-        listed = "; ".join(
-            f"{f.key} {f.figure.value} {signed_percent(f.change)}" for f in regressions
-        )
-        summary = f"{len(regressions)} figure(s) regressed past +{100 * limit:g} %: {listed}"
+        listed = "; ".join(f"{r.key} {signed_percent(r.change)}" for r in regressions)
+        summary = f"{len(regressions)} row(s) regressed past {limit}: {listed}"
     else:
-        summary = f"no figure regressed past +{100 * limit:g} %"
+        summary = f"no row regressed past {limit}"
+    noisy = sum(r.verdict is Verdict.TOO_NOISY for r in comparison.rows)
+    if noisy:
+        summary += f"; {noisy} row(s) too noisy to judge (interval wider than {limit[1:]})"
+    warnings = "".join(f"- warning: {w}\n" for w in comparison.warnings)
     return (
-        f"A: {_describe(a)}\nB: {_describe(b)}\n\n"
-        "Figures are ratios within one run (a row's median over its group's ikpy median, and "
-        "over MuJoCo FK's), so they compare across machines; change = B / A - 1.\n\n"
-        f"{markdown_table(header, table)}\n{summary}\n"
+        f"A: {describe_run(a)}\nB: {describe_run(b)}\n{_kernels_line(a, b)}\n"
+        f"{warnings}\n"
+        "A row's figure is its median over the reference workload timed next to it in the same "
+        "run (/ ref), so it compares across machines; change = B / A - 1, with its 95 % "
+        "bootstrap interval over both runs' rounds. REGRESSED: the interval lies above zero "
+        f"and the change exceeds {limit}.\n\n"
+        f"{markdown_table([*header, 'verdict'], table)}\n{summary}\n"
     )
 
 
-def _verdict(row: RowComparison, limit: float) -> str:
-    if row.a is None:
-        return "only in B"
-    if row.b is None:
-        return "only in A"
-    changes = [f.change for f in row.figures if f.change is not None]
-    if any(c > limit for c in changes):
-        return "REGRESSED"
-    if changes and all(c < -limit for c in changes):
-        return "faster"
-    return "ok"
-
-
-def _describe(run: BenchRun) -> str:
-    m = run.machine
-    versions = ", ".join(f"{p} {m.version(p)}" for p in ("numpy", "ikpy", "mujoco", "scipy"))
-    cores = "?" if m.cores is None else str(m.cores)
-    # Rows are timed one after another, so load from other processes during a run skews its
-    # ratios; the load at the start is the one hint a reader gets.
-    load = "?" if m.load_average is None else f"{m.load_average:.2f}"
-    return (
-        f"{run.source} ({run.datetime}, commit {run.commit}): {m.cpu}, {cores} cores, "
-        f"{m.python}, BLAS {m.blas}, {versions}, load at start {load}"
-    )
+def _kernels_line(a: BenchRun, b: BenchRun) -> str:
+    """The reference kernels' medians over each run, and how B's differ (the machines)."""
+    ka, kb = kernel_medians(a), kernel_medians(b)
+    parts = [
+        f"{k} {duration(ka[k])} -> {duration(kb[k])} ({signed_percent(kb[k] / ka[k] - 1)})"
+        for k in ka
+        if k in kb
+    ]
+    if not parts:
+        return "Reference kernels: not measured in both runs"
+    return "Reference kernels, median over the run, A -> B: " + ", ".join(parts)

@@ -2,8 +2,9 @@
 
 pytest-benchmark records the CPU (via py-cpuinfo) and Python; :func:`collect_machine_info` adds
 what decides the speed of this suite's code - numpy and the BLAS it was built against, the
-ikpy / MuJoCo / scipy versions - and the load average when the run started (the machine is
-shared, so a busy start explains noisy figures).
+ikpy / MuJoCo / scipy versions - the CPU frequency scaling where Linux exposes it, and the load
+average when the run started (the suite's conftest adds the load when it ended), so that
+``bench compare`` can say when two runs differ in what matters or ran on a busy machine.
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ class MachineInfo:
         versions: package -> version (numpy, scipy, ikpy, mujoco, pytest-benchmark, and the
             peers pin, mink, daqp).
         load_average: 1-minute load average when the run started, or None.
+        load_average_after: 1-minute load average when the run ended, or None.
+        frequency: the CPU frequency scaling (governor, current and maximum clock [MHz]),
+            or "unknown" where the system does not expose it (many virtual machines).
     """
 
     cpu: str
@@ -45,6 +49,8 @@ class MachineInfo:
     blas: str
     versions: dict[str, str]
     load_average: float | None
+    load_average_after: float | None = None
+    frequency: str = UNKNOWN
 
     def version(self, package: str) -> str:
         """The recorded version of a package, or "unknown"."""
@@ -62,8 +68,14 @@ def collect_machine_info() -> dict[str, Any]:
         "system": f"{platform.system()} {platform.release()} {platform.machine()}",
         "blas": _numpy_blas(),
         "versions": {name: installed_version(name) for name in _PACKAGES},
-        "load_average": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
+        "frequency": _frequency(),
+        "load_average": load_average(),
     }
+
+
+def load_average() -> float | None:
+    """The 1-minute load average, or None where the system has none."""
+    return os.getloadavg()[0] if hasattr(os, "getloadavg") else None
 
 
 def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
@@ -79,7 +91,7 @@ def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
         return " ".join(str(machine_info[k]) for k in keys if k in machine_info)
 
     cores = ours.get("cores", cpu_info.get("count"))
-    load = ours.get("load_average")
+    load, after = ours.get("load_average"), ours.get("load_average_after")
     return MachineInfo(
         cpu=str(
             ours.get("cpu") or cpu_info.get("brand_raw") or machine_info.get("processor") or UNKNOWN
@@ -92,6 +104,8 @@ def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
         blas=str(ours.get("blas") or UNKNOWN),
         versions={str(k): str(v) for k, v in (ours.get("versions") or {}).items()},
         load_average=float(load) if isinstance(load, int | float) else None,
+        load_average_after=float(after) if isinstance(after, int | float) else None,
+        frequency=str(ours.get("frequency") or UNKNOWN),
     )
 
 
@@ -113,6 +127,20 @@ def _cpu_model() -> str:
     except OSError:
         pass
     return platform.processor() or UNKNOWN
+
+
+def _frequency() -> str:
+    # cpufreq's files, where the kernel exposes them (not inside most virtual machines).
+    folder = "/sys/devices/system/cpu/cpu0/cpufreq/"
+    values = {}
+    for name in ("scaling_governor", "scaling_cur_freq", "cpuinfo_max_freq"):
+        try:
+            with open(folder + name, encoding="utf-8") as fh:
+                values[name] = fh.read().strip()
+        except OSError:
+            return UNKNOWN
+    current, maximum = (int(values[k]) // 1000 for k in ("scaling_cur_freq", "cpuinfo_max_freq"))
+    return f"governor {values['scaling_governor']}, {current} of {maximum} MHz"
 
 
 def _numpy_blas() -> str:

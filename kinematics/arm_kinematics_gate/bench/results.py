@@ -4,13 +4,15 @@ Times are per unit of work: a benchmarked call that solves 50 targets or evaluat
 configurations is divided by that count (``extra_info["units"]``), so every row of a group compares
 like with like. Two ratios are machine-independent: a row's median over its group's ikpy row
 (:data:`~arm_kinematics_gate.bench.schema.REFERENCE_ROW`) and over MuJoCo's single-configuration FK
-(the control), both measured in the same run.
+(the control), both measured in the same run. A row also keeps its rounds (when the run was
+saved with them, as ``kinematics bench`` saves every run) and the reference workload timed next
+to it (:mod:`arm_kinematics_gate.bench.reference`), from which ``bench compare`` judges.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +29,8 @@ from arm_kinematics_gate.errors import BenchmarkFileError
 # This suite's additions at the top level of pytest-benchmark's JSON, and the skipped list.
 RUN_KEY = "kinematics"
 SKIPPED_KEY = "skipped"
+# The key of a row's ``extra_info`` holding the reference kernels' times next to it.
+REFERENCE_KEY = "reference_s"
 
 
 @dataclass(frozen=True)
@@ -52,6 +56,9 @@ class BenchRow:
         tolerance_m: the solver's position tolerance [m], or None (FK).
         joints: the arm's joint count (IK rows), or None.
         series: the solver a row belongs to (differs from ``row`` in the tolerance group).
+        data: (rounds,) time per unit of each round [s], empty when the run kept no rounds.
+        reference: kernel name -> times of the reference kernel just before and after the
+            row [s] (whole kernel runs, not per unit); empty for runs made without it.
     """
 
     group: str
@@ -71,6 +78,8 @@ class BenchRow:
     tolerance_m: float | None = None
     joints: int | None = None
     series: str = ""
+    data: tuple[float, ...] = ()
+    reference: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
     @property
     def key(self) -> str:
@@ -208,6 +217,7 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         return None if value is None else float(value)
 
     solved = extra.get("solved")
+    reference = extra.get(REFERENCE_KEY) or {}
     return BenchRow(
         group=str(bench.get("group") or "ungrouped"),
         row=str(extra.get("row", bench["name"])),
@@ -226,4 +236,6 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         tolerance_m=optional("tolerance_m"),
         joints=None if extra.get("joints") is None else int(extra["joints"]),
         series=str(extra.get("series") or extra.get("row", bench["name"])),
+        data=tuple(float(t) / units for t in stats.get("data", ())),
+        reference={str(k): tuple(float(t) for t in v) for k, v in reference.items()},
     )

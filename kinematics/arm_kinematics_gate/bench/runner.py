@@ -71,12 +71,17 @@ class Timing:
             into rounds of several iterations to reach it, so microsecond calls are not
             dominated by the timer's own overhead.
         warmup: run one untimed round first (imports, caches, allocator).
+        timer: the clock pytest-benchmark reads: the process's CPU time, so that the time the
+            process waits for a core while other processes run is not counted (on a 2-core
+            machine with 3-4 busy processes, a 2.5 ms batched hand FK reads 2.5 ms by CPU time
+            and 10 ms by the wall clock).
     """
 
     min_rounds: int
     max_time_s: float
     min_time_s: float
     warmup: bool = True
+    timer: str = "time.process_time"
 
     @classmethod
     def for_mode(cls, mode: Mode) -> Timing:
@@ -93,6 +98,7 @@ class Timing:
             f"--benchmark-min-rounds={self.min_rounds}",
             f"--benchmark-max-time={self.max_time_s!r}",
             f"--benchmark-min-time={self.min_time_s!r}",
+            f"--benchmark-timer={self.timer}",
         ]
         if self.warmup:
             # One iteration of warm-up = one round, however many iterations a round packs.
@@ -145,6 +151,8 @@ def pytest_command(
         *child_pytest_command(SUITE, ini_folder, arm),
         f"--benchmark-json={json_path}",
         "--benchmark-columns=median,iqr,rounds,iterations,ops",
+        # The rounds themselves, in a saved run too: bench compare judges from them.
+        "--benchmark-save-data",
         *timing.pytest_args(),
     ]
     if save is not None:

@@ -9,6 +9,7 @@ regression); ``bench joints RUN...`` tabulates time per target against the numbe
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ from arm_kinematics_gate.bench.joints import render_joints
 from arm_kinematics_gate.bench.results import load_run
 from arm_kinematics_gate.bench.runner import STORAGE_NAME, Mode, Timing, run_benchmarks
 from arm_kinematics_gate.bench.storage import resolve_run
+from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
 from arm_kinematics_gate.cli.arms import pyproject_arms
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.files import write_atomic
@@ -139,6 +141,9 @@ def _add_saved_runs_dir(parser: argparse.ArgumentParser) -> None:
 def cmd_bench(args: argparse.Namespace) -> int:
     """``kinematics bench``: run the benchmark suite on each arm named and write its reports."""
     timing = Timing.for_mode(Mode.QUICK if args.quick else Mode.FULL)
+    if VARIABLE in os.environ:
+        # Checked here too, so that a bad value is one line and exit 2, not a failed child run.
+        Slowdown.parse(os.environ[VARIABLE])
     named = ArmConfig.from_options(
         None if args.spec is None else Path(args.spec),
         None if args.mjcf is None else Path(args.mjcf),

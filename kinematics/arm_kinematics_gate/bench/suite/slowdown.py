@@ -1,0 +1,72 @@
+"""``KINEMATICS_BENCH_SLOWDOWN=SOLVER:FACTOR``: a deliberate slowdown, to test ``bench compare``.
+
+Read by the benchmark suite alone (never by the library): each ``solve`` of the named
+solver in a benchmark is followed by a busy wait that makes it last ``FACTOR`` times as long,
+so a run made with it must be flagged by ``bench compare`` against a run made without, in
+that solver's rows and no other.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from arm_kinematics_gate.errors import BenchmarkOptionError, listed
+from arm_kinematics_gate.ik import PeerName, SolverName
+
+VARIABLE = "KINEMATICS_BENCH_SLOWDOWN"
+
+
+@dataclass(frozen=True)
+class Slowdown:
+    """A solver to slow down, and by how much.
+
+    Attributes:
+        solver: the solver's name (``ours``, ``ikpy``, ...).
+        factor: how many times as long each of its solves lasts, > 1.
+    """
+
+    solver: str
+    factor: float
+
+    @classmethod
+    def parse(cls, value: str) -> Slowdown:
+        """The slowdown of a ``SOLVER:FACTOR`` value.
+
+        Raises:
+            BenchmarkOptionError: not ``SOLVER:FACTOR``, an unknown solver (the message lists
+                the solvers), or a factor that is not a finite number > 1.
+        """
+        names = [*SolverName, *PeerName]
+        solver, _, factor = value.partition(":")
+        if solver not in names:
+            raise BenchmarkOptionError(
+                VARIABLE, value, f"must be SOLVER:FACTOR, SOLVER one of {listed(names)}"
+            )
+        try:
+            number = float(factor)
+        except ValueError:
+            number = float("nan")
+        if not 1.0 < number < float("inf"):
+            raise BenchmarkOptionError(VARIABLE, value, "FACTOR must be a finite number > 1")
+        return cls(solver, number)
+
+    def wrap(self, solve: Callable[..., Any]) -> Callable[..., Any]:
+        """A solver class's ``solve`` that lasts ``factor`` times as long for this solver."""
+
+        @functools.wraps(solve)
+        def slowed(solver: Any, *args: Any, **kwargs: Any) -> Any:
+            if solver.name != self.solver:
+                return solve(solver, *args, **kwargs)
+            start = time.process_time()
+            result = solve(solver, *args, **kwargs)
+            end = start + self.factor * (time.process_time() - start)
+            # A busy wait by CPU time, the clock the rows are timed by (a sleep would not count).
+            while time.process_time() < end:
+                pass
+            return result
+
+        return slowed

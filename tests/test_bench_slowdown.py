@@ -1,0 +1,86 @@
+"""``KINEMATICS_BENCH_SLOWDOWN``, the self-test of ``bench compare``, and the reference workload."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from arm_kinematics_gate.bench.reference import REPEATS, Kernel, ReferenceWorkload, reference_time
+from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
+from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.errors import BenchmarkOptionError
+from tests.arms import CX4_SPEC
+
+
+def test_a_slowdown_names_a_solver_and_a_factor() -> None:
+    """``ours:1.3`` is ours, 1.3 times as long."""
+    assert Slowdown.parse("ours:1.3") == Slowdown("ours", 1.3)
+
+
+@pytest.mark.parametrize(
+    ("value", "problem"),
+    [
+        ("nobody:1.3", "SOLVER one of 'analytic', 'dls-mujoco'"),
+        ("ours", "FACTOR must be a finite number > 1"),
+        ("ours:fast", "FACTOR must be a finite number > 1"),
+        ("ours:0.5", "FACTOR must be a finite number > 1"),
+        ("ours:inf", "FACTOR must be a finite number > 1"),
+    ],
+)
+def test_a_bad_slowdown_is_a_typed_error_naming_the_choices(value: str, problem: str) -> None:
+    """An unknown solver lists the solvers; a factor must be a finite number > 1."""
+    with pytest.raises(BenchmarkOptionError, match=VARIABLE) as info:
+        Slowdown.parse(value)
+    assert problem in str(info.value)
+
+
+def test_bench_with_a_bad_slowdown_is_one_line_and_exit_2(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Refused before the benchmarks start."""
+    monkeypatch.setenv(VARIABLE, "ours:1")
+    assert main(["bench", "--spec", str(CX4_SPEC), "--output-dir", str(tmp_path), "-q"]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"kinematics: error: {VARIABLE}='ours:1' is invalid")
+
+
+class _Solver:
+    def __init__(self, name: str, clock: list[float]) -> None:
+        self.name = name
+        self.clock = clock
+
+    def solve(self, target: Any) -> Any:
+        self.clock[0] += 1.0  # one second of CPU time
+        return target
+
+
+def test_the_named_solver_lasts_factor_times_as_long_and_no_other(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """By a CPU clock that each read advances 1 ms: 1.3 s for ours' 1 s solve, 1 s for ikpy's."""
+    clock = [0.0]
+
+    def process_time() -> float:
+        clock[0] += 1e-3
+        return clock[0]
+
+    monkeypatch.setattr(time, "process_time", process_time)
+    slowed = Slowdown("ours", 1.3).wrap(_Solver.solve)
+    for name, lasts in (("ours", 1.3), ("ikpy", 1.0)):
+        solver = _Solver(name, clock)
+        start = clock[0]
+        assert slowed(solver, "target") == "target"
+        assert lasts <= clock[0] - start <= lasts + 5e-3
+
+
+def test_the_reference_times_each_kernel_interleaved_and_takes_their_geometric_mean() -> None:
+    """REPEATS times per kernel, all three; the reference of kernels at 1, 4, 16 ms is 4 ms."""
+    times = ReferenceWorkload().measure()
+    assert set(times) == {k.value for k in Kernel}
+    assert all(len(v) == REPEATS and min(v) > 0 for v in times.values())
+    assert reference_time({"a": [1e-3, 1e-3], "b": [4e-3], "c": [16e-3, 15e-3, 17e-3]}) == (
+        pytest.approx(4e-3, rel=1e-12)
+    )
