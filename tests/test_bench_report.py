@@ -54,7 +54,7 @@ def test_error_and_success_come_from_extra_info() -> None:
     assert cells[7] == "1.0e-09 m"
 
 
-def test_header_names_cpu_cores_python_numpy_blas_and_package_versions() -> None:
+def test_header_names_cpu_cores_python_numpy_blas_versions_load_and_reference() -> None:
     """The machine table carries what the timings depend on."""
     report = typical_report()
     for text in (
@@ -63,6 +63,10 @@ def test_header_names_cpu_cores_python_numpy_blas_and_package_versions() -> None
         "| numpy | 2.4.6 (BLAS: scipy-openblas 0.3.31) |",
         "| ikpy / mujoco / scipy | 4.2.1 / 4.0.1 / 1.17.1 |",
         "| load average at start (1 min) | 0.25 |",
+        "| load average at end (1 min) | 0.50 |",
+        "| CPU frequency scaling | governor performance, 3000 of 3000 MHz |",
+        "| reference kernels (median, IQR / median) | mujoco 250 µs, numpy 250 µs, python 250 µs"
+        " (spread 2.0 %) |",
         "commit 0123456789ab",
         "at least 30 rounds and 3.0 s per benchmark",
     ):

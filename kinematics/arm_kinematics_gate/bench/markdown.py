@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
+from arm_kinematics_gate.bench.comparable import kernel_medians, reference_spread
 from arm_kinematics_gate.bench.results import BenchRow, BenchRun
 from arm_kinematics_gate.bench.schema import (
     ANALYTIC_ROW,
@@ -281,8 +282,23 @@ def _machine(run: BenchRun) -> str:
         ["ikpy / mujoco / scipy", " / ".join(m.version(p) for p in ("ikpy", "mujoco", "scipy"))],
         ["peers: pin / mink / daqp", " / ".join(m.version(p) for p in ("pin", "mink", "daqp"))],
         ["load average at start (1 min)", load],
+        *_comparability(run),
     ]
     return "## Machine\n\n" + markdown_table(["", ""], rows, numeric=False)
+
+
+def _comparability(run: BenchRun) -> list[list[str]]:
+    """The machine table's rows that ``bench compare`` reads: load at end, clock, reference."""
+    m = run.machine
+    after = DASH if m.load_average_after is None else f"{m.load_average_after:.2f}"
+    kernels = ", ".join(f"{k} {duration(t)}" for k, t in kernel_medians(run).items())
+    spread = reference_spread(run)
+    reference = DASH if spread is None else f"{kernels} (spread {100 * spread:.1f} %)"
+    return [
+        ["load average at end (1 min)", after],
+        ["CPU frequency scaling", m.frequency],
+        ["reference kernels (median, IQR / median)", reference],
+    ]
 
 
 def _group(run: BenchRun, group: str) -> str:

@@ -2,8 +2,9 @@
 
 ``bench`` runs the shipped pytest-benchmark suite on each arm named (``--spec``, or ``--mjcf``
 with ``--ee``; neither: every arm of ``./pyproject.toml``) and writes its reports; ``bench
-compare A B`` puts two runs side by side by machine-independent ratios (exit 1 on a
-regression); ``bench joints RUN...`` tabulates time per target against the number of joints.
+compare A B`` puts two runs side by side by each row's time over the reference workload
+timed next to it (exit 1 on a significant regression); ``bench joints RUN...`` tabulates time
+per target against the number of joints.
 """
 
 from __future__ import annotations
@@ -85,10 +86,13 @@ def add_parser(subcommands: Any) -> None:
 def _add_compare(sub: Any) -> None:
     compare = sub.add_parser(
         "compare",
-        help="compare two runs by machine-independent ratios; exit 1 on a regression",
-        description="Print two runs side by side with each row's median over its group's "
-        "ikpy median and over MuJoCo FK's median (both from the same run), and exit 1 when a "
-        "figure of RUN_B exceeds RUN_A's by more than the threshold.",
+        help="compare two runs by each row's time over the reference timed next to it; exit 1 "
+        "on a regression",
+        description="Print two runs side by side with each row's median over the reference "
+        "workload timed next to it in the same run, the change from RUN_A to RUN_B with its "
+        "95 % bootstrap interval over both runs' rounds, and a verdict per row; warn when the "
+        "runs differ in library versions or ran on a busy machine. Exit 1 when a row's change "
+        "is significant (its interval above zero) and larger than the threshold.",
     )
     for name in ("run_a", "run_b"):
         compare.add_argument(
@@ -101,7 +105,7 @@ def _add_compare(sub: Any) -> None:
         type=float,
         default=DEFAULT_THRESHOLD_PERCENT,
         metavar="PERCENT",
-        help="largest allowed increase of a figure (default: %(default)g %%)",
+        help="smallest increase of a row that is a regression (default: %(default)g %%)",
     )
     _add_saved_runs_dir(compare)
     compare.set_defaults(handler=cmd_bench_compare)
