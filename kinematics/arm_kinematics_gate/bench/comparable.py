@@ -54,6 +54,8 @@ def describe_run(run: BenchRun) -> str:
     m = run.machine
     versions = ", ".join(f"{p} {m.version(p)}" for p in ("numpy", "ikpy", "mujoco", "scipy"))
     cores = "?" if m.cores is None else str(m.cores)
+    if m.cpus is not None:
+        cores += f" (run on CPU {', '.join(map(str, m.cpus))})"
     spread = reference_spread(run)
     return (
         f"{run.source} ({run.datetime}, commit {run.commit}): {m.cpu}, {cores} cores, "

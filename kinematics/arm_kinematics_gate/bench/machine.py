@@ -30,7 +30,7 @@ class MachineInfo:
 
     Attributes:
         cpu: CPU model.
-        cores: logical CPUs available to the process, or None when not recorded.
+        cores: the machine's logical CPUs, or None when not recorded.
         python: Python implementation and version.
         system: operating system and architecture.
         blas: BLAS numpy was built against.
@@ -40,6 +40,8 @@ class MachineInfo:
         load_average_after: 1-minute load average when the run ended, or None.
         frequency: the CPU frequency scaling (governor, current and maximum clock [MHz]),
             or "unknown" where the system does not expose it (many virtual machines).
+        cpus: the CPUs the run was allowed to use (``kinematics bench`` pins it to one), or
+            None where not recorded.
     """
 
     cpu: str
@@ -51,6 +53,7 @@ class MachineInfo:
     load_average: float | None
     load_average_after: float | None = None
     frequency: str = UNKNOWN
+    cpus: tuple[int, ...] | None = None
 
     def version(self, package: str) -> str:
         """The recorded version of a package, or "unknown"."""
@@ -61,9 +64,8 @@ def collect_machine_info() -> dict[str, Any]:
     """This machine's additions to pytest-benchmark's ``machine_info`` (JSON-ready)."""
     return {
         "cpu": _cpu_model(),
-        "cores": len(os.sched_getaffinity(0))
-        if hasattr(os, "sched_getaffinity")
-        else os.cpu_count(),
+        "cores": os.cpu_count(),
+        "cpus": sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
         "python": f"{platform.python_implementation()} {platform.python_version()}",
         "system": f"{platform.system()} {platform.release()} {platform.machine()}",
         "blas": _numpy_blas(),
@@ -106,6 +108,7 @@ def machine_from_json(machine_info: dict[str, Any]) -> MachineInfo:
         load_average=float(load) if isinstance(load, int | float) else None,
         load_average_after=float(after) if isinstance(after, int | float) else None,
         frequency=str(ours.get("frequency") or UNKNOWN),
+        cpus=None if ours.get("cpus") is None else tuple(int(c) for c in ours["cpus"]),
     )
 
 

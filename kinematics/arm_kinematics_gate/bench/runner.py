@@ -5,14 +5,19 @@ this module only builds its pytest command line (the arm, timing options, JSON o
 optional saving into pytest-benchmark's storage; hermetic from the host repository, see
 :mod:`arm_kinematics_gate.child_run`) and turns the JSON into ``benchmark-<arm>.md`` and
 ``benchmark-<arm>.png``. Every report file is replaced atomically, and nothing is written
-when a benchmark fails.
+when a benchmark fails. The child runs on one CPU (where the system lets a process choose):
+other processes then run on the other CPUs, and a row that starts a thread (EAIK's batched
+call) has it on the same CPU in every run.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
 import sys
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -201,7 +206,8 @@ def run_benchmarks(
     raw = tmp / paths.json.name
     try:
         command = pytest_command(arm, raw, timing, storage, tmp, save=save, keyword=keyword)
-        child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
+        with _on_one_cpu():
+            child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
         # Held while the progress showed: printed now (empty when not held).
         sys.stdout.write(child.stdout or "")
         sys.stderr.write(child.stderr or "")
@@ -219,3 +225,19 @@ def run_benchmarks(
         return BenchOutcome(status, paths.markdown, paths.json, paths.chart, added)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+@contextmanager
+def _on_one_cpu() -> Iterator[None]:
+    """This thread, and so the child it starts, on the last CPU it may use; restored after."""
+    if not hasattr(os, "sched_setaffinity"):
+        yield
+        return
+    allowed = os.sched_getaffinity(0)
+    # Unpinned, EAIK's batched call over 50 poses took 4.8 or 7.1 us of CPU per pose from run
+    # to run on a busy 2-core machine, depending on where its worker thread ran; pinned 5.1-5.2.
+    os.sched_setaffinity(0, {max(allowed)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, allowed)
