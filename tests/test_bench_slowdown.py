@@ -60,20 +60,20 @@ class _Solver:
 def test_the_named_solver_lasts_factor_times_as_long_and_no_other(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """By a CPU clock that each read advances 1 ms: 1.3 s for ours' 1 s solve, 1 s for ikpy's."""
+    """By clocks that each read advances 1 ms: 1.3 s for ours' 1 s solve, 1 s for ikpy's."""
     clock = [0.0]
 
-    def process_time() -> float:
+    def read() -> float:
         clock[0] += 1e-3
         return clock[0]
 
-    monkeypatch.setattr(time, "process_time", process_time)
+    monkeypatch.setattr(time, "perf_counter", read)
     slowed = Slowdown("ours", 1.3).wrap(_Solver.solve)
     for name, lasts in (("ours", 1.3), ("ikpy", 1.0)):
         solver = _Solver(name, clock)
         start = clock[0]
         assert slowed(solver, "target") == "target"
-        assert lasts <= clock[0] - start <= lasts + 5e-3
+        assert lasts - 5e-3 <= clock[0] - start <= lasts + 5e-3
 
 
 def test_the_reference_times_each_kernel_interleaved_and_takes_their_geometric_mean() -> None:

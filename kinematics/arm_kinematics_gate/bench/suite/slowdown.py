@@ -1,9 +1,11 @@
 """``KINEMATICS_BENCH_SLOWDOWN=SOLVER:FACTOR``: a deliberate slowdown, to test ``bench compare``.
 
 Read by the benchmark suite alone (never by the library): each ``solve`` of the named
-solver in a benchmark is followed by a busy wait that makes it last ``FACTOR`` times as long,
-so a run made with it must be flagged by ``bench compare`` against a run made without, in
-that solver's rows and no other.
+solver in a benchmark is followed by a busy wait that makes it last ``FACTOR`` times as long
+by the wall clock, so a run made with it must be flagged by ``bench compare`` against a run
+made without, in that solver's rows and no other. By CPU time, the clock the rows are read
+by, ``ours:1.3`` made ours' 124 us solve 1.32-1.40 times as long on this project's 2-core
+machines.
 """
 
 from __future__ import annotations
@@ -61,11 +63,13 @@ class Slowdown:
         def slowed(solver: Any, *args: Any, **kwargs: Any) -> Any:
             if solver.name != self.solver:
                 return solve(solver, *args, **kwargs)
-            start = time.process_time()
+            # The wall clock, read in 0.2 us (the CPU clock is a 3 us system call on this
+            # project's machines); the run is pinned to one CPU, where the two agree when quiet.
+            start = time.perf_counter()
             result = solve(solver, *args, **kwargs)
-            end = start + self.factor * (time.process_time() - start)
-            # A busy wait by CPU time, the clock the rows are timed by (a sleep would not count).
-            while time.process_time() < end:
+            end = start + self.factor * (time.perf_counter() - start)
+            # A busy wait: the rows are timed by CPU time, which a sleep would not add to.
+            while time.perf_counter() < end:
                 pass
             return result
 
