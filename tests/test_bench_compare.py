@@ -305,3 +305,22 @@ def test_runs_that_differ_in_versions_or_ran_busy_are_warned_of(
     assert "warning: B's reference kernels spread 100.0 % (IQR / median)" in out
     assert out.count("warning") == 3
     assert "frequency governor performance, 3000 of 3000 MHz" in out
+
+
+def test_rows_with_nothing_to_judge_by_are_said_so_not_flagged(
+    tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Another project's JSON: no reference, no MuJoCo FK row; twice as slow is not judged."""
+    save(storage, "0003_foreign", synthetic_run({"g/test_x": (1e-3, 1, None)}, recorded=False))
+    doctored = slowed(synthetic_run({"g/test_x": (1e-3, 1, None)}, recorded=False), 2.0)
+    save(storage, "0004_foreign2", doctored)
+    assert compare(tmp_path, "foreign", "foreign2") == 0
+    assert cells(capsys.readouterr().out, "g/test_x")[1:] == [
+        "1 ms",
+        "2 ms",
+        "—",
+        "—",
+        "—",
+        "—",
+        "no reference to judge by",
+    ]

@@ -43,6 +43,7 @@ class Verdict(StrEnum):
     FASTER = "faster"
     OK = "ok"
     TOO_NOISY = "too noisy to judge"
+    NO_REFERENCE = "no reference to judge by"
     ONLY_A = "only in A"
     ONLY_B = "only in B"
 
@@ -146,18 +147,13 @@ def _compare_row(
     (run_a, row_a), (run_b, row_b) = side_a, side_b
     fig_a = None if row_a is None else _figure(run_a, row_a, rng)
     fig_b = None if row_b is None else _figure(run_b, row_b, rng)
-    if row_a is None or row_b is None or fig_a is None or fig_b is None:
-        only = Verdict.ONLY_B if row_a is None else Verdict.ONLY_A if row_b is None else Verdict.OK
-        return RowComparison(
-            key,
-            row_a,
-            row_b,
-            None if fig_a is None else fig_a[0],
-            None if fig_b is None else fig_b[0],
-            None,
-            None,
-            only,
-        )
+    values = (None if fig_a is None else fig_a[0], None if fig_b is None else fig_b[0])
+    if row_a is None or row_b is None:
+        only = Verdict.ONLY_B if row_a is None else Verdict.ONLY_A
+        return RowComparison(key, row_a, row_b, *values, None, None, only)
+    if fig_a is None or fig_b is None:
+        # Neither a reference nor a MuJoCo FK row in a run: nothing to judge the row by.
+        return RowComparison(key, row_a, row_b, *values, None, None, Verdict.NO_REFERENCE)
     change = fig_b[0] / fig_a[0] - 1.0
     interval = None
     if fig_a[1] is not None and fig_b[1] is not None:
@@ -165,7 +161,7 @@ def _compare_row(
         low, high = np.percentile(fig_b[1] / fig_a[1] - 1.0, [tail, 100 - tail])
         interval = (float(low), float(high))
     verdict = judge(change, interval, threshold)
-    return RowComparison(key, row_a, row_b, fig_a[0], fig_b[0], change, interval, verdict)
+    return RowComparison(key, row_a, row_b, *values, change, interval, verdict)
 
 
 def judge(change: float, interval: tuple[float, float] | None, threshold: float) -> Verdict:
