@@ -162,6 +162,7 @@ def synthetic_run(
             MACHINE_KEY: {
                 "cpu": cpu,
                 "cores": cores,
+                "cpus": [cores - 1],
                 "python": "CPython 3.11.7",
                 "system": "Linux test x86_64",
                 "blas": "scipy-openblas 0.3.31",

@@ -182,8 +182,8 @@ def test_runs_from_two_machines_show_both_machines(
     )
     assert compare(tmp_path, "here", "there") == 0
     out = capsys.readouterr().out
-    assert "Test CPU 9000, 8 cores" in out
-    assert "Arm Neoverse, 64 cores" in out
+    assert "Test CPU 9000, 8 cores (run on CPU 7)" in out
+    assert "Arm Neoverse, 64 cores (run on CPU 63)" in out
     assert out.count("load at start 0.25") == 2
 
 

@@ -53,12 +53,12 @@ def describe_run(run: BenchRun) -> str:
     """One line: the run, its machine and versions, its load and its reference's spread."""
     m = run.machine
     versions = ", ".join(f"{p} {m.version(p)}" for p in ("numpy", "ikpy", "mujoco", "scipy"))
-    cores = "?" if m.cores is None else str(m.cores)
+    cores = f"{'?' if m.cores is None else m.cores} cores"
     if m.cpus is not None:
         cores += f" (run on CPU {', '.join(map(str, m.cpus))})"
     spread = reference_spread(run)
     return (
-        f"{run.source} ({run.datetime}, commit {run.commit}): {m.cpu}, {cores} cores, "
+        f"{run.source} ({run.datetime}, commit {run.commit}): {m.cpu}, {cores}, "
         f"frequency {m.frequency}, {m.python}, BLAS {m.blas}, {versions}, "
         f"load at start {_load(m.load_average)}, at end {_load(m.load_average_after)}, "
         f"reference spread {'?' if spread is None else f'{100 * spread:.1f} %'}"
