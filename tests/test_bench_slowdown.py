@@ -1,4 +1,7 @@
-"""``KINEMATICS_BENCH_SLOWDOWN``, the self-test of ``bench compare``, and the reference workload."""
+"""``KINEMATICS_BENCH_SLOWDOWN``, the self-test of ``bench compare``, and the reference workload.
+
+The end-to-end self-test (two real runs, ~1 min) is marked slow: ``pytest --slow``.
+"""
 
 from __future__ import annotations
 
@@ -8,11 +11,17 @@ from typing import Any
 
 import pytest
 
+from arm_kinematics_gate.bench.compare import compare_runs
 from arm_kinematics_gate.bench.reference import REPEATS, Kernel, ReferenceWorkload, reference_time
+from arm_kinematics_gate.bench.results import load_run
+from arm_kinematics_gate.bench.runner import Timing, run_benchmarks
 from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
 from arm_kinematics_gate.cli.main import main
+from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import BenchmarkOptionError
 from tests.arms import CX4_SPEC
+
+ARM = ArmConfig(CX4_SPEC, name="cx4")
 
 
 def test_a_slowdown_names_a_solver_and_a_factor() -> None:
@@ -84,3 +93,26 @@ def test_the_reference_times_each_kernel_interleaved_and_takes_their_geometric_m
     assert reference_time({"a": [1e-3, 1e-3], "b": [4e-3], "c": [16e-3, 15e-3, 17e-3]}) == (
         pytest.approx(4e-3, rel=1e-12)
     )
+
+
+@pytest.mark.slow
+def test_a_run_with_ours_slowed_is_flagged_in_ours_rows_and_no_other(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Two real runs of the FK and PICK groups, the second with ours 3x slower: as a user would.
+
+    3x rather than the documented 1.3x: a margin no load on a shared machine can close.
+    """
+    timing = Timing(min_rounds=5, max_time_s=0.2, min_time_s=1e-3)
+    selection = "fk or (ik_targets and pick)"
+    base = run_benchmarks(ARM, tmp_path / "a", timing, keyword=selection)
+    monkeypatch.setenv(VARIABLE, "ours:3")
+    slowed = run_benchmarks(ARM, tmp_path / "c", timing, keyword=selection)
+    assert base.json is not None
+    assert slowed.json is not None
+    comparison = compare_runs(load_run(base.json), load_run(slowed.json))
+    assert {r.key for r in comparison.regressions} == {
+        "ik-target-pick/ours",
+        "ik-target-pick/ours-pose",
+    }
+    assert main(["bench", "compare", str(base.json), str(slowed.json)]) == 1
