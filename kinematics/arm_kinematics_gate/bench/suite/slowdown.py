@@ -4,8 +4,9 @@ Read by the benchmark suite alone (never by the library): each ``solve`` of the 
 solver in a benchmark is followed by a busy wait that makes it last ``FACTOR`` times as long
 by the wall clock, so a run made with it must be flagged by ``bench compare`` against a run
 made without, in that solver's rows and no other. By CPU time, the clock the rows are read
-by, ``ours:1.3`` made ours' 124 us solve 1.32-1.40 times as long on this project's 2-core
-machines.
+by, ``ours:1.3`` made ours' 124 us solve 1.32-1.40 times as long in a process free to use both
+CPUs of this project's machine, and ours' rows at the task targets 1.29-1.33 times as long in
+a ``kinematics bench --quick`` run, which is pinned to one.
 """
 
 from __future__ import annotations
