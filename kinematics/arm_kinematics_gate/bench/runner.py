@@ -5,14 +5,19 @@ this module only builds its pytest command line (the arm, timing options, JSON o
 optional saving into pytest-benchmark's storage; hermetic from the host repository, see
 :mod:`arm_kinematics_gate.child_run`) and turns the JSON into ``benchmark-<arm>.md`` and
 ``benchmark-<arm>.png``. Every report file is replaced atomically, and nothing is written
-when a benchmark fails.
+when a benchmark fails. The child runs on one CPU (where the system lets a process choose):
+other processes then run on the other CPUs, and a row that starts a thread (EAIK's batched
+call) has it on the same CPU in every run.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
 import sys
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -71,12 +76,17 @@ class Timing:
             into rounds of several iterations to reach it, so microsecond calls are not
             dominated by the timer's own overhead.
         warmup: run one untimed round first (imports, caches, allocator).
+        timer: the clock pytest-benchmark reads: the process's CPU time, so that the time the
+            process waits for a core while other processes run is not counted (on a 2-core
+            machine with 3-4 busy processes, a 2.5 ms batched hand FK reads 2.5 ms by CPU time
+            and 10 ms by the wall clock).
     """
 
     min_rounds: int
     max_time_s: float
     min_time_s: float
     warmup: bool = True
+    timer: str = "time.process_time"
 
     @classmethod
     def for_mode(cls, mode: Mode) -> Timing:
@@ -93,6 +103,7 @@ class Timing:
             f"--benchmark-min-rounds={self.min_rounds}",
             f"--benchmark-max-time={self.max_time_s!r}",
             f"--benchmark-min-time={self.min_time_s!r}",
+            f"--benchmark-timer={self.timer}",
         ]
         if self.warmup:
             # One iteration of warm-up = one round, however many iterations a round packs.
@@ -145,6 +156,8 @@ def pytest_command(
         *child_pytest_command(SUITE, ini_folder, arm),
         f"--benchmark-json={json_path}",
         "--benchmark-columns=median,iqr,rounds,iterations,ops",
+        # The rounds themselves, in a saved run too: bench compare judges from them.
+        "--benchmark-save-data",
         *timing.pytest_args(),
     ]
     if save is not None:
@@ -193,7 +206,8 @@ def run_benchmarks(
     raw = tmp / paths.json.name
     try:
         command = pytest_command(arm, raw, timing, storage, tmp, save=save, keyword=keyword)
-        child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
+        with _on_one_cpu():
+            child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
         # Held while the progress showed: printed now (empty when not held).
         sys.stdout.write(child.stdout or "")
         sys.stderr.write(child.stderr or "")
@@ -211,3 +225,19 @@ def run_benchmarks(
         return BenchOutcome(status, paths.markdown, paths.json, paths.chart, added)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+@contextmanager
+def _on_one_cpu() -> Iterator[None]:
+    """This thread, and so the child it starts, on the last CPU it may use; restored after."""
+    if not hasattr(os, "sched_setaffinity"):
+        yield
+        return
+    allowed = os.sched_getaffinity(0)
+    # Unpinned, EAIK's batched call over 50 poses took 4.8 or 7.1 us of CPU per pose from run
+    # to run on a busy 2-core machine, depending on where its worker thread ran; pinned 5.1-5.2.
+    os.sched_setaffinity(0, {max(allowed)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, allowed)
