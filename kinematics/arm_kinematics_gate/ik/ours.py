@@ -57,6 +57,16 @@ _RESTART_METRE_PER_RAD = 0.1
 # its steps follow a path.
 _MAX_STEP = 0.5
 _MAX_STEP_POSITION = 1.0
+# Pose targets adapt that bound as a trust region: it starts at _MAX_STEP, grows by
+# _STEP_GROWTH per accepted step up to _MAX_STEP_POSE and shrinks to _STEP_SHRINK times the
+# rejected step. From the zero seed at the CX4's PICK and PLACE poses (a wrist near its
+# singularity: the Gauss-Newton step is long and clamped) this takes 11 and 14 iterations
+# against 18 and 29 with the fixed 0.5 rad (growing lam tenfold alone leaves a clamped step
+# its length); on 300 FK-sampled poses 18.3 against 21.6 on average. Position targets keep
+# their fixed bound: shrinking it took 26 iterations at PLACE against 14.
+_MAX_STEP_POSE = 1.0
+_STEP_GROWTH = 1.5
+_STEP_SHRINK = 0.5
 
 
 class OurSolver(JudgedSolver[float]):
@@ -241,6 +251,7 @@ class OurSolver(JudgedSolver[float]):
             current.jacobian_at_pose(angular=angular)
         lam = 1e-3 * cost + _LAMBDA_MIN
         max_step = _MAX_STEP if angular or self.continuity else _MAX_STEP_POSITION
+        adaptive = angular and not self.continuity  # the bound is a trust region
         secondary = self.continuity
         history = [cost]
         for used in range(1, self.max_iterations + 1):
@@ -268,6 +279,8 @@ class OurSolver(JudgedSolver[float]):
                 )
                 current, trial = trial, current
                 lam = max(lam * 0.1, _LAMBDA_MIN)
+                if adaptive:
+                    max_step = min(max_step * _STEP_GROWTH, _MAX_STEP_POSE)
                 secondary = self.continuity
                 history.append(cost)
             elif secondary:
@@ -276,6 +289,8 @@ class OurSolver(JudgedSolver[float]):
                 secondary = False
             else:
                 lam *= 10.0
+                if adaptive:
+                    max_step = _STEP_SHRINK * max(map(abs, dq.tolist()))
                 if lam > _LAMBDA_MAX:
                     return q, cost, used, False
         return q, cost, self.max_iterations, done
@@ -307,7 +322,9 @@ class OurSolver(JudgedSolver[float]):
         """
         frozen = []
         if at_limit is not None:
-            gradient = (error @ jac).tolist()
+            gradient_buffer = np.empty(q.shape[0])
+            mujoco.mju_mulMatTVec(gradient_buffer, jac, error)  # J^T e, without numpy's overhead
+            gradient = gradient_buffer.tolist()
             # Frozen: on the lower limit with the step pointing down, or on the upper pointing up.
             frozen = [
                 i
@@ -316,7 +333,10 @@ class OurSolver(JudgedSolver[float]):
             ]
             if frozen:
                 jac = jac.copy()
-                jac[:, frozen] = 0.0  # a frozen joint's column contributes nothing to the step
+                # A frozen joint's column contributes nothing to the step; set column by
+                # column (about 0.5 us) rather than by a list index (about 3 us).
+                for i in frozen:
+                    jac[:, i] = 0.0
         secondary = None
         if anchor is not None:
             secondary = self.seed_gain * (anchor - q) + self.limit_gain * self.repulsion(q)
