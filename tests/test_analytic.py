@@ -211,17 +211,62 @@ def test_solve_returns_the_solution_nearest_the_seed_and_solve_many_agrees(arm: 
         assert single.converged == batch.converged
 
 
+def test_a_batch_judged_by_the_hand_fk_has_mujoco_s_answers_and_verdicts(
+    arm: Arm, panda: Arm
+) -> None:
+    """Poses as an array or as Targets, hand or MuJoCo FK: the same q and verdicts.
+
+    The hand FK's errors are MuJoCo's to the FKs' agreement (1e-12 m, 1e-12 rad: round-off);
+    a pose with no exact solution (out of reach) is answered, not converged, with the same
+    smallest error.
+    """
+    rng = np.random.default_rng(23)
+    for chain, lock in ((arm, None), (panda, {"joint7": 0.3})):
+        solver = AnalyticSolver(chain, lock=lock)
+        q = solver.with_lock(uniform_configs(chain.spec, rng, 40))
+        poses = chain.mujoco.forward(q)
+        poses[-1, :3, 3] = [2.0, 0.0, 0.5]  # out of reach
+        targets = [Target(p[:3, 3], p[:3, :3]) for p in poses]
+        by_hand, by_mujoco = solver.solve_many(poses), solver.solve_many(targets, fk="mujoco")
+        assert (by_hand.judged_by, by_mujoco.judged_by) == ("hand", "mujoco")
+        # Unreached, the best least-squares outputs can tie to round-off: either is the answer.
+        np.testing.assert_array_equal(by_hand.q[:-1], by_mujoco.q[:-1])
+        for field in ("converged", "within_bounds", "least_squares"):
+            np.testing.assert_array_equal(getattr(by_hand, field), getattr(by_mujoco, field))
+        assert by_hand.converged[:-1].all() and not by_hand.converged[-1]
+        np.testing.assert_allclose(by_hand.position_error, by_mujoco.position_error, atol=1e-12)
+        np.testing.assert_allclose(
+            by_hand.orientation_error, by_mujoco.orientation_error, atol=1e-12
+        )
+        assert [r.q.tolist() for r in by_hand] == by_hand.q.tolist()
+
+
+def test_a_batch_of_no_pose_or_a_bad_pose_is_answered_or_refused_by_row(arm: Arm) -> None:
+    """An empty batch is an empty result; a bad row raises TargetError naming its index."""
+    solver = AnalyticSolver(arm)
+    assert len(solver.solve_many(np.zeros((0, 4, 4)))) == 0
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(2), 3))
+    poses[1, :3, :3] *= 1.01
+    with pytest.raises(TargetError, match="rotation is not a proper rotation"):
+        solver.solve_many(poses)
+    with pytest.raises(TargetError, match=r"\(N, 4, 4\)"):
+        solver.solve_many(np.zeros((3, 3)))
+    with pytest.raises(TargetError, match="pose 0 of the batch has no orientation"):
+        solver.solve_many([Target(np.zeros(3))])
+
+
 def assert_solve_is_the_full_order(
     solver: AnalyticSolver, targets: list[Target], seeds: list[np.ndarray | None]
 ) -> None:
     """Assert solve's fast path gives solve_many's answer, with evaluate's judgement.
 
-    solve_many ranks every candidate and judges with evaluate_many; solve's own judgement
+    solve_many ranks every candidate and judges by MuJoCo FK in numpy; solve's own judgement
     sums the same squares in MuJoCo's C, so its errors agree to a few ulp (rel 1e-14).
     """
     for target in targets:
         for seed in seeds:
-            fast, (full,) = solver.solve(target, seed), solver.solve_many([target], seed)
+            fast = solver.solve(target, seed)
+            (full,) = solver.solve_many([target], seed, fk="mujoco")
             np.testing.assert_array_equal(fast.q, full.q)
             judged = evaluate(
                 solver.arm,

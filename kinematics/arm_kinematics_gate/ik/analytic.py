@@ -43,6 +43,14 @@ import numpy.typing as npt
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
 from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed, required_rotation
+from arm_kinematics_gate.ik.batch import (
+    BatchFK,
+    BatchResult,
+    Verdicts,
+    batch_poses,
+    hand_fk_agrees,
+    judge_rows,
+)
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult
@@ -217,6 +225,7 @@ class AnalyticSolver(JudgedSolver[float]):
         self._fk = arm.mujoco.linearisation()
         self._difference = np.zeros(9)
         self._pose = np.eye(4)
+        self._hand_fk: bool | None = None  # whether the hand FK may judge batches, once known
 
     def with_lock(self, q: npt.ArrayLike) -> np.ndarray:
         """q (n,) or (N, n) [rad] with the locked joints set to their values (a copy)."""
@@ -307,53 +316,151 @@ class AnalyticSolver(JudgedSolver[float]):
         return self._first_converged(goal, near, least_squares, order, start)
 
     def solve_many(
-        self, targets: Sequence[Target] | npt.ArrayLike, seed: npt.ArrayLike | None = None
-    ) -> tuple[IKResult, ...]:
-        """:meth:`solve` for a batch of poses: one EAIK call, one MuJoCo pass, vectorised.
+        self,
+        targets: Sequence[Target] | npt.ArrayLike,
+        seed: npt.ArrayLike | None = None,
+        *,
+        fk: BatchFK = "hand",
+    ) -> BatchResult:
+        """:meth:`solve` for a batch of poses: one EAIK call, then array operations only.
+
+        Every pose's outputs are ranked as :meth:`solve` ranks them, in one sort over the
+        batch; the candidates are judged rank by rank, each rank one FK pass over the poses
+        not yet converged (usually one or two passes). The only Python loop over poses reads
+        EAIK's output objects.
 
         Args:
-            targets: Targets with rotations, or (N, 4, 4) poses [m]. Targets built once are
-                the fast input: a (4, 4) matrix is validated as a new Target each call.
+            targets: Targets with rotations, or (N, 4, 4) poses [m].
             seed: (n,) joint values every solution should be near; None for the default seed.
+            fk: the FK that judges: ``"hand"`` (the vectorised hand FK, used once shown equal
+                to MuJoCo's on the arm; else MuJoCo's) or ``"mujoco"``. The result's
+                ``judged_by`` says which.
+
+        Returns:
+            One row per pose, in order; :meth:`solve`'s answer to each.
         """
-        goals = [Target.parse(t) for t in _rows(targets)]
-        if not goals:
-            return ()
+        positions, rotations = batch_poses(targets)
         start = self._start(seed)
-        poses = _posed(
-            np.tile(np.eye(4), (len(goals), 1, 1)),
-            [required_rotation(self.name, goal) for goal in goals],
-            [goal.position for goal in goals],
-        )
-        outputs = self.robot.calculate_IK_batched(list(poses), 1)
-        flags = [o.is_LS for o in outputs]
-        owner = np.repeat(np.arange(len(goals)), [len(f) for f in flags])
-        theta, least_squares = self._outputs(
-            self._signed(
-                np.concatenate([o.Q.reshape(-1, self._reference.shape[0]) for o in outputs])
-            ),
-            np.concatenate(flags),
-        )
-        theta, least_squares, owner = _finite(theta, least_squares, owner)
+        count = positions.shape[0]
+        if fk == "hand" and not self._hand_agrees():
+            fk = "mujoco"
+        theta, least_squares, owner = self._batch_outputs(positions, rotations)
         near, order = self._ranked(theta, least_squares, start, owner)
-        # Each pose's candidates are a run of ``order``; its first candidates are judged in
-        # one batch, the rest only where the first does not converge.
         ranked_owner = owner[order]
-        bounds = np.flatnonzero(np.r_[True, ranked_owner[1:] != ranked_owner[:-1], True])
-        firsts = order[bounds[:-1]]
-        owners = ranked_owner[bounds[:-1]]
-        results: list[IKResult | None] = [None] * len(goals)
-        judged = self.judge.evaluate_many(
-            [goals[i] for i in owners], near[firsts], exact=~least_squares[firsts]
+        first = np.searchsorted(ranked_owner, np.arange(count))
+        outputs = np.searchsorted(ranked_owner, np.arange(count), side="right") - first
+        judged = _Judged(near.shape[0])
+        chosen = np.full(count, -1)
+        pending = np.flatnonzero(outputs > 0)
+        for rank in range(int(outputs.max(initial=0))):
+            pending = pending[outputs[pending] > rank]
+            rows = order[first[pending] + rank]
+            verdicts = judge_rows(
+                self.judge,
+                fk,
+                near[rows],
+                positions[pending],
+                rotations[pending],
+                ~least_squares[rows],
+            )
+            judged.store(rows, verdicts)
+            chosen[pending[verdicts.converged]] = rows[verdicts.converged]
+            pending = pending[~verdicts.converged]
+            if not pending.size:
+                break
+        # Poses with no converged output: the best by _rank's key, ties in the ranked order.
+        unsolved = np.flatnonzero((chosen < 0) & (outputs > 0))
+        if unsolved.size:
+            ranked = order[np.isin(ranked_owner, unsolved)]
+            key = np.lexsort(
+                (
+                    judged.orientation[ranked],
+                    judged.position[ranked],
+                    ~judged.within[ranked],
+                    owner[ranked],
+                )
+            )
+            best = ranked[key]
+            firsts = np.r_[True, owner[best][1:] != owner[best][:-1]]
+            chosen[owner[best][firsts]] = best[firsts]
+        return self._batch_result(
+            fk, judged, chosen, near, least_squares, start, positions, rotations
         )
-        for i, begin, end, result in zip(owners, bounds[:-1], bounds[1:], judged, strict=True):
-            if not result.converged:
-                rest = order[begin + 1 : end]
-                result = self._first_converged(goals[i], near, least_squares, rest, start, result)
-            results[i] = result
-        return tuple(
-            self._unsolved(g, start) if r is None else r
-            for g, r in zip(goals, results, strict=True)
+
+    def _hand_agrees(self) -> bool:
+        """Whether the hand FK may judge this arm's batches (checked once per solver)."""
+        if self._hand_fk is None:
+            self._hand_fk = hand_fk_agrees(self.arm)
+        return self._hand_fk
+
+    def _batch_outputs(
+        self, positions: np.ndarray, rotations: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One batched EAIK call: the finite outputs (k, n) [rad], their flags and poses (k,)."""
+        n = self._reference.shape[0]
+        if not positions.shape[0]:
+            return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
+        poses = _posed(np.tile(np.eye(4), (positions.shape[0], 1, 1)), rotations, positions)
+        solutions = self.robot.calculate_IK_batched(poses, 1)
+        flags = [solution.is_LS for solution in solutions]
+        angles = [solution.Q.reshape(-1, n) for solution in solutions]
+        owner = np.repeat(np.arange(len(flags)), np.fromiter(map(len, flags), int, len(flags)))
+        theta, least_squares = self._outputs(
+            self._signed(np.concatenate(angles)), np.concatenate(flags)
+        )
+        return _finite(theta, least_squares, owner)  # type: ignore[return-value]  # three arrays
+
+    def _batch_result(
+        self,
+        fk: BatchFK,
+        judged: _Judged,
+        chosen: np.ndarray,
+        near: np.ndarray,
+        least_squares: np.ndarray,
+        start: np.ndarray,
+        positions: np.ndarray,
+        rotations: np.ndarray,
+    ) -> BatchResult:
+        """The chosen candidate of each pose (N,), or the seed judged where there is none."""
+        found = chosen >= 0
+        q = np.tile(start, (chosen.shape[0], 1))
+        position_error, orientation_error = np.empty(chosen.shape), np.empty(chosen.shape)
+        within, converged = np.empty(chosen.shape, bool), np.zeros(chosen.shape, bool)
+        rows = chosen[found]
+        q[found] = near[rows]
+        position_error[found], orientation_error[found] = (
+            judged.position[rows],
+            judged.orientation[rows],
+        )
+        within[found], converged[found] = judged.within[rows], judged.converged[rows]
+        if not found.all():  # EAIK gave no output: the seed, judged, never converged
+            none = ~found
+            seeds = judge_rows(
+                self.judge,
+                fk,
+                q[none],
+                positions[none],
+                rotations[none],
+                np.zeros(int(none.sum()), bool),
+            )
+            position_error[none], orientation_error[none] = (
+                seeds.position_error,
+                seeds.orientation_error,
+            )
+            within[none] = seeds.within_bounds
+        flags = np.ones(chosen.shape, bool)
+        flags[found] = least_squares[rows]
+        return BatchResult(
+            q,
+            converged,
+            position_error,
+            orientation_error,
+            within,
+            flags,
+            self.name,
+            self.tolerance,
+            self.orientation_tolerance,
+            fk,
         )
 
     def solve_all(self, target: Target | npt.ArrayLike) -> PoseSolutions:
@@ -671,3 +778,20 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
     return {name: checked[name] for name in names if name in checked}
+
+
+class _Judged:
+    """The verdicts of a batch's candidates (k,), filled rank by rank (NaN: not judged)."""
+
+    def __init__(self, count: int) -> None:
+        self.position = np.full(count, np.nan)
+        self.orientation = np.full(count, np.nan)
+        self.within = np.zeros(count, bool)
+        self.converged = np.zeros(count, bool)
+
+    def store(self, rows: np.ndarray, verdicts: Verdicts) -> None:
+        """The verdicts of candidates ``rows`` (m,)."""
+        self.position[rows] = verdicts.position_error
+        self.orientation[rows] = verdicts.orientation_error
+        self.within[rows] = verdicts.within_bounds
+        self.converged[rows] = verdicts.converged
