@@ -46,10 +46,10 @@ from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed
 from arm_kinematics_gate.ik.batch import (
     BatchFK,
     BatchResult,
-    Verdicts,
+    Candidates,
     batch_poses,
     hand_fk_agrees,
-    judge_rows,
+    leading,
 )
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
@@ -324,10 +324,11 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchResult:
         """:meth:`solve` for a batch of poses: one EAIK call, then array operations only.
 
-        Every pose's outputs are ranked as :meth:`solve` ranks them, in one sort over the
-        batch; the candidates are judged rank by rank, each rank one FK pass over the poses
-        not yet converged (usually one or two passes). The only Python loop over poses reads
-        EAIK's output objects.
+        Every pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
+        candidate is found by a segmented minimum over the batch and judged in one FK pass;
+        the poses where it does not converge (few) are ranked fully, in one sort, and judged
+        rank by rank, one FK pass per rank. The only Python loop over poses reads EAIK's
+        output objects.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
@@ -341,51 +342,20 @@ class AnalyticSolver(JudgedSolver[float]):
         """
         positions, rotations = batch_poses(targets)
         start = self._start(seed)
-        count = positions.shape[0]
         if fk == "hand" and not self._hand_agrees():
             fk = "mujoco"
         theta, least_squares, owner = self._batch_outputs(positions, rotations)
-        near, order = self._ranked(theta, least_squares, start, owner)
-        ranked_owner = owner[order]
-        first = np.searchsorted(ranked_owner, np.arange(count))
-        outputs = np.searchsorted(ranked_owner, np.arange(count), side="right") - first
-        judged = _Judged(near.shape[0])
-        chosen = np.full(count, -1)
-        pending = np.flatnonzero(outputs > 0)
-        for rank in range(int(outputs.max(initial=0))):
-            pending = pending[outputs[pending] > rank]
-            rows = order[first[pending] + rank]
-            verdicts = judge_rows(
-                self.judge,
-                fk,
-                near[rows],
-                positions[pending],
-                rotations[pending],
-                ~least_squares[rows],
-            )
-            judged.store(rows, verdicts)
-            chosen[pending[verdicts.converged]] = rows[verdicts.converged]
-            pending = pending[~verdicts.converged]
-            if not pending.size:
-                break
-        # Poses with no converged output: the best by _rank's key, ties in the ranked order.
-        unsolved = np.flatnonzero((chosen < 0) & (outputs > 0))
-        if unsolved.size:
-            ranked = order[np.isin(ranked_owner, unsolved)]
-            key = np.lexsort(
-                (
-                    judged.orientation[ranked],
-                    judged.position[ranked],
-                    ~judged.within[ranked],
-                    owner[ranked],
-                )
-            )
-            best = ranked[key]
-            firsts = np.r_[True, owner[best][1:] != owner[best][:-1]]
-            chosen[owner[best][firsts]] = best[firsts]
-        return self._batch_result(
-            fk, judged, chosen, near, least_squares, start, positions, rotations
-        )
+        near, distance, outside = self._nearest(theta, start)
+        if outside is None:
+            outside = np.zeros(near.shape[0], dtype=bool)
+        candidates = Candidates(self.judge, fk, positions, rotations, near, least_squares, owner)
+        # Usually each pose's first candidate converges: one FK pass decides the batch.
+        pending = candidates.judge(leading(distance, outside, least_squares, owner))
+        if pending.size:  # the rest in solve's full order, rank by rank
+            rows = np.flatnonzero(np.isin(owner, pending))
+            keys = (distance[rows], outside[rows], least_squares[rows], owner[rows])
+            candidates.judge_in_order(rows[np.lexsort(keys)])
+        return candidates.result(start)
 
     def _hand_agrees(self) -> bool:
         """Whether the hand FK may judge this arm's batches (checked once per solver)."""
@@ -403,65 +373,14 @@ class AnalyticSolver(JudgedSolver[float]):
         poses = _posed(np.tile(np.eye(4), (positions.shape[0], 1, 1)), rotations, positions)
         solutions = self.robot.calculate_IK_batched(poses, 1)
         flags = [solution.is_LS for solution in solutions]
-        angles = [solution.Q.reshape(-1, n) for solution in solutions]
+        angles = [solution.Q for solution in solutions]
+        try:  # each a (k, n) array: one concatenation (a reshape each costs 0.3 us a pose)
+            stacked = np.concatenate(angles)
+        except ValueError:  # some (0,) or flat
+            stacked = np.concatenate([a.reshape(-1, n) for a in angles])
         owner = np.repeat(np.arange(len(flags)), np.fromiter(map(len, flags), int, len(flags)))
-        theta, least_squares = self._outputs(
-            self._signed(np.concatenate(angles)), np.concatenate(flags)
-        )
+        theta, least_squares = self._outputs(self._signed(stacked), np.concatenate(flags))
         return _finite(theta, least_squares, owner)  # type: ignore[return-value]  # three arrays
-
-    def _batch_result(
-        self,
-        fk: BatchFK,
-        judged: _Judged,
-        chosen: np.ndarray,
-        near: np.ndarray,
-        least_squares: np.ndarray,
-        start: np.ndarray,
-        positions: np.ndarray,
-        rotations: np.ndarray,
-    ) -> BatchResult:
-        """The chosen candidate of each pose (N,), or the seed judged where there is none."""
-        found = chosen >= 0
-        q = np.tile(start, (chosen.shape[0], 1))
-        position_error, orientation_error = np.empty(chosen.shape), np.empty(chosen.shape)
-        within, converged = np.empty(chosen.shape, bool), np.zeros(chosen.shape, bool)
-        rows = chosen[found]
-        q[found] = near[rows]
-        position_error[found], orientation_error[found] = (
-            judged.position[rows],
-            judged.orientation[rows],
-        )
-        within[found], converged[found] = judged.within[rows], judged.converged[rows]
-        if not found.all():  # EAIK gave no output: the seed, judged, never converged
-            none = ~found
-            seeds = judge_rows(
-                self.judge,
-                fk,
-                q[none],
-                positions[none],
-                rotations[none],
-                np.zeros(int(none.sum()), bool),
-            )
-            position_error[none], orientation_error[none] = (
-                seeds.position_error,
-                seeds.orientation_error,
-            )
-            within[none] = seeds.within_bounds
-        flags = np.ones(chosen.shape, bool)
-        flags[found] = least_squares[rows]
-        return BatchResult(
-            q,
-            converged,
-            position_error,
-            orientation_error,
-            within,
-            flags,
-            self.name,
-            self.tolerance,
-            self.orientation_tolerance,
-            fk,
-        )
 
     def solve_all(self, target: Target | npt.ArrayLike) -> PoseSolutions:
         """Every solution of a pose: each branch's in-range representatives, judged.
@@ -506,11 +425,7 @@ class AnalyticSolver(JudgedSolver[float]):
         return theta if self._signs is None else theta * self._signs
 
     def _ranked(
-        self,
-        theta: np.ndarray,
-        least_squares: np.ndarray,
-        start: np.ndarray,
-        owner: np.ndarray | None = None,
+        self, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """Each output's representative nearest ``start``, and the order to judge them in.
 
@@ -518,17 +433,15 @@ class AnalyticSolver(JudgedSolver[float]):
             theta: (k, n) finite EAIK outputs [rad].
             least_squares: (k,) their flags.
             start: (n,) the seed.
-            owner: (k,) the pose each output belongs to, for a batch (grouped first).
 
         Returns:
-            (k, n) representatives and the (k,) order: by pose, exact before least-squares,
-            inside the limits before outside, nearest first.
+            (k, n) representatives and the (k,) order: exact before least-squares, inside
+            the limits before outside, nearest first (:meth:`solve_many` keeps this order).
         """
         near, distance, outside = self._nearest(theta, start)
         if outside is None:
             outside = np.zeros(near.shape[0], dtype=bool)
-        keys = (distance, outside, least_squares)
-        return near, np.lexsort(keys if owner is None else (*keys, owner))
+        return near, np.lexsort((distance, outside, least_squares))
 
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each output moved by whole turns to within pi of the seed, joint by joint.
@@ -778,20 +691,3 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
     return {name: checked[name] for name in names if name in checked}
-
-
-class _Judged:
-    """The verdicts of a batch's candidates (k,), filled rank by rank (NaN: not judged)."""
-
-    def __init__(self, count: int) -> None:
-        self.position = np.full(count, np.nan)
-        self.orientation = np.full(count, np.nan)
-        self.within = np.zeros(count, bool)
-        self.converged = np.zeros(count, bool)
-
-    def store(self, rows: np.ndarray, verdicts: Verdicts) -> None:
-        """The verdicts of candidates ``rows`` (m,)."""
-        self.position[rows] = verdicts.position_error
-        self.orientation[rows] = verdicts.orientation_error
-        self.within[rows] = verdicts.within_bounds
-        self.converged[rows] = verdicts.converged

@@ -203,3 +203,165 @@ def _errors(
         np.sqrt(np.einsum("ij,ij->i", offsets, offsets)),
         rotation_angle(poses[:, :3, :3], rotations),
     )
+
+
+def leading(
+    distance: np.ndarray, outside: np.ndarray, least_squares: np.ndarray, owner: np.ndarray
+) -> np.ndarray:
+    """Each pose's first candidate: exact before least-squares, inside before outside, nearest.
+
+    The order of a lexsort by (owner, least_squares, outside, distance), ties to the first
+    row, found by a segmented minimum of one key instead of a sort of the batch: the class
+    times a gap larger than every distance, plus the distance (exact for the exact candidates
+    inside the limits, the usual first ones).
+
+    Args:
+        distance: (k,) squared distances of the candidates to the seed [rad^2].
+        outside: (k,) whether each is outside the limits.
+        least_squares: (k,) whether each is a least-squares output.
+        owner: (k,) the pose of each, grouped in ascending order.
+
+    Returns:
+        (m,) the row of each pose's first candidate, for the m poses with any, by pose.
+    """
+    if not owner.size:
+        return np.zeros(0, dtype=int)
+    gap = float(distance.max()) + 1.0
+    key = (2.0 * least_squares + outside) * gap + distance
+    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+    minimum = np.minimum.reduceat(key, starts)
+    at_minimum = np.flatnonzero(key == np.repeat(minimum, np.diff(np.r_[starts, key.size])))
+    return at_minimum[np.r_[True, owner[at_minimum][1:] != owner[at_minimum][:-1]]]
+
+
+class Candidates:
+    """A batch's candidate answers (k,) and their verdicts, judged in FK passes by the caller.
+
+    Args:
+        judge: the solver's judge.
+        fk: the FK that judges.
+        positions: (N, 3) the poses' positions [m].
+        rotations: (N, 3, 3) their rotations.
+        q: (k, n) the candidates [rad].
+        least_squares: (k,) whether each is a least-squares output.
+        owner: (k,) the pose of each.
+    """
+
+    def __init__(
+        self,
+        judge: Judge[float],
+        fk: BatchFK,
+        positions: np.ndarray,
+        rotations: np.ndarray,
+        q: np.ndarray,
+        least_squares: np.ndarray,
+        owner: np.ndarray,
+    ) -> None:
+        self._judge, self._fk = judge, fk
+        self._positions, self._rotations = positions, rotations
+        self._q, self._least_squares, self._owner = q, least_squares, owner
+        count = q.shape[0]
+        self._position, self._orientation = np.full(count, np.nan), np.full(count, np.nan)
+        self._within, self._converged = np.zeros(count, bool), np.zeros(count, bool)
+        self._chosen = np.full(positions.shape[0], -1)
+
+    def judge(self, rows: np.ndarray) -> np.ndarray:
+        """Judge candidates ``rows`` (m,) of distinct poses in one FK pass; choose converged ones.
+
+        Returns:
+            The poses of the rows that did not converge.
+        """
+        poses = self._owner[rows]
+        verdicts = judge_rows(
+            self._judge,
+            self._fk,
+            self._q[rows],
+            self._positions[poses],
+            self._rotations[poses],
+            ~self._least_squares[rows],
+        )
+        self._position[rows] = verdicts.position_error
+        self._orientation[rows] = verdicts.orientation_error
+        self._within[rows] = verdicts.within_bounds
+        self._converged[rows] = verdicts.converged
+        self._chosen[poses[verdicts.converged]] = rows[verdicts.converged]
+        return poses[~verdicts.converged]
+
+    def judge_in_order(self, order: np.ndarray) -> None:
+        """Judge the candidates ``order`` (grouped by pose, ranked) rank by rank.
+
+        Each pose takes its first converged candidate; a pose with none takes its best:
+        inside the limits first, then the smaller position and orientation errors, ties to
+        the earlier rank (:meth:`AnalyticSolver.solve`'s choice).
+        """
+        owner = self._owner[order]
+        begins = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        sizes = np.diff(np.r_[begins, owner.size])
+        pending = np.arange(begins.size)  # indices into begins: the poses still open
+        for rank in range(int(sizes.max(initial=0))):
+            pending = pending[sizes[pending] > rank]
+            open_poses = self.judge(order[begins[pending] + rank])
+            pending = pending[np.isin(owner[begins[pending]], open_poses)]
+            if not pending.size:
+                break
+        ranked = order[np.isin(owner, np.flatnonzero(self._chosen < 0))]
+        if not ranked.size:
+            return
+        best = ranked[
+            np.lexsort(
+                (
+                    self._orientation[ranked],
+                    self._position[ranked],
+                    ~self._within[ranked],
+                    self._owner[ranked],
+                )
+            )
+        ]
+        poses = self._owner[best]
+        firsts = np.r_[True, poses[1:] != poses[:-1]]
+        self._chosen[poses[firsts]] = best[firsts]
+
+    def result(self, start: np.ndarray) -> BatchResult:
+        """The chosen candidate of each pose, or the seed (n,) judged where it has none."""
+        chosen = self._chosen
+        found, shape = chosen >= 0, chosen.shape
+        rows = chosen[found]
+        q = np.tile(start, (shape[0], 1))
+        q[found] = self._q[rows]
+        position_error, orientation_error = np.empty(shape), np.empty(shape)
+        within, converged = np.empty(shape, bool), np.zeros(shape, bool)
+        position_error[found], orientation_error[found] = (
+            self._position[rows],
+            self._orientation[rows],
+        )
+        within[found], converged[found] = self._within[rows], self._converged[rows]
+        none = ~found
+        if none.any():  # EAIK gave no output: the seed, judged, never converged
+            seeds = judge_rows(
+                self._judge,
+                self._fk,
+                q[none],
+                self._positions[none],
+                self._rotations[none],
+                np.zeros(int(none.sum()), bool),
+            )
+            position_error[none], orientation_error[none] = (
+                seeds.position_error,
+                seeds.orientation_error,
+            )
+            within[none] = seeds.within_bounds
+        flags = np.ones(shape, bool)
+        flags[found] = self._least_squares[rows]
+        judge = self._judge
+        return BatchResult(
+            q,
+            converged,
+            position_error,
+            orientation_error,
+            within,
+            flags,
+            judge.solver,
+            judge.tolerance,
+            judge.orientation_tolerance,
+            self._fk,
+        )
