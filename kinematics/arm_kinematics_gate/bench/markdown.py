@@ -12,6 +12,7 @@ from enum import StrEnum
 from arm_kinematics_gate.bench.results import BenchRow, BenchRun
 from arm_kinematics_gate.bench.schema import (
     ANALYTIC_ROW,
+    BATCHED_SUFFIX,
     EAIK_ROW,
     NUMERIC_PEERS,
     POSE_SUFFIX,
@@ -122,6 +123,7 @@ def floors(run: BenchRun) -> list[Floor]:
     for group in PEER_SETS:
         if (ours := run.find(group, "ours")) is not None:
             out += [_ahead_of(run, ours, p, f"per target in `{group}`") for p in NUMERIC_PEERS]
+    out += pose_floors(run)
     return out + [_sampled_floor(run, row_name) for row_name in ("ours", "ours-pose")]
 
 
@@ -173,11 +175,11 @@ def _ahead_of(run: BenchRun, ours: BenchRow, peer: str, where: str) -> Floor:
     theirs = run.find(ours.group, peer)
     if theirs is None:
         why = _absence(run, peer)
-        return Floor(f"ours faster than {peer} {where}{why}", Verdict.NOT_MEASURED)
+        return Floor(f"{ours.row} faster than {peer} {where}{why}", Verdict.NOT_MEASURED)
     ratio = theirs.median_s / ours.median_s
     solved = ours.solved == ours.units
     return Floor(
-        f"ours faster than {peer} {where}: {duration(ours.median_s)} vs "
+        f"{ours.row} faster than {peer} {where}: {duration(ours.median_s)} vs "
         f"{duration(theirs.median_s)} ({factor(ratio)}), ours solving "
         f"{percent(ours.success_rate)}, {peer} {percent(theirs.success_rate)}",
         Verdict.MET if ratio > 1.0 and solved else Verdict.MISSED,
@@ -243,6 +245,8 @@ def render_bench_report(run: BenchRun, *, json_name: str = "benchmark.json") -> 
     parts += [_group(run, group) for group in run.groups()]
     if run.in_group(Group.IK_TOLERANCE):
         parts.append(_growth(run))
+    if run.in_group(Group.IK_GROWTH):
+        parts.append(batch_size_section(run))
     if run.skipped:
         parts.append(_skipped(run))
     parts.append(_floors(run))
@@ -370,3 +374,141 @@ def _skipped(run: BenchRun) -> str:
 def _floors(run: BenchRun) -> str:
     lines = [f"- {f.claim}: **{f.verdict.value}**" for f in floors(run)]
     return "## Floors\n\n" + "\n".join(lines) + "\n"
+
+
+# Issue 21: the batched closed form within this many times the bare batched EAIK call on the
+# batch, and its cost per pose flat within this factor from FLAT_FROM poses to the largest.
+BATCHED_OVERHEAD = 2.0
+FLAT_FACTOR = 1.5
+FLAT_FROM = 1_000
+ANALYTIC_BATCHED = ANALYTIC_ROW + BATCHED_SUFFIX
+
+
+def pose_floors(run: BenchRun) -> list[Floor]:
+    """The pose floors of issue 21, judged on this run.
+
+    Ours-pose against each numeric peer's pose row, at every task target and on the sets
+    where the group has that row; the batched closed form on the batch against ikpy's
+    full-pose IK and the bare batched call; a flat cost per pose in the batch-size group.
+    """
+    out = []
+    groups = [g for g in run.groups() if target_of(g) is not None] + list(PEER_SETS)
+    for group in groups:
+        ours = run.find(group, "ours" + POSE_SUFFIX)
+        where = (
+            f"at {name!r}" if (name := target_of(group)) is not None else f"per pose in `{group}`"
+        )
+        for peer in NUMERIC_PEERS:
+            if ours is not None and run.find(group, peer + POSE_SUFFIX) is not None:
+                out.append(_ahead_of(run, ours, peer + POSE_SUFFIX, where))
+    batched = run.find(Group.IK_BATCH, ANALYTIC_BATCHED)
+    if batched is not None:
+        out += [
+            _analytic_against(
+                run,
+                batched,
+                IKPY_POSE_ROW,
+                f"analytic-batched >= {ANALYTIC_FLOOR:.0f}x faster than ikpy's full-pose IK per "
+                f"pose in `{Group.IK_BATCH}`",
+                faster=True,
+            ),
+            _within_of(
+                run,
+                batched,
+                EAIK_ROW + BATCHED_SUFFIX,
+                BATCHED_OVERHEAD,
+                f"analytic-batched within {BATCHED_OVERHEAD:.0f}x of eaik-batched per pose in "
+                f"`{Group.IK_BATCH}`",
+            ),
+        ]
+    return out + [_flat(series, rows) for series, rows in batch_sizes(run).items()]
+
+
+def _within_of(run: BenchRun, row: BenchRow, other_row: str, bound: float, claim: str) -> Floor:
+    """A row at most ``bound`` times another row of its group, solving every target."""
+    other = run.find(row.group, other_row)
+    if other is None:
+        return Floor(claim + _absence(run, other_row), Verdict.NOT_MEASURED)
+    ratio = row.median_s / other.median_s
+    return Floor(
+        f"{claim}: {factor(ratio)} its time ({duration(row.median_s)} vs "
+        f"{duration(other.median_s)}), {row.row} solving {percent(row.success_rate)} at "
+        f"{scientific(row.error_m, 'm')}, {scientific(row.orientation_error_rad, 'rad')}",
+        Verdict.MET if ratio <= bound and row.solved == row.units else Verdict.MISSED,
+    )
+
+
+def batch_sizes(run: BenchRun) -> dict[str, dict[int, BenchRow]]:
+    """The batch-size group: series -> batch size -> row."""
+    series: dict[str, dict[int, BenchRow]] = {}
+    for row in run.in_group(Group.IK_GROWTH):
+        series.setdefault(row.series, {})[row.units] = row
+    return series
+
+
+def _spread(rows: dict[int, BenchRow]) -> tuple[float, int, int] | None:
+    """Largest over smallest median per pose from FLAT_FROM poses up, and that size range."""
+    sizes = sorted(size for size in rows if size >= FLAT_FROM)
+    if len(sizes) < 2:
+        return None
+    medians = [rows[size].median_s for size in sizes]
+    return max(medians) / min(medians), sizes[0], sizes[-1]
+
+
+def _flat(series: str, rows: dict[int, BenchRow]) -> Floor:
+    """The series' cost per pose flat within FLAT_FACTOR from FLAT_FROM poses up."""
+    claim = f"{series}: cost per pose flat within {FLAT_FACTOR}x"
+    spread = _spread(rows)
+    if spread is None:
+        return Floor(
+            f"{claim} (fewer than two batches of {FLAT_FROM:,} poses or more)", Verdict.NOT_MEASURED
+        )
+    ratio, low, high = spread
+    solved = all(r.solved == r.units for r in rows.values())
+    return Floor(
+        f"{claim} from {low:,} to {high:,} poses: largest / smallest {factor(ratio)}",
+        Verdict.MET
+        if ratio <= FLAT_FACTOR and (solved or series.startswith(EAIK_ROW))
+        else Verdict.MISSED,
+    )
+
+
+def batch_size_section(run: BenchRun) -> str:
+    """The batch-size table: median time per pose by size, the peak RSS at the largest."""
+    series = batch_sizes(run)
+    sizes = sorted({size for rows in series.values() for size in rows})
+    table = []
+    for name, rows in series.items():
+        largest = rows[max(rows)]
+        spread = _spread(rows)
+        table.append(
+            [
+                name,
+                *(
+                    DASH if (r := rows.get(size)) is None else duration(r.median_s)
+                    for size in sizes
+                ),
+                _memory(largest),
+                DASH if spread is None else factor(spread[0]),
+            ]
+        )
+    header = [
+        "row",
+        *(f"{size:,}" for size in sizes),
+        "peak RSS (largest)",
+        f"spread >= {FLAT_FROM:,}",
+    ]
+    return (
+        "## Time per pose against the batch size\n\n"
+        "Median time per pose over batches of FK-sampled poses from the zero seed; the peak "
+        "resident set size of the process over the largest batch's rounds, and its size when "
+        f"they started; the spread is the largest over the smallest time per pose from "
+        f"{FLAT_FROM:,} poses up (flat: <= {FLAT_FACTOR}x).\n\n" + markdown_table(header, table)
+    )
+
+
+def _memory(row: BenchRow) -> str:
+    if row.peak_rss_mb is None:
+        return DASH
+    before = "" if row.rss_before_mb is None else f" (from {row.rss_before_mb:,.0f} MB)"
+    return f"{row.peak_rss_mb:,.0f} MB{before}"

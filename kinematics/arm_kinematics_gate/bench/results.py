@@ -52,6 +52,9 @@ class BenchRow:
         tolerance_m: the solver's position tolerance [m], or None (FK).
         joints: the arm's joint count (IK rows), or None.
         series: the solver a row belongs to (differs from ``row`` in the tolerance group).
+        peak_rss_mb: the process's peak resident set size over the rounds [MB], where
+            recorded (the batch-size group's largest batches), and ``rss_before_mb`` the
+            resident size when they started [MB].
     """
 
     group: str
@@ -71,6 +74,8 @@ class BenchRow:
     tolerance_m: float | None = None
     joints: int | None = None
     series: str = ""
+    peak_rss_mb: float | None = None
+    rss_before_mb: float | None = None
 
     @property
     def key(self) -> str:
@@ -226,4 +231,6 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         tolerance_m=optional("tolerance_m"),
         joints=None if extra.get("joints") is None else int(extra["joints"]),
         series=str(extra.get("series") or extra.get("row", bench["name"])),
+        peak_rss_mb=optional("peak_rss_mb"),
+        rss_before_mb=optional("rss_before_mb"),
     )

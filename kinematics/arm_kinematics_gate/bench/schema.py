@@ -26,6 +26,7 @@ class Group(StrEnum):
     IK_SAMPLED = "ik-sampled"
     IK_BATCH = "ik-batch"
     IK_TOLERANCE = "ik-tolerance"
+    IK_GROWTH = "ik-growth"
     FK = "fk"
 
 
@@ -90,6 +91,7 @@ GROUP_TITLES: dict[str, str] = {
         " the closed-form rows: the same configurations' poses)"
     ),
     Group.IK_TOLERANCE: "IK over the FK-sampled position targets at each tolerance",
+    Group.IK_GROWTH: "Pose IK over batches of FK-sampled poses of each size from the zero seed",
     Group.FK: "Forward kinematics",
 }
 
@@ -97,6 +99,11 @@ GROUP_TITLES: dict[str, str] = {
 def tolerance_row(series: str, tolerance: float) -> str:
     """The row of a solver at one tolerance in the tolerance group, e.g. ``ours @ 1e-09 m``."""
     return f"{series} @ {tolerance:.0e} m"
+
+
+def size_row(series: str, size: int) -> str:
+    """The row of a solver at one size in the batch-size group, e.g. ``eaik-batched @ 1,000``."""
+    return f"{series} @ {size:,}"
 
 
 def ik_extra_info(

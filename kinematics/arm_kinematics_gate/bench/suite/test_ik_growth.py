@@ -1,33 +1,52 @@
-"""Throughput and growth: a batch of 1,000 FK-sampled targets, and time against the tolerance.
+"""Throughput and growth: 1,000 FK-sampled targets, time against tolerance and batch size.
 
-The batch group solves 1,000 position targets per round from the zero seed; its time per
-target is a solver's throughput on a workload larger than the sampled set, rare hard targets
-included. The tolerance group solves the sampled position set at each tolerance of
-:data:`~arm_kinematics_gate.bench.suite.cases.TOLERANCES` (1e-6 to 1e-12 m), one row per solver and
-tolerance, for the report's growth table and chart. Both run a fixed number of rounds
-(:func:`~arm_kinematics_gate.bench.suite.cases.set_rounds`); disabled (the default ``pytest``), they
-check each row's code path on a few targets only.
+The batch group solves 1,000 position targets per round from the zero seed (the pose rows:
+the same configurations' poses); its time per target is a solver's throughput on a workload
+larger than the sampled set, rare hard targets included. The tolerance group solves the
+sampled position set at each tolerance of
+:data:`~arm_kinematics_gate.bench.suite.cases.TOLERANCES` (1e-6 to 1e-12 m), one row per solver
+and tolerance, for the report's growth table and chart. The batch-size group solves batches of
+:data:`GROWTH_SIZES` FK-sampled poses with the batched closed form, the bare batched EAIK call
+and ours (one solve per pose), and records the peak RSS of one call at the largest size. All
+run a fixed number of rounds (:func:`~arm_kinematics_gate.bench.suite.cases.set_rounds`);
+disabled (the default ``pytest``), they check each row's code path on a few targets only.
 """
 
 from __future__ import annotations
 
-from typing import Literal
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import Group, ik_extra_info, tolerance_row
+from arm_kinematics_gate.bench.schema import (
+    ANALYTIC_ROW,
+    BATCHED_SUFFIX,
+    EAIK_ROW,
+    Group,
+    ik_extra_info,
+    size_row,
+    tolerance_row,
+)
 from arm_kinematics_gate.bench.suite.cases import (
+    SMOKE_COUNT,
     TOLERANCES,
     assert_ours_solves_all,
     bench_solver,
+    best_output,
     set_rounds,
     smoke_trimmed,
+    solve_all,
     solve_rounds,
 )
-from arm_kinematics_gate.ik import PeerName, Target
+from arm_kinematics_gate.checks.solvers import analytic_or_skip
+from arm_kinematics_gate.ik import AnalyticSolver, IKResult, PeerName, Target
+from arm_kinematics_gate.model.sampling import uniform_configs
 
 PEERS = {s.value for s in PeerName}
 
@@ -36,8 +55,29 @@ PEERS = {s.value for s in PeerName}
 # failure; ours must solve the whole batch. Every answer of ours and the baselines stays inside
 # the limits (they clip); a peer's counts as solved only inside them.
 BATCH_SOLVERS = ["ikpy", "dls-mujoco", "ours", "pinocchio", "mink"]
+# The batch's poses: ikpy's full-pose IK (the closed form's reference, about 9 ms a pose: one
+# round), ours and pinocchio's CLIK (mink's QP, about 28 ms a pose, is measured on the sampled
+# poses only).
+BATCH_POSE_SOLVERS = [
+    ("ikpy-pose", "ikpy-pose"),
+    ("ours", "ours-pose"),
+    ("pinocchio", "pinocchio-pose"),
+]
 # At each tolerance: ours and the numeric peers, with the tolerance as their only parameter.
 GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
+
+# The batch-size group: sizes, the rows, the poses' generator seed, and the poses one
+# benchmark solves at most over its rounds (at least one round): about 3 s of the closed
+# form and 10 s of ours at 1e5 poses (ours takes about 0.4 ms a pose).
+GROWTH_SIZES = (10, 100, 1_000, 10_000, 100_000)
+GROWTH_ROWS = (ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW + BATCHED_SUFFIX, "ours-pose")
+GROWTH_SEED = 20_261_218
+GROWTH_BUDGET = {"ours-pose": 20_000}
+CLOSED_FORM_BUDGET = 300_000
+# Linux's per-process peak resident set size, and the file whose "5" resets it to the current
+# size (since Linux 4.0): the peak of one benchmark, not of the run so far.
+_STATUS = Path("/proc/self/status")
+_CLEAR_REFS = Path("/proc/self/clear_refs")
 
 
 @pytest.mark.parametrize("solver", BATCH_SOLVERS)
@@ -82,3 +122,102 @@ def test_time_against_tolerance(
     )
     assert all(r.position_error <= tolerance for r in results if r.converged)
     assert_ours_solves_all(solver, results)
+
+
+@pytest.mark.parametrize(("solver", "row"), BATCH_POSE_SOLVERS)
+def test_batch_pose_throughput(
+    benchmark: BenchmarkFixture,
+    pytestconfig: pytest.Config,
+    arm: Arm,
+    zero_seed: np.ndarray,
+    batch_pose_targets: list[Target],
+    solver: str,
+    row: str,
+) -> None:
+    """Each pose solver over the batch's 1,000 poses, inside the limits; ours solves every one."""
+    benchmark.group = Group.IK_BATCH.value
+    ik = bench_solver(solver, arm)
+    targets = smoke_trimmed(benchmark, batch_pose_targets)
+    rounds = 1 if solver == "ikpy-pose" else set_rounds(pytestconfig, share=10)
+    results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
+    benchmark.extra_info.update(ik_extra_info(row, results))
+    assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
+    assert_ours_solves_all(solver, results)
+
+
+def growth_poses(arm: Arm, count: int) -> np.ndarray:
+    """(count, 4, 4) MuJoCo FK poses of uniform configurations: a prefix of one fixed stream."""
+    return arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(GROWTH_SEED), count))
+
+
+def peak_rss_mb() -> float | None:
+    """The process's peak resident set size [MB] since the last reset, or None off Linux."""
+    if sys.platform != "linux":
+        return None
+    for line in _STATUS.read_text(encoding="ascii").splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024  # kB
+    return None
+
+
+def reset_peak_rss() -> float | None:
+    """Reset the peak RSS to the current RSS [MB], returned (None where it cannot be reset)."""
+    try:
+        _CLEAR_REFS.write_text("5", encoding="ascii")
+    except OSError:
+        return None
+    return peak_rss_mb()
+
+
+def growth_call(
+    row: str, solver: AnalyticSolver, poses: np.ndarray, seed: np.ndarray
+) -> tuple[Callable[..., Any], tuple[Any, ...], Callable[[Any], Sequence[IKResult]]]:
+    """The timed call of a row on a batch, its arguments, and its answers judged (untimed)."""
+    if row == ANALYTIC_ROW + BATCHED_SUFFIX:
+        return solver.solve_many, (poses, seed), list
+    targets = [Target(p[:3, 3], p[:3, :3]) for p in poses]
+    if row == EAIK_ROW + BATCHED_SUFFIX:
+        bare = [solver.eaik_pose(t) for t in targets]
+
+        def judged(outputs: Any) -> Sequence[IKResult]:
+            return [best_output(solver, t, o) for t, o in zip(targets, outputs, strict=True)]
+
+        return solver.robot.calculate_IK_batched, (bare, 1), judged
+    ours = bench_solver("ours", solver.arm)
+    return solve_all, (ours, targets, seed), list
+
+
+@pytest.mark.parametrize("size", GROWTH_SIZES, ids=lambda size: f"{size}")
+@pytest.mark.parametrize("row", GROWTH_ROWS)
+def test_time_per_pose_against_the_batch_size(
+    benchmark: BenchmarkFixture,
+    pytestconfig: pytest.Config,
+    arm: Arm,
+    zero_seed: np.ndarray,
+    row: str,
+    size: int,
+) -> None:
+    """Each row over a batch of ``size`` poses; at the largest, the peak RSS of its rounds.
+
+    The analytic and ours rows solve every pose, inside the limits, to 1e-9 m and 1e-9 rad;
+    the bare call's best output reaches each pose (its success column is the limits').
+    """
+    benchmark.group = Group.IK_GROWTH.value
+    solver = analytic_or_skip(arm)
+    count = min(size, SMOKE_COUNT) if benchmark.disabled else size
+    function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
+    budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
+    rounds = max(1, min(set_rounds(pytestconfig), budget // size))
+    before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
+    outputs = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
+        function, args, rounds=rounds
+    )
+    peak = None if before is None else peak_rss_mb()
+    results = judged(outputs)
+    extra = ik_extra_info(size_row(row, size), results, series=row)
+    benchmark.extra_info.update(extra, peak_rss_mb=peak, rss_before_mb=before)
+    assert len(results) == count
+    assert max(r.position_error for r in results) <= solver.tolerance
+    assert max(r.orientation_error or 0.0 for r in results) <= solver.orientation_tolerance
+    if not row.startswith(EAIK_ROW):
+        assert all(r.converged and r.within_bounds for r in results)
