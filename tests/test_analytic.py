@@ -233,7 +233,8 @@ def test_a_batch_judged_by_the_hand_fk_has_mujoco_s_answers_and_verdicts(
         np.testing.assert_array_equal(by_hand.q[:-1], by_mujoco.q[:-1])
         for field in ("converged", "within_bounds", "least_squares"):
             np.testing.assert_array_equal(getattr(by_hand, field), getattr(by_mujoco, field))
-        assert by_hand.converged[:-1].all() and not by_hand.converged[-1]
+        assert by_hand.converged[:-1].all()
+        assert not by_hand.converged[-1]
         np.testing.assert_allclose(by_hand.position_error, by_mujoco.position_error, atol=1e-12)
         np.testing.assert_allclose(
             by_hand.orientation_error, by_mujoco.orientation_error, atol=1e-12

@@ -5,6 +5,8 @@ Bad pose input (a refused arm, bad locks, a zero quaternion) is in tests/test_ba
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -13,6 +15,7 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.fk.tolerance import FK_ROTATION_RAD
 from arm_kinematics_gate.ik import AnalyticSolver, Target
+from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.transforms import quat_to_matrix, rotation_angle
 from tests.arms import OTHER_ARMS, cx4_pick
 from tests.cli_runs import CX4, run_json
@@ -122,3 +125,59 @@ def test_lock_solves_a_7_joint_arm_analytically(capsys: pytest.CaptureFixture[st
     reached = panda.mujoco.forward(fields["q"])
     assert np.linalg.norm(reached[:3, 3] - pose[:3, 3]) <= REACHED
     assert rotation_angle(reached[:3, :3], pose[:3, :3]) <= REACHED
+
+
+def batch_rows(text: str) -> list[dict[str, str]]:
+    """The CSV rows of ``ik --batch``, by column name (after its comment line)."""
+    comment, header, *rows = text.splitlines()
+    assert comment.startswith("# solver ")
+    names = header.split(",")
+    return [dict(zip(names, row.split(","), strict=True)) for row in rows]
+
+
+def test_a_batch_of_poses_gives_one_judged_row_each_from_npy_or_csv(
+    arm: Arm, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """(N, 4, 4) .npy poses and the same poses as x y z qw qx qy qz CSV rows: the same q.
+
+    The batch path of the analytic solver reaches each pose (MuJoCo FK of the printed q); a
+    pose out of reach is a row not converged, and exit status 3.
+    """
+    q = uniform_configs(arm.spec, np.random.default_rng(8), 4)
+    poses = arm.mujoco.forward(q)
+    np.save(tmp_path / "poses.npy", poses)
+    quats = Rotation.from_matrix(poses[:, :3, :3]).as_quat(scalar_first=True)
+    rows = [[*p[:3, 3], *quat] for p, quat in zip(poses, quats, strict=True)]
+    rows.append([2.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0])  # out of reach
+    lines = ["x,y,z,qw,qx,qy,qz", *(",".join(repr(float(v)) for v in row) for row in rows)]
+    (tmp_path / "targets.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    assert main(["ik", *CX4, "--batch", str(tmp_path / "poses.npy")]) == 0
+    from_npy = batch_rows(capsys.readouterr().out)
+    assert main(["ik", *CX4, "--batch", str(tmp_path / "targets.csv")]) == 3
+    from_csv = batch_rows(capsys.readouterr().out)
+    assert [r["converged"] for r in from_csv] == ["true"] * 4 + ["false"]
+    for npy_row, csv_row, pose in zip(from_npy, from_csv, poses, strict=False):
+        solved = np.array([float(npy_row[name]) for name in arm.spec.joint_names])
+        again = np.array([float(csv_row[name]) for name in arm.spec.joint_names])
+        np.testing.assert_allclose(solved, again, atol=1e-9)
+        reached = arm.mujoco.forward(solved)
+        assert np.linalg.norm(reached[:3, 3] - pose[:3, 3]) <= REACHED
+        assert rotation_angle(reached[:3, :3], pose[:3, :3]) <= REACHED
+        assert float(npy_row["error_m"]) <= REACHED
+
+
+def test_a_batch_of_positions_is_solved_by_ours_and_bad_files_are_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """x y z rows go to ours; a row of another width or a mixed command line is exit 2."""
+    good, bad = tmp_path / "positions.csv", tmp_path / "bad.csv"
+    good.write_text("# the chapter's PICK\n" + ",".join(map(repr, PICK)) + "\n", encoding="utf-8")
+    bad.write_text("0.1,0.2\n", encoding="utf-8")
+    assert main(["ik", *CX4, "--batch", str(good)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("# solver ours, judged by MuJoCo FK\n")
+    assert batch_rows(out)[0]["orientation_error_rad"] == ""
+    assert main(["ik", *CX4, "--batch", str(bad)]) == 2
+    assert "rows of 3 numbers" in capsys.readouterr().err
+    assert main(["ik", *CX4, *DOWN, "--batch", str(good)]) == 2
+    assert "--batch FILE takes its targets from the file, not --quat" in capsys.readouterr().err

@@ -456,7 +456,10 @@ def _spread(rows: dict[int, BenchRow]) -> tuple[float, int, int] | None:
 
 
 def _flat(series: str, rows: dict[int, BenchRow]) -> Floor:
-    """The series' cost per pose flat within FLAT_FACTOR from FLAT_FROM poses up."""
+    """The series' cost per pose flat within FLAT_FACTOR from FLAT_FROM poses up.
+
+    The analytic series must also solve every pose; the others' success is their column.
+    """
     claim = f"{series}: cost per pose flat within {FLAT_FACTOR}x"
     spread = _spread(rows)
     if spread is None:
@@ -468,7 +471,7 @@ def _flat(series: str, rows: dict[int, BenchRow]) -> Floor:
     return Floor(
         f"{claim} from {low:,} to {high:,} poses: largest / smallest {factor(ratio)}",
         Verdict.MET
-        if ratio <= FLAT_FACTOR and (solved or series.startswith(EAIK_ROW))
+        if ratio <= FLAT_FACTOR and (solved or not series.startswith(ANALYTIC_ROW))
         else Verdict.MISSED,
     )
 

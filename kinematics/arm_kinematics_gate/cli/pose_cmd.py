@@ -16,6 +16,7 @@ import numpy as np
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.arms import add_arm_arguments, load_arm
+from arm_kinematics_gate.cli.batch_ik import batch_csv, read_targets, solve_batch
 from arm_kinematics_gate.cli.output import (
     ik_all_fields,
     ik_all_text,
@@ -25,7 +26,7 @@ from arm_kinematics_gate.cli.output import (
     pose_fields,
     pose_text,
 )
-from arm_kinematics_gate.errors import NoDecompositionError, SolverParameterError
+from arm_kinematics_gate.errors import ArgumentError, NoDecompositionError, SolverParameterError
 from arm_kinematics_gate.ik import AnalyticSolver, PeerName, SolverName, Target, make_solver
 from arm_kinematics_gate.status import ExitStatus
 
@@ -69,8 +70,22 @@ def _add_ik(subcommands: Any) -> None:
     )
     add_arm_arguments(ik)
     # Three positionals, not nargs=3 with a tuple metavar, which Python 3.11's --help rejects.
+    # Each takes exactly one value but is not required, since --batch FILE replaces them
+    # (cmd_ik says which are missing): nargs="?" would let Python 3.11's argparse match them,
+    # empty, together with ARM, and then refuse X Y Z after options and a lone --.
     for axis in "xyz":
-        ik.add_argument(axis, type=float, metavar=axis.upper(), help=f"target {axis} [m]")
+        coordinate = ik.add_argument(
+            axis, type=float, metavar=axis.upper(), help=f"target {axis} [m]"
+        )
+        coordinate.required = False
+    ik.add_argument(
+        "--batch",
+        metavar="FILE",
+        help="solve every target of FILE instead of X Y Z: a .npy array ((N, 3) positions, "
+        "(N, 7) positions and quaternions w x y z, or (N, 4, 4) poses) or a CSV file of rows "
+        "of 3 or 7 numbers; prints one CSV row per target (converged, errors, joint values); "
+        "exit status 3 when any did not converge",
+    )
     orientation = ik.add_mutually_exclusive_group()
     orientation.add_argument(
         "--quat",
@@ -115,7 +130,7 @@ def _add_ik(subcommands: Any) -> None:
     ik.add_argument("--max-iterations", type=int, help="iteration limit (solver default)")
     ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
     ik.add_argument("--json", action="store_true", help="print JSON instead of text")
-    ik.set_defaults(handler=cmd_ik)
+    ik.set_defaults(handler=cmd_ik, parser=ik)
 
 
 def _lock(text: str) -> tuple[str, float]:
@@ -150,8 +165,13 @@ def cmd_ik(args: argparse.Namespace) -> int:
     }
     if args.lock:
         params["lock"] = dict(args.lock)
+    if args.batch is not None:
+        return _ik_batch(arm, args, params)
+    missing = [axis.upper() for axis in "xyz" if getattr(args, axis) is None]
+    if missing:  # argparse's own message, as if X Y Z were required
+        args.parser.error(f"the following arguments are required: {', '.join(missing)}")
     target = Target(np.array([args.x, args.y, args.z]), ik_orientation(args.quat, args.rpy))
-    name = args.solver or _default_ik_solver(arm, target, args)
+    name = args.solver or _default_ik_solver(arm, target.rotation is not None, args)
     solver = make_solver(name, arm, **params)
     if args.all:
         if not isinstance(solver, AnalyticSolver):
@@ -172,13 +192,39 @@ def cmd_ik(args: argparse.Namespace) -> int:
     return ExitStatus.OK if result.converged else ExitStatus.NOT_CONVERGED
 
 
-def _default_ik_solver(arm: Arm, target: Target, args: argparse.Namespace) -> SolverName:
+def _ik_batch(arm: Arm, args: argparse.Namespace, params: dict[str, Any]) -> int:
+    """``ik --batch FILE``: every target of the file, one CSV row each; exit 3 if any missed."""
+    given = [
+        option
+        for option, value in (
+            ("X Y Z", args.x),
+            ("--quat", args.quat),
+            ("--rpy", args.rpy),
+            ("--all", args.all or None),
+            ("--json", args.json or None),
+        )
+        if value is not None
+    ]
+    if given:
+        raise ArgumentError(f"--batch FILE takes its targets from the file, not {given[0]}")
+    positions, rotations = read_targets(args.batch)
+    name = args.solver or _default_ik_solver(arm, rotations is not None, args)
+    solver = make_solver(name, arm, **params)
+    seed = None if args.seed is None else arm.spec.check_q(args.seed, within_limits=True)
+    results, judged_by = solve_batch(solver, positions, rotations, seed)
+    rows = list(results)
+    sys.stdout.write(batch_csv(arm.spec, solver.name, judged_by, rows))
+    converged = all(r.converged for r in rows)
+    return ExitStatus.OK if converged else ExitStatus.NOT_CONVERGED
+
+
+def _default_ik_solver(arm: Arm, pose: bool, args: argparse.Namespace) -> SolverName:
     """The ``ik`` solver when --solver is not given.
 
     analytic for a pose on an arm with a known decomposition, or when --lock or --all ask for
     it (so that a refusal says why); ours otherwise.
     """
-    if target.rotation is None:
+    if not pose:
         return SolverName.OURS
     if args.lock or args.all:
         return SolverName.ANALYTIC
