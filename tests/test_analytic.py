@@ -242,6 +242,34 @@ def test_a_batch_judged_by_the_hand_fk_has_mujoco_s_answers_and_verdicts(
         assert [r.q.tolist() for r in by_hand] == by_hand.q.tolist()
 
 
+def test_every_solution_of_a_batch_is_solve_all_s_pose_by_pose(arm: Arm, panda: Arm) -> None:
+    """solve_all_many lists solve_all's solutions of each pose, in its order, same verdicts.
+
+    The batch holds an unreachable pose (least-squares outputs only) and two wrist-singular
+    ones (duplicate outputs, kept once; at q = 0 an exact least-squares one).
+    """
+    rng = np.random.default_rng(31)
+    for chain, lock in ((arm, None), (panda, {"joint7": 0.3})):
+        solver = AnalyticSolver(chain, lock=lock)
+        q = solver.with_lock(uniform_configs(chain.spec, rng, 20))
+        if lock is None:
+            q = np.vstack([q, [[0.3, -0.5, 0.0, 0.4, 0.0, 0.2], [0.0] * 6]])
+        poses = chain.mujoco.forward(q)
+        poses[0, :3, 3] = [2.0, 0.0, 0.5]
+        every = solver.solve_all_many(poses)
+        assert every.judged_by == "hand"
+        for i, pose in enumerate(poses):
+            alone = solver.solve_all(pose)
+            rows = every.pose == i
+            listed = [(b.index, b.least_squares, s) for b in alone.branches for s in b.solutions]
+            assert every.branch[rows].tolist() == [index for index, _, _ in listed]
+            assert every.least_squares[rows].tolist() == [ls for _, ls, _ in listed]
+            np.testing.assert_array_equal(every.q[rows], [s.q for _, _, s in listed])
+            assert every.verdicts.converged[rows].tolist() == [s.converged for _, _, s in listed]
+            errors = [s.position_error for _, _, s in listed]
+            np.testing.assert_allclose(every.verdicts.position_error[rows], errors, atol=1e-12)
+
+
 def test_a_batch_of_no_pose_or_a_bad_pose_is_answered_or_refused_by_row(arm: Arm) -> None:
     """An empty batch is an empty result; a bad row raises TargetError naming its index."""
     solver = AnalyticSolver(arm)

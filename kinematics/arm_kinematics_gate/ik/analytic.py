@@ -46,9 +46,11 @@ from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed
 from arm_kinematics_gate.ik.batch import (
     BatchFK,
     BatchResult,
+    BatchSolutions,
     Candidates,
     batch_poses,
     hand_fk_agrees,
+    judge_rows,
     leading,
 )
 from arm_kinematics_gate.ik.decomposition import decompose
@@ -366,7 +368,12 @@ class AnalyticSolver(JudgedSolver[float]):
     def _batch_outputs(
         self, positions: np.ndarray, rotations: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One batched EAIK call: the finite outputs (k, n) [rad], their flags and poses (k,)."""
+        """One batched EAIK call: its finite outputs, their flags and their poses.
+
+        Returns:
+            (k, n) EAIK's angles in the joints' senses (reversed axes negated) [rad], (k,)
+            least-squares flags and (k,) the pose of each, grouped in batch order.
+        """
         n = self._reference.shape[0]
         if not positions.shape[0]:
             return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
@@ -405,6 +412,67 @@ class AnalyticSolver(JudgedSolver[float]):
             for i, (row, ls) in enumerate(zip(q, least_squares, strict=True))
         )
         return PoseSolutions(goal, self.family, branches)
+
+    def solve_all_many(
+        self, targets: Sequence[Target] | npt.ArrayLike, *, fk: BatchFK = "hand"
+    ) -> BatchSolutions:
+        """:meth:`solve_all` for a batch of poses: one EAIK call, then array operations only.
+
+        Each pose's distinct branches (exact first; outputs within :data:`DUPLICATE_RAD` one
+        branch, as :meth:`branches` keeps them) and every branch's in-range representatives,
+        all judged in one FK pass, in :meth:`solve_all`'s order. The loops run over the ranks
+        of a pose's outputs and over the joints, never over poses or branches.
+
+        Args:
+            targets: Targets with rotations, or (N, 4, 4) poses [m].
+            fk: the FK that judges, as for :meth:`solve_many`.
+        """
+        positions, rotations = batch_poses(targets)
+        if fk == "hand" and not self._hand_agrees():
+            fk = "mujoco"
+        theta, least_squares, owner = self._batch_outputs(positions, rotations)
+        q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
+        order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
+        q, least_squares, owner = q[order], least_squares[order], owner[order]
+        kept = _distinct(q, owner)
+        q, least_squares, owner = q[kept], least_squares[kept], owner[kept]
+        branch = np.arange(owner.size) - np.searchsorted(owner, owner)
+        rows, solutions = self._representatives_many(q)
+        verdicts = judge_rows(
+            self.judge,
+            fk,
+            solutions,
+            positions[owner[rows]],
+            rotations[owner[rows]],
+            ~least_squares[rows],
+        )
+        return BatchSolutions(
+            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, fk
+        )
+
+    def _representatives_many(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_representatives` of every branch q (b, n): their branch rows (m,), (m, n).
+
+        Per joint, the turns that bring a branch into the range, ``ceil((lower - q) / 2 pi)``
+        up to ``floor((upper - q) / 2 pi)``; the combinations in ``itertools.product``'s
+        order, as :meth:`_representatives` lists them; a branch with a joint no turn brings
+        into range is itself, once.
+        """
+        limited = np.isfinite(self._lower) & np.isfinite(self._upper)
+        limited[self._locked] = False
+        lower = np.where(limited, self._lower, 0.0)
+        upper = np.where(limited, self._upper, 0.0)
+        first = np.where(limited, np.ceil((lower - q) / TWO_PI), 0.0)
+        counts = np.where(limited, np.floor((upper - q) / TWO_PI) - first + 1, 1).astype(int)
+        alone = (counts <= 0).any(axis=1)
+        counts[alone] = 1
+        first[alone] = 0.0
+        widest = counts.max(axis=0, initial=1)
+        offsets = np.array(list(itertools.product(*(range(w) for w in widest))), dtype=int)
+        valid = (offsets[None, :, :] < counts[:, None, :]).all(axis=2)  # (b, combinations)
+        rows, combination = np.nonzero(valid)
+        turns = first[rows] + offsets[combination]
+        return rows, q[rows] + TWO_PI * turns
 
     def _outputs(self, theta: npt.ArrayLike, is_ls: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's angles as a (k, n) array [rad], and its least-squares flags as (k,)."""
@@ -691,3 +759,26 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
     return {name: checked[name] for name in names if name in checked}
+
+
+def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
+    """(k,) whether each output of q (k, n), grouped by pose, is a branch of its own.
+
+    An output is kept unless an earlier kept output of its pose lies within
+    :data:`DUPLICATE_RAD` of it (:meth:`AnalyticSolver.branches`' rule), decided rank by rank
+    over the whole batch.
+    """
+    if not owner.size:
+        return np.zeros(0, dtype=bool)
+    begins = np.searchsorted(owner, owner)  # each output's pose's first row
+    rank = np.arange(owner.size) - begins
+    kept = np.zeros(owner.size, dtype=bool)
+    for position in range(int(rank.max()) + 1):
+        rows = np.flatnonzero(rank == position)
+        duplicate = np.zeros(rows.size, dtype=bool)
+        for earlier in range(position):
+            other = begins[rows] + earlier
+            near = branch_distance(q[rows], q[other]) <= DUPLICATE_RAD
+            duplicate |= kept[other] & near
+        kept[rows] = ~duplicate
+    return kept

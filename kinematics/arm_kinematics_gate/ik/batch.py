@@ -92,6 +92,27 @@ class BatchResult:
         return (self[i] for i in range(len(self)))
 
 
+@dataclass(frozen=True, eq=False)
+class BatchSolutions:
+    """Every analytic solution of every pose of a batch, as arrays of M solutions.
+
+    Attributes:
+        pose: (M,) the pose each solution solves (index into the batch), in batch order.
+        branch: (M,) its branch among the pose's branches (exact ones first).
+        least_squares: (M,) the branch is a least-squares approximation (never converged).
+        q: (M, n) the solutions: each branch's in-range representatives [rad].
+        verdicts: their judgement (errors, within the limits, converged), each (M,).
+        judged_by: the FK that judged them.
+    """
+
+    pose: np.ndarray
+    branch: np.ndarray
+    least_squares: np.ndarray
+    q: np.ndarray
+    verdicts: Verdicts
+    judged_by: BatchFK
+
+
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Positions (N, 3) [m] and rotations (N, 3, 3) of a batch of pose targets.
 
