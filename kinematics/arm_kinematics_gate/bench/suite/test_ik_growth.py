@@ -28,6 +28,7 @@ from arm_kinematics_gate.bench.schema import (
     ANALYTIC_ROW,
     BATCHED_SUFFIX,
     EAIK_ROW,
+    POSE_SUFFIX,
     Group,
     ik_extra_info,
     size_row,
@@ -53,12 +54,12 @@ PEERS = {s.value for s in PeerName}
 # ikpy and the chapter's DLS are measured as baselines (the group's speed-ups divide ikpy's
 # time), the peers beside them: how many targets each solves is the success column, never a
 # failure; ours must solve the whole batch. Every answer of ours and the baselines stays inside
-# the limits (they clip); a peer's counts as solved only inside them.
-BATCH_SOLVERS = ["ikpy", "dls-mujoco", "ours", "pinocchio", "mink"]
-# The batch's poses: ikpy's full-pose IK (the closed form's reference, about 9 ms a pose: one
-# round), ours and pinocchio's CLIK (mink's QP, about 28 ms a pose, is measured on the sampled
-# poses only).
-BATCH_POSE_SOLVERS = [
+# the limits (they clip); a peer's counts as solved only inside them. (solver, row): the pose
+# rows solve the same configurations' poses: ikpy's full-pose IK (the closed form's reference),
+# ours and pinocchio's CLIK (mink's QP, about 28 ms a pose, is measured on the sampled poses
+# only).
+BATCH_ROWS = [
+    *((solver, solver) for solver in ("ikpy", "dls-mujoco", "ours", "pinocchio", "mink")),
     ("ikpy-pose", "ikpy-pose"),
     ("ours", "ours-pose"),
     ("pinocchio", "pinocchio-pose"),
@@ -80,23 +81,26 @@ _STATUS = Path("/proc/self/status")
 _CLEAR_REFS = Path("/proc/self/clear_refs")
 
 
-@pytest.mark.parametrize("solver", BATCH_SOLVERS)
+@pytest.mark.parametrize(("solver", "row"), BATCH_ROWS, ids=[row for _, row in BATCH_ROWS])
 def test_batch_throughput(
     benchmark: BenchmarkFixture,
     pytestconfig: pytest.Config,
     arm: Arm,
     zero_seed: np.ndarray,
     batch_targets: list[Target],
+    batch_pose_targets: list[Target],
     solver: str,
+    row: str,
 ) -> None:
     """Each solver over the 1,000-target batch, inside the limits; ours solves every target."""
     benchmark.group = Group.IK_BATCH.value
     ik = bench_solver(solver, arm)
-    targets = smoke_trimmed(benchmark, batch_targets)
-    # ikpy takes about 25 ms a target: one round of the batch is its whole measurement.
-    rounds = 1 if solver == "ikpy" else set_rounds(pytestconfig, share=10)
+    pose = row.endswith(POSE_SUFFIX)
+    targets = smoke_trimmed(benchmark, batch_pose_targets if pose else batch_targets)
+    # ikpy takes about 25 ms a target, 9 ms a pose: one round of the batch is its measurement.
+    rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=10)
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(solver, results))
+    benchmark.extra_info.update(ik_extra_info(row, results))
     assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
     assert_ours_solves_all(solver, results)
 
@@ -121,27 +125,6 @@ def test_time_against_tolerance(
         ik_extra_info(tolerance_row(solver, tolerance), results, series=solver)
     )
     assert all(r.position_error <= tolerance for r in results if r.converged)
-    assert_ours_solves_all(solver, results)
-
-
-@pytest.mark.parametrize(("solver", "row"), BATCH_POSE_SOLVERS)
-def test_batch_pose_throughput(
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    batch_pose_targets: list[Target],
-    solver: str,
-    row: str,
-) -> None:
-    """Each pose solver over the batch's 1,000 poses, inside the limits; ours solves every one."""
-    benchmark.group = Group.IK_BATCH.value
-    ik = bench_solver(solver, arm)
-    targets = smoke_trimmed(benchmark, batch_pose_targets)
-    rounds = 1 if solver == "ikpy-pose" else set_rounds(pytestconfig, share=10)
-    results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row, results))
-    assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
     assert_ours_solves_all(solver, results)
 
 
@@ -190,12 +173,12 @@ def growth_call(
 @pytest.mark.parametrize("size", GROWTH_SIZES, ids=lambda size: f"{size}")
 @pytest.mark.parametrize("row", GROWTH_ROWS)
 def test_time_per_pose_against_the_batch_size(
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-    arm: Arm,
-    zero_seed: np.ndarray,
     row: str,
     size: int,
+    arm: Arm,
+    zero_seed: np.ndarray,
+    benchmark: BenchmarkFixture,
+    pytestconfig: pytest.Config,
 ) -> None:
     """Each row over a batch of ``size`` poses; at the largest, the peak RSS of its rounds.
 
