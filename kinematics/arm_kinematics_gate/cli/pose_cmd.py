@@ -69,6 +69,40 @@ def _add_ik(subcommands: Any) -> None:
         f"before a lone --. {NEGATIVE_NUMBERS}",
     )
     add_arm_arguments(ik)
+    _add_ik_target(ik)
+    ik.add_argument(
+        "--solver",
+        help=f"one of {', '.join(s.value for s in SolverName)} (default: analytic for a pose "
+        "target on an arm with a known decomposition, else ours), or with the extra [peers] "
+        f"{', '.join(s.value for s in PeerName)}",
+    )
+    ik.add_argument(
+        "--all",
+        action="store_true",
+        help="print every solution of every branch of the pose (analytic solver)",
+    )
+    ik.add_argument(
+        "--lock",
+        action="append",
+        type=_lock,
+        metavar="NAME=VALUE",
+        help="hold joint NAME at VALUE [rad] (analytic solver: one joint of a 7-joint arm)",
+    )
+    ik.add_argument("--seed", nargs="+", type=float, metavar="Q", help="starting joint values")
+    ik.add_argument("--tolerance", type=float, help="position tolerance [m] (solver default)")
+    ik.add_argument(
+        "--orientation-tolerance",
+        type=float,
+        help="orientation tolerance [rad] for pose targets (solver default)",
+    )
+    ik.add_argument("--max-iterations", type=int, help="iteration limit (solver default)")
+    ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
+    ik.add_argument("--json", action="store_true", help="print JSON instead of text")
+    ik.set_defaults(handler=cmd_ik, parser=ik)
+
+
+def _add_ik_target(ik: argparse.ArgumentParser) -> None:
+    """``ik``'s target: X Y Z with --quat or --rpy, or --batch FILE."""
     # Three positionals, not nargs=3 with a tuple metavar, which Python 3.11's --help rejects.
     # Each takes exactly one value but is not required, since --batch FILE replaces them
     # (cmd_ik says which are missing): nargs="?" would let Python 3.11's argparse match them,
@@ -102,35 +136,6 @@ def _add_ik(subcommands: Any) -> None:
         help="target orientation as roll, pitch, yaw [rad] about the fixed world axes x, y, z "
         "in that order, the rotation Rz(yaw) Ry(pitch) Rx(roll) (the URDF / ROS convention)",
     )
-    ik.add_argument(
-        "--solver",
-        help=f"one of {', '.join(s.value for s in SolverName)} (default: analytic for a pose "
-        "target on an arm with a known decomposition, else ours), or with the extra [peers] "
-        f"{', '.join(s.value for s in PeerName)}",
-    )
-    ik.add_argument(
-        "--all",
-        action="store_true",
-        help="print every solution of every branch of the pose (analytic solver)",
-    )
-    ik.add_argument(
-        "--lock",
-        action="append",
-        type=_lock,
-        metavar="NAME=VALUE",
-        help="hold joint NAME at VALUE [rad] (analytic solver: one joint of a 7-joint arm)",
-    )
-    ik.add_argument("--seed", nargs="+", type=float, metavar="Q", help="starting joint values")
-    ik.add_argument("--tolerance", type=float, help="position tolerance [m] (solver default)")
-    ik.add_argument(
-        "--orientation-tolerance",
-        type=float,
-        help="orientation tolerance [rad] for pose targets (solver default)",
-    )
-    ik.add_argument("--max-iterations", type=int, help="iteration limit (solver default)")
-    ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
-    ik.add_argument("--json", action="store_true", help="print JSON instead of text")
-    ik.set_defaults(handler=cmd_ik, parser=ik)
 
 
 def _lock(text: str) -> tuple[str, float]:

@@ -131,6 +131,7 @@ class OurSolver(JudgedSolver[float]):
             for rows in (3, 6)
         }
         self._lower_list, self._upper_list = spec.lower.tolist(), spec.upper.tolist()
+        self._gradient = np.zeros(spec.n_joints)  # J^T e of a step with joints on limits
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve from the seed; restart from random configurations if that attempt stalls."""
@@ -270,13 +271,8 @@ class OurSolver(JudgedSolver[float]):
             if cost_c < cost or done_c:
                 if not done_c:  # a rejected or final step needs no Jacobian
                     trial.jacobian_at_pose(angular=angular)
-                q, error, cost, done, at_limit = (
-                    candidate,
-                    error_c,
-                    cost_c,
-                    done_c,
-                    candidate_at_limit,
-                )
+                q, error, cost, done = candidate, error_c, cost_c, done_c
+                at_limit = candidate_at_limit
                 current, trial = trial, current
                 lam = max(lam * 0.1, _LAMBDA_MIN)
                 if adaptive:
@@ -320,23 +316,12 @@ class OurSolver(JudgedSolver[float]):
         With an ``anchor`` (continuity mode) the step also moves in the task's null space,
         toward the anchor and away from the joint limits.
         """
-        frozen = []
-        if at_limit is not None:
-            gradient_buffer = np.empty(q.shape[0])
-            mujoco.mju_mulMatTVec(gradient_buffer, jac, error)  # J^T e, without numpy's overhead
-            gradient = gradient_buffer.tolist()
-            # Frozen: on the lower limit with the step pointing down, or on the upper pointing up.
-            frozen = [
-                i
-                for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
-                if (side < 0 and g < 0) or (side > 0 and g >= 0)
-            ]
-            if frozen:
-                jac = jac.copy()
-                # A frozen joint's column contributes nothing to the step; set column by
-                # column (about 0.5 us) rather than by a list index (about 3 us).
-                for i in frozen:
-                    jac[:, i] = 0.0
+        frozen = [] if at_limit is None else self._frozen(jac, error, at_limit)
+        if frozen:
+            jac = jac.copy()
+            # A frozen joint's column adds nothing; by column: a list index costs 3 us.
+            for i in frozen:
+                jac[:, i] = 0.0
         secondary = None
         if anchor is not None:
             secondary = self.seed_gain * (anchor - q) + self.limit_gain * self.repulsion(q)
@@ -359,6 +344,19 @@ class OurSolver(JudgedSolver[float]):
         if peak > max_step:
             dq *= max_step / peak
         return dq
+
+    def _frozen(self, jac: np.ndarray, error: np.ndarray, at_limit: list[int]) -> list[int]:
+        """The joints on a limit that the step (J^T e, jac (rows, n), error (rows,)) pushes out.
+
+        On the lower limit with the step pointing down, or on the upper pointing up.
+        """
+        mujoco.mju_mulMatTVec(self._gradient, jac, error)  # without numpy's overhead
+        gradient = self._gradient.tolist()
+        return [
+            i
+            for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
+            if (side < 0 and g < 0) or (side > 0 and g >= 0)
+        ]
 
     def repulsion(self, q: np.ndarray) -> np.ndarray:
         """(n,) push from the joint limits: ``-u^3 / half`` with u = (q - centre) / half-range.
