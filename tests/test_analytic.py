@@ -30,6 +30,7 @@ from arm_kinematics_gate.ik.analytic import (
     branch_distance,
     configuration_distance,
 )
+from arm_kinematics_gate.ik.batch import hand_fk_agrees
 from arm_kinematics_gate.ik.decomposition import lockable_joints
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.task import load_task
@@ -268,6 +269,18 @@ def test_every_solution_of_a_batch_is_solve_all_s_pose_by_pose(arm: Arm, panda: 
             assert every.verdicts.converged[rows].tolist() == [s.converged for _, _, s in listed]
             errors = [s.position_error for _, _, s in listed]
             np.testing.assert_allclose(every.verdicts.position_error[rows], errors, atol=1e-12)
+
+
+def test_a_batch_is_judged_by_mujoco_where_the_hand_fk_is_not_shown_equal(
+    arm: Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Without the hand FK's agreement with MuJoCo the batch says it was judged by MuJoCo."""
+    monkeypatch.setattr("arm_kinematics_gate.ik.analytic.hand_fk_agrees", lambda arm: False)
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(4), 3))
+    solver = AnalyticSolver(arm)
+    assert solver.solve_many(poses).judged_by == "mujoco"
+    assert solver.solve_all_many(poses).judged_by == "mujoco"
+    assert hand_fk_agrees(arm)
 
 
 def test_a_batch_of_no_pose_or_a_bad_pose_is_answered_or_refused_by_row(arm: Arm) -> None:
