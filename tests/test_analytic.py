@@ -25,6 +25,7 @@ from arm_kinematics_gate.errors import (
 )
 from arm_kinematics_gate.ik import AnalyticSolver, SolverName, Target, evaluate, make_solver
 from arm_kinematics_gate.ik.analytic import (
+    BATCH_CHUNK,
     DUPLICATE_RAD,
     TWO_PI,
     branch_distance,
@@ -269,6 +270,17 @@ def test_every_solution_of_a_batch_is_solve_all_s_pose_by_pose(arm: Arm, panda: 
             assert every.verdicts.converged[rows].tolist() == [s.converged for _, _, s in listed]
             errors = [s.position_error for _, _, s in listed]
             np.testing.assert_allclose(every.verdicts.position_error[rows], errors, atol=1e-12)
+
+
+def test_a_batch_of_several_chunks_gives_solve_s_answer_at_the_chunk_edges(arm: Arm) -> None:
+    """2,100 poses are three chunks: the poses at their edges are solve's answers, in order."""
+    solver = AnalyticSolver(arm)
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(6), 2_100))
+    batch = solver.solve_many(poses)
+    assert len(batch) == 2_100
+    assert batch.converged.all()
+    for row in (0, BATCH_CHUNK - 1, BATCH_CHUNK, 2 * BATCH_CHUNK, 2_099):
+        np.testing.assert_array_equal(batch.q[row], solver.solve(poses[row]).q)
 
 
 def test_a_batch_is_judged_by_mujoco_where_the_hand_fk_is_not_shown_equal(

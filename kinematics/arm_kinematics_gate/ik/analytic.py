@@ -50,6 +50,7 @@ from arm_kinematics_gate.ik.batch import (
     Candidates,
     batch_poses,
     hand_fk_agrees,
+    joined,
     judge_rows,
     leading,
 )
@@ -70,6 +71,9 @@ _TURN_SQUARED = math.pi**2 - 1e-9
 # sqrt(eps) = 1.5e-8 rad apart (q5 = +-1.49e-8 at the CX4's wrist singularity); distinct
 # branches away from singularities are radians apart.
 DUPLICATE_RAD = 1e-6
+# solve_many solves a larger batch in chunks of this many poses: the cost per pose is least
+# there, while larger arrays (a 100,000-pose batch's are tens of MB) leave the caches.
+BATCH_CHUNK = 1_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -324,9 +328,10 @@ class AnalyticSolver(JudgedSolver[float]):
         *,
         fk: BatchFK = "hand",
     ) -> BatchResult:
-        """:meth:`solve` for a batch of poses: one EAIK call, then array operations only.
+        """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
 
-        Every pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
+        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each. Every
+        pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
         candidate is found by a segmented minimum over the batch and judged in one FK pass;
         the poses where it does not converge (few) are ranked fully, in one sort, and judged
         rank by rank, one FK pass per rank. The only Python loop over poses reads EAIK's
@@ -346,6 +351,21 @@ class AnalyticSolver(JudgedSolver[float]):
         start = self._start(seed)
         if fk == "hand" and not self._hand_agrees():
             fk = "mujoco"
+        if positions.shape[0] <= BATCH_CHUNK:
+            return self._solve_chunk(positions, rotations, start, fk)
+        return joined(
+            [
+                self._solve_chunk(
+                    positions[i : i + BATCH_CHUNK], rotations[i : i + BATCH_CHUNK], start, fk
+                )
+                for i in range(0, positions.shape[0], BATCH_CHUNK)
+            ]
+        )
+
+    def _solve_chunk(
+        self, positions: np.ndarray, rotations: np.ndarray, start: np.ndarray, fk: BatchFK
+    ) -> BatchResult:
+        """:meth:`solve_many` of positions (N, 3) [m] and rotations (N, 3, 3), validated."""
         theta, least_squares, owner = self._batch_outputs(positions, rotations)
         near, distance, outside = self._nearest(theta, start)
         if outside is None:

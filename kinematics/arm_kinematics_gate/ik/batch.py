@@ -113,6 +113,22 @@ class BatchSolutions:
     judged_by: BatchFK
 
 
+def joined(parts: Sequence[BatchResult]) -> BatchResult:
+    """The results of consecutive chunks of one batch (same solver and FK) as one."""
+    first = parts[0]
+    fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
+    arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
+    flags = np.concatenate([p.least_squares for p in parts])
+    return BatchResult(
+        **arrays,
+        least_squares=flags,
+        solver=first.solver,
+        tolerance=first.tolerance,
+        orientation_tolerance=first.orientation_tolerance,
+        judged_by=first.judged_by,
+    )
+
+
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Positions (N, 3) [m] and rotations (N, 3, 3) of a batch of pose targets.
 
