@@ -4,10 +4,10 @@ The file is a ``.npy`` array, (N, 3) positions, (N, 7) positions and quaternions
 MuJoCo's order, normalised) or (N, 4, 4) poses [m], or a CSV file of rows of 3 or 7 such
 numbers (a first line of column names and lines starting with ``#`` are skipped). Pose targets
 on an arm with a known decomposition go through the analytic solver's batch path
-(:meth:`~arm_kinematics_gate.ik.analytic.AnalyticSolver.solve_many`: one EAIK call, judged in
-array operations); any other solver solves the targets one by one. Every answer is judged by
-MuJoCo FK (the batch path: by the hand FK once it equals MuJoCo's on the arm, rows near a
-tolerance by MuJoCo; the output's first comment line says which).
+(:meth:`~arm_kinematics_gate.ik.analytic.AnalyticSolver.solve_many`: one EAIK call per 1,000
+poses, judged in array operations); any other solver solves the targets one by one. Every
+answer is judged by MuJoCo FK (the batch path: by the hand FK once it equals MuJoCo's on the
+arm, rows near a tolerance by MuJoCo; the output's first comment line says which).
 """
 
 from __future__ import annotations

@@ -68,8 +68,9 @@ BATCH_ROWS = [
 GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
 
 # The batch-size group: sizes, the rows, the poses' generator seed, and the poses one
-# benchmark solves at most over its rounds (at least one round): about 3 s of the closed
-# form and 10 s of ours at 1e5 poses (ours takes about 0.4 ms a pose).
+# benchmark solves at most over its rounds (at least one round): 3 rounds of the closed form
+# at 1e5 poses (about 3 s), one of ours (0.4-0.7 ms a pose: 40-70 s); the whole group takes
+# about 2-3 minutes on the shared 2-core machine.
 GROWTH_SIZES = (10, 100, 1_000, 10_000, 100_000)
 GROWTH_ROWS = (ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW + BATCHED_SUFFIX, "ours-pose")
 GROWTH_SEED = 20_261_218
