@@ -25,11 +25,13 @@ from arm_kinematics_gate.errors import (
 )
 from arm_kinematics_gate.ik import AnalyticSolver, SolverName, Target, evaluate, make_solver
 from arm_kinematics_gate.ik.analytic import (
+    BATCH_CHUNK,
     DUPLICATE_RAD,
     TWO_PI,
     branch_distance,
     configuration_distance,
 )
+from arm_kinematics_gate.ik.batch import hand_fk_agrees
 from arm_kinematics_gate.ik.decomposition import lockable_joints
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.task import load_task
@@ -211,17 +213,114 @@ def test_solve_returns_the_solution_nearest_the_seed_and_solve_many_agrees(arm: 
         assert single.converged == batch.converged
 
 
+def test_a_batch_judged_by_the_hand_fk_has_mujoco_s_answers_and_verdicts(
+    arm: Arm, panda: Arm
+) -> None:
+    """Poses as an array or as Targets, hand or MuJoCo FK: the same q and verdicts.
+
+    The hand FK's errors are MuJoCo's to the FKs' agreement (1e-12 m, 1e-12 rad: round-off);
+    a pose with no exact solution (out of reach) is answered, not converged, with the same
+    smallest error.
+    """
+    rng = np.random.default_rng(23)
+    for chain, lock in ((arm, None), (panda, {"joint7": 0.3})):
+        solver = AnalyticSolver(chain, lock=lock)
+        q = solver.with_lock(uniform_configs(chain.spec, rng, 40))
+        poses = chain.mujoco.forward(q)
+        poses[-1, :3, 3] = [2.0, 0.0, 0.5]  # out of reach
+        targets = [Target(p[:3, 3], p[:3, :3]) for p in poses]
+        by_hand, by_mujoco = solver.solve_many(poses), solver.solve_many(targets, fk="mujoco")
+        assert (by_hand.judged_by, by_mujoco.judged_by) == ("hand", "mujoco")
+        # Unreached, the best least-squares outputs can tie to round-off: either is the answer.
+        np.testing.assert_array_equal(by_hand.q[:-1], by_mujoco.q[:-1])
+        for field in ("converged", "within_bounds", "least_squares"):
+            np.testing.assert_array_equal(getattr(by_hand, field), getattr(by_mujoco, field))
+        assert by_hand.converged[:-1].all()
+        assert not by_hand.converged[-1]
+        np.testing.assert_allclose(by_hand.position_error, by_mujoco.position_error, atol=1e-12)
+        np.testing.assert_allclose(
+            by_hand.orientation_error, by_mujoco.orientation_error, atol=1e-12
+        )
+        assert [r.q.tolist() for r in by_hand] == by_hand.q.tolist()
+
+
+def test_every_solution_of_a_batch_is_solve_all_s_pose_by_pose(arm: Arm, panda: Arm) -> None:
+    """solve_all_many lists solve_all's solutions of each pose, in its order, same verdicts.
+
+    The batch holds an unreachable pose (least-squares outputs only) and two wrist-singular
+    ones (duplicate outputs, kept once; at q = 0 an exact least-squares one).
+    """
+    rng = np.random.default_rng(31)
+    for chain, lock in ((arm, None), (panda, {"joint7": 0.3})):
+        solver = AnalyticSolver(chain, lock=lock)
+        q = solver.with_lock(uniform_configs(chain.spec, rng, 20))
+        if lock is None:
+            q = np.vstack([q, [[0.3, -0.5, 0.0, 0.4, 0.0, 0.2], [0.0] * 6]])
+        poses = chain.mujoco.forward(q)
+        poses[0, :3, 3] = [2.0, 0.0, 0.5]
+        every = solver.solve_all_many(poses)
+        assert every.judged_by == "hand"
+        for i, pose in enumerate(poses):
+            alone = solver.solve_all(pose)
+            rows = every.pose == i
+            listed = [(b.index, b.least_squares, s) for b in alone.branches for s in b.solutions]
+            assert every.branch[rows].tolist() == [index for index, _, _ in listed]
+            assert every.least_squares[rows].tolist() == [ls for _, ls, _ in listed]
+            np.testing.assert_array_equal(every.q[rows], [s.q for _, _, s in listed])
+            assert every.verdicts.converged[rows].tolist() == [s.converged for _, _, s in listed]
+            errors = [s.position_error for _, _, s in listed]
+            np.testing.assert_allclose(every.verdicts.position_error[rows], errors, atol=1e-12)
+
+
+def test_a_batch_of_several_chunks_gives_solve_s_answer_at_the_chunk_edges(arm: Arm) -> None:
+    """2,100 poses are three chunks: the poses at their edges are solve's answers, in order."""
+    solver = AnalyticSolver(arm)
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(6), 2_100))
+    batch = solver.solve_many(poses)
+    assert len(batch) == 2_100
+    assert batch.converged.all()
+    for row in (0, BATCH_CHUNK - 1, BATCH_CHUNK, 2 * BATCH_CHUNK, 2_099):
+        np.testing.assert_array_equal(batch.q[row], solver.solve(poses[row]).q)
+
+
+def test_a_batch_is_judged_by_mujoco_where_the_hand_fk_is_not_shown_equal(
+    arm: Arm, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Without the hand FK's agreement with MuJoCo the batch says it was judged by MuJoCo."""
+    monkeypatch.setattr("arm_kinematics_gate.ik.analytic.hand_fk_agrees", lambda arm: False)
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(4), 3))
+    solver = AnalyticSolver(arm)
+    assert solver.solve_many(poses).judged_by == "mujoco"
+    assert solver.solve_all_many(poses).judged_by == "mujoco"
+    assert hand_fk_agrees(arm)
+
+
+def test_a_batch_of_no_pose_or_a_bad_pose_is_answered_or_refused_by_row(arm: Arm) -> None:
+    """An empty batch is an empty result; a bad row raises TargetError naming its index."""
+    solver = AnalyticSolver(arm)
+    assert len(solver.solve_many(np.zeros((0, 4, 4)))) == 0
+    poses = arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(2), 3))
+    poses[1, :3, :3] *= 1.01
+    with pytest.raises(TargetError, match="rotation is not a proper rotation"):
+        solver.solve_many(poses)
+    with pytest.raises(TargetError, match=r"\(N, 4, 4\)"):
+        solver.solve_many(np.zeros((3, 3)))
+    with pytest.raises(TargetError, match="pose 0 of the batch has no orientation"):
+        solver.solve_many([Target(np.zeros(3))])
+
+
 def assert_solve_is_the_full_order(
     solver: AnalyticSolver, targets: list[Target], seeds: list[np.ndarray | None]
 ) -> None:
     """Assert solve's fast path gives solve_many's answer, with evaluate's judgement.
 
-    solve_many ranks every candidate and judges with evaluate_many; solve's own judgement
+    solve_many ranks every candidate and judges by MuJoCo FK in numpy; solve's own judgement
     sums the same squares in MuJoCo's C, so its errors agree to a few ulp (rel 1e-14).
     """
     for target in targets:
         for seed in seeds:
-            fast, (full,) = solver.solve(target, seed), solver.solve_many([target], seed)
+            fast = solver.solve(target, seed)
+            (full,) = solver.solve_many([target], seed, fk="mujoco")
             np.testing.assert_array_equal(fast.q, full.q)
             judged = evaluate(
                 solver.arm,

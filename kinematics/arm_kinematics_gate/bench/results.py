@@ -59,6 +59,9 @@ class BenchRow:
         data: (rounds,) time per unit of each round [s], empty when the run kept no rounds.
         reference: kernel name -> times of the reference kernel just before and after the
             row [s] (whole kernel runs, not per unit); empty for runs made without it.
+        peak_rss_mb: the process's peak resident set size over the rounds [MB], where
+            recorded (the batch-size group's largest batches), and ``rss_before_mb`` the
+            resident size when they started [MB].
     """
 
     group: str
@@ -80,6 +83,8 @@ class BenchRow:
     series: str = ""
     data: tuple[float, ...] = ()
     reference: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    peak_rss_mb: float | None = None
+    rss_before_mb: float | None = None
 
     @property
     def key(self) -> str:
@@ -238,4 +243,6 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         series=str(extra.get("series") or extra.get("row", bench["name"])),
         data=tuple(float(t) / units for t in stats.get("data", ())),
         reference={str(k): tuple(float(t) for t in v) for k, v in reference.items()},
+        peak_rss_mb=optional("peak_rss_mb"),
+        rss_before_mb=optional("rss_before_mb"),
     )

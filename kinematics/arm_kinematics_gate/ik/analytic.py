@@ -43,6 +43,17 @@ import numpy.typing as npt
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import SolverParameterError
 from arm_kinematics_gate.ik.base import JudgedSolver, checked_seed, default_seed, required_rotation
+from arm_kinematics_gate.ik.batch import (
+    BatchFK,
+    BatchResult,
+    BatchSolutions,
+    Candidates,
+    batch_poses,
+    hand_fk_agrees,
+    joined,
+    judge_rows,
+    leading,
+)
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult
@@ -60,6 +71,9 @@ _TURN_SQUARED = math.pi**2 - 1e-9
 # sqrt(eps) = 1.5e-8 rad apart (q5 = +-1.49e-8 at the CX4's wrist singularity); distinct
 # branches away from singularities are radians apart.
 DUPLICATE_RAD = 1e-6
+# solve_many solves a larger batch in chunks of this many poses: the cost per pose is least
+# there, while larger arrays (a 100,000-pose batch's are tens of MB) leave the caches.
+BATCH_CHUNK = 1_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,6 +231,7 @@ class AnalyticSolver(JudgedSolver[float]):
         self._fk = arm.mujoco.linearisation()
         self._difference = np.zeros(9)
         self._pose = np.eye(4)
+        self._hand_fk: bool | None = None  # whether the hand FK may judge batches, once known
 
     def with_lock(self, q: npt.ArrayLike) -> np.ndarray:
         """q (n,) or (N, n) [rad] with the locked joints set to their values (a copy)."""
@@ -307,54 +322,92 @@ class AnalyticSolver(JudgedSolver[float]):
         return self._first_converged(goal, near, least_squares, order, start)
 
     def solve_many(
-        self, targets: Sequence[Target] | npt.ArrayLike, seed: npt.ArrayLike | None = None
-    ) -> tuple[IKResult, ...]:
-        """:meth:`solve` for a batch of poses: one EAIK call, one MuJoCo pass, vectorised.
+        self,
+        targets: Sequence[Target] | npt.ArrayLike,
+        seed: npt.ArrayLike | None = None,
+        *,
+        fk: BatchFK = "hand",
+    ) -> BatchResult:
+        """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
+
+        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each. Every
+        pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
+        candidate is found by a segmented minimum over the batch and judged in one FK pass;
+        the poses where it does not converge (few) are ranked fully, in one sort, and judged
+        rank by rank, one FK pass per rank. The only Python loop over poses reads EAIK's
+        output objects.
 
         Args:
-            targets: Targets with rotations, or (N, 4, 4) poses [m]. Targets built once are
-                the fast input: a (4, 4) matrix is validated as a new Target each call.
+            targets: Targets with rotations, or (N, 4, 4) poses [m].
             seed: (n,) joint values every solution should be near; None for the default seed.
+            fk: the FK that judges: ``"hand"`` (the vectorised hand FK, used once shown equal
+                to MuJoCo's on the arm; else MuJoCo's) or ``"mujoco"``. The result's
+                ``judged_by`` says which.
+
+        Returns:
+            One row per pose, in order; :meth:`solve`'s answer to each.
         """
-        goals = [Target.parse(t) for t in _rows(targets)]
-        if not goals:
-            return ()
+        positions, rotations = batch_poses(targets)
         start = self._start(seed)
-        poses = _posed(
-            np.tile(np.eye(4), (len(goals), 1, 1)),
-            [required_rotation(self.name, goal) for goal in goals],
-            [goal.position for goal in goals],
+        if fk == "hand" and not self._hand_agrees():
+            fk = "mujoco"
+        if positions.shape[0] <= BATCH_CHUNK:
+            return self._solve_chunk(positions, rotations, start, fk)
+        return joined(
+            [
+                self._solve_chunk(
+                    positions[i : i + BATCH_CHUNK], rotations[i : i + BATCH_CHUNK], start, fk
+                )
+                for i in range(0, positions.shape[0], BATCH_CHUNK)
+            ]
         )
-        outputs = self.robot.calculate_IK_batched(list(poses), 1)
-        flags = [o.is_LS for o in outputs]
-        owner = np.repeat(np.arange(len(goals)), [len(f) for f in flags])
-        theta, least_squares = self._outputs(
-            self._signed(
-                np.concatenate([o.Q.reshape(-1, self._reference.shape[0]) for o in outputs])
-            ),
-            np.concatenate(flags),
-        )
-        theta, least_squares, owner = _finite(theta, least_squares, owner)
-        near, order = self._ranked(theta, least_squares, start, owner)
-        # Each pose's candidates are a run of ``order``; its first candidates are judged in
-        # one batch, the rest only where the first does not converge.
-        ranked_owner = owner[order]
-        bounds = np.flatnonzero(np.r_[True, ranked_owner[1:] != ranked_owner[:-1], True])
-        firsts = order[bounds[:-1]]
-        owners = ranked_owner[bounds[:-1]]
-        results: list[IKResult | None] = [None] * len(goals)
-        judged = self.judge.evaluate_many(
-            [goals[i] for i in owners], near[firsts], exact=~least_squares[firsts]
-        )
-        for i, begin, end, result in zip(owners, bounds[:-1], bounds[1:], judged, strict=True):
-            if not result.converged:
-                rest = order[begin + 1 : end]
-                result = self._first_converged(goals[i], near, least_squares, rest, start, result)
-            results[i] = result
-        return tuple(
-            self._unsolved(g, start) if r is None else r
-            for g, r in zip(goals, results, strict=True)
-        )
+
+    def _solve_chunk(
+        self, positions: np.ndarray, rotations: np.ndarray, start: np.ndarray, fk: BatchFK
+    ) -> BatchResult:
+        """:meth:`solve_many` of positions (N, 3) [m] and rotations (N, 3, 3), validated."""
+        theta, least_squares, owner = self._batch_outputs(positions, rotations)
+        near, distance, outside = self._nearest(theta, start)
+        if outside is None:
+            outside = np.zeros(near.shape[0], dtype=bool)
+        candidates = Candidates(self.judge, fk, positions, rotations, near, least_squares, owner)
+        # Usually each pose's first candidate converges: one FK pass decides the batch.
+        pending = candidates.judge(leading(distance, outside, least_squares, owner))
+        if pending.size:  # the rest in solve's full order, rank by rank
+            rows = np.flatnonzero(np.isin(owner, pending))
+            keys = (distance[rows], outside[rows], least_squares[rows], owner[rows])
+            candidates.judge_in_order(rows[np.lexsort(keys)])
+        return candidates.result(start)
+
+    def _hand_agrees(self) -> bool:
+        """Whether the hand FK may judge this arm's batches (checked once per solver)."""
+        if self._hand_fk is None:
+            self._hand_fk = hand_fk_agrees(self.arm)
+        return self._hand_fk
+
+    def _batch_outputs(
+        self, positions: np.ndarray, rotations: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One batched EAIK call: its finite outputs, their flags and their poses.
+
+        Returns:
+            (k, n) EAIK's angles in the joints' senses (reversed axes negated) [rad], (k,)
+            least-squares flags and (k,) the pose of each, grouped in batch order.
+        """
+        n = self._reference.shape[0]
+        if not positions.shape[0]:
+            return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
+        poses = _posed(np.tile(np.eye(4), (positions.shape[0], 1, 1)), rotations, positions)
+        solutions = self.robot.calculate_IK_batched(poses, 1)
+        flags = [solution.is_LS for solution in solutions]
+        angles = [solution.Q for solution in solutions]
+        try:  # each a (k, n) array: one concatenation (a reshape each costs 0.3 us a pose)
+            stacked = np.concatenate(angles)
+        except ValueError:  # some (0,) or flat
+            stacked = np.concatenate([a.reshape(-1, n) for a in angles])
+        owner = np.repeat(np.arange(len(flags)), np.fromiter(map(len, flags), int, len(flags)))
+        theta, least_squares = self._outputs(self._signed(stacked), np.concatenate(flags))
+        return _finite(theta, least_squares, owner)  # type: ignore[return-value]  # three arrays
 
     def solve_all(self, target: Target | npt.ArrayLike) -> PoseSolutions:
         """Every solution of a pose: each branch's in-range representatives, judged.
@@ -380,6 +433,67 @@ class AnalyticSolver(JudgedSolver[float]):
         )
         return PoseSolutions(goal, self.family, branches)
 
+    def solve_all_many(
+        self, targets: Sequence[Target] | npt.ArrayLike, *, fk: BatchFK = "hand"
+    ) -> BatchSolutions:
+        """:meth:`solve_all` for a batch of poses: one EAIK call, then array operations only.
+
+        Each pose's distinct branches (exact first; outputs within :data:`DUPLICATE_RAD` one
+        branch, as :meth:`branches` keeps them) and every branch's in-range representatives,
+        all judged in one FK pass, in :meth:`solve_all`'s order. The loops run over the ranks
+        of a pose's outputs and over the joints, never over poses or branches.
+
+        Args:
+            targets: Targets with rotations, or (N, 4, 4) poses [m].
+            fk: the FK that judges, as for :meth:`solve_many`.
+        """
+        positions, rotations = batch_poses(targets)
+        if fk == "hand" and not self._hand_agrees():
+            fk = "mujoco"
+        theta, least_squares, owner = self._batch_outputs(positions, rotations)
+        q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
+        order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
+        q, least_squares, owner = q[order], least_squares[order], owner[order]
+        kept = _distinct(q, owner)
+        q, least_squares, owner = q[kept], least_squares[kept], owner[kept]
+        branch = np.arange(owner.size) - np.searchsorted(owner, owner)
+        rows, solutions = self._representatives_many(q)
+        verdicts = judge_rows(
+            self.judge,
+            fk,
+            solutions,
+            positions[owner[rows]],
+            rotations[owner[rows]],
+            ~least_squares[rows],
+        )
+        return BatchSolutions(
+            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, fk
+        )
+
+    def _representatives_many(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_representatives` of every branch q (b, n): their branch rows (m,), (m, n).
+
+        Per joint, the turns that bring a branch into the range, ``ceil((lower - q) / 2 pi)``
+        up to ``floor((upper - q) / 2 pi)``; the combinations in ``itertools.product``'s
+        order, as :meth:`_representatives` lists them; a branch with a joint no turn brings
+        into range is itself, once.
+        """
+        limited = np.isfinite(self._lower) & np.isfinite(self._upper)
+        limited[self._locked] = False
+        lower = np.where(limited, self._lower, 0.0)
+        upper = np.where(limited, self._upper, 0.0)
+        first = np.where(limited, np.ceil((lower - q) / TWO_PI), 0.0)
+        counts = np.where(limited, np.floor((upper - q) / TWO_PI) - first + 1, 1).astype(int)
+        alone = (counts <= 0).any(axis=1)
+        counts[alone] = 1
+        first[alone] = 0.0
+        widest = counts.max(axis=0, initial=1)
+        offsets = np.array(list(itertools.product(*(range(w) for w in widest))), dtype=int)
+        valid = (offsets[None, :, :] < counts[:, None, :]).all(axis=2)  # (b, combinations)
+        rows, combination = np.nonzero(valid)
+        turns = first[rows] + offsets[combination]
+        return rows, q[rows] + TWO_PI * turns
+
     def _outputs(self, theta: npt.ArrayLike, is_ls: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's angles as a (k, n) array [rad], and its least-squares flags as (k,)."""
         n = self._reference.shape[0]
@@ -399,11 +513,7 @@ class AnalyticSolver(JudgedSolver[float]):
         return theta if self._signs is None else theta * self._signs
 
     def _ranked(
-        self,
-        theta: np.ndarray,
-        least_squares: np.ndarray,
-        start: np.ndarray,
-        owner: np.ndarray | None = None,
+        self, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """Each output's representative nearest ``start``, and the order to judge them in.
 
@@ -411,17 +521,15 @@ class AnalyticSolver(JudgedSolver[float]):
             theta: (k, n) finite EAIK outputs [rad].
             least_squares: (k,) their flags.
             start: (n,) the seed.
-            owner: (k,) the pose each output belongs to, for a batch (grouped first).
 
         Returns:
-            (k, n) representatives and the (k,) order: by pose, exact before least-squares,
-            inside the limits before outside, nearest first.
+            (k, n) representatives and the (k,) order: exact before least-squares, inside
+            the limits before outside, nearest first (:meth:`solve_many` keeps this order).
         """
         near, distance, outside = self._nearest(theta, start)
         if outside is None:
             outside = np.zeros(near.shape[0], dtype=bool)
-        keys = (distance, outside, least_squares)
-        return near, np.lexsort(keys if owner is None else (*keys, owner))
+        return near, np.lexsort((distance, outside, least_squares))
 
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each output moved by whole turns to within pi of the seed, joint by joint.
@@ -671,3 +779,26 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
     return {name: checked[name] for name in names if name in checked}
+
+
+def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
+    """(k,) whether each output of q (k, n), grouped by pose, is a branch of its own.
+
+    An output is kept unless an earlier kept output of its pose lies within
+    :data:`DUPLICATE_RAD` of it (:meth:`AnalyticSolver.branches`' rule), decided rank by rank
+    over the whole batch.
+    """
+    if not owner.size:
+        return np.zeros(0, dtype=bool)
+    begins = np.searchsorted(owner, owner)  # each output's pose's first row
+    rank = np.arange(owner.size) - begins
+    kept = np.zeros(owner.size, dtype=bool)
+    for position in range(int(rank.max()) + 1):
+        rows = np.flatnonzero(rank == position)
+        duplicate = np.zeros(rows.size, dtype=bool)
+        for earlier in range(position):
+            other = begins[rows] + earlier
+            near = branch_distance(q[rows], q[other]) <= DUPLICATE_RAD
+            duplicate |= kept[other] & near
+        kept[rows] = ~duplicate
+    return kept

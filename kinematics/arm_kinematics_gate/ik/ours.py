@@ -57,6 +57,16 @@ _RESTART_METRE_PER_RAD = 0.1
 # its steps follow a path.
 _MAX_STEP = 0.5
 _MAX_STEP_POSITION = 1.0
+# Pose targets adapt that bound as a trust region: it starts at _MAX_STEP, grows by
+# _STEP_GROWTH per accepted step up to _MAX_STEP_POSE and shrinks to _STEP_SHRINK times the
+# rejected step. From the zero seed at the CX4's PICK and PLACE poses (a wrist near its
+# singularity: the Gauss-Newton step is long and clamped) this takes 11 and 14 iterations
+# against 18 and 29 with the fixed 0.5 rad (growing lam tenfold alone leaves a clamped step
+# its length); on 300 FK-sampled poses 18.3 against 21.6 on average. Position targets keep
+# their fixed bound: shrinking it took 26 iterations at PLACE against 14.
+_MAX_STEP_POSE = 1.0
+_STEP_GROWTH = 1.5
+_STEP_SHRINK = 0.5
 
 
 class OurSolver(JudgedSolver[float]):
@@ -121,6 +131,7 @@ class OurSolver(JudgedSolver[float]):
             for rows in (3, 6)
         }
         self._lower_list, self._upper_list = spec.lower.tolist(), spec.upper.tolist()
+        self._gradient = np.zeros(spec.n_joints)  # J^T e of a step with joints on limits
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """Solve from the seed; restart from random configurations if that attempt stalls."""
@@ -241,6 +252,7 @@ class OurSolver(JudgedSolver[float]):
             current.jacobian_at_pose(angular=angular)
         lam = 1e-3 * cost + _LAMBDA_MIN
         max_step = _MAX_STEP if angular or self.continuity else _MAX_STEP_POSITION
+        adaptive = angular and not self.continuity  # the bound is a trust region
         secondary = self.continuity
         history = [cost]
         for used in range(1, self.max_iterations + 1):
@@ -259,15 +271,12 @@ class OurSolver(JudgedSolver[float]):
             if cost_c < cost or done_c:
                 if not done_c:  # a rejected or final step needs no Jacobian
                     trial.jacobian_at_pose(angular=angular)
-                q, error, cost, done, at_limit = (
-                    candidate,
-                    error_c,
-                    cost_c,
-                    done_c,
-                    candidate_at_limit,
-                )
+                q, error, cost, done = candidate, error_c, cost_c, done_c
+                at_limit = candidate_at_limit
                 current, trial = trial, current
                 lam = max(lam * 0.1, _LAMBDA_MIN)
+                if adaptive:
+                    max_step = min(max_step * _STEP_GROWTH, _MAX_STEP_POSE)
                 secondary = self.continuity
                 history.append(cost)
             elif secondary:
@@ -276,6 +285,8 @@ class OurSolver(JudgedSolver[float]):
                 secondary = False
             else:
                 lam *= 10.0
+                if adaptive:
+                    max_step = _STEP_SHRINK * max(map(abs, dq.tolist()))
                 if lam > _LAMBDA_MAX:
                     return q, cost, used, False
         return q, cost, self.max_iterations, done
@@ -305,18 +316,12 @@ class OurSolver(JudgedSolver[float]):
         With an ``anchor`` (continuity mode) the step also moves in the task's null space,
         toward the anchor and away from the joint limits.
         """
-        frozen = []
-        if at_limit is not None:
-            gradient = (error @ jac).tolist()
-            # Frozen: on the lower limit with the step pointing down, or on the upper pointing up.
-            frozen = [
-                i
-                for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
-                if (side < 0 and g < 0) or (side > 0 and g >= 0)
-            ]
-            if frozen:
-                jac = jac.copy()
-                jac[:, frozen] = 0.0  # a frozen joint's column contributes nothing to the step
+        frozen = [] if at_limit is None else self._frozen(jac, error, at_limit)
+        if frozen:
+            jac = jac.copy()
+            # A frozen joint's column adds nothing; by column: a list index costs 3 us.
+            for i in frozen:
+                jac[:, i] = 0.0
         secondary = None
         if anchor is not None:
             secondary = self.seed_gain * (anchor - q) + self.limit_gain * self.repulsion(q)
@@ -339,6 +344,19 @@ class OurSolver(JudgedSolver[float]):
         if peak > max_step:
             dq *= max_step / peak
         return dq
+
+    def _frozen(self, jac: np.ndarray, error: np.ndarray, at_limit: list[int]) -> list[int]:
+        """The joints on a limit that the step (J^T e, jac (rows, n), error (rows,)) pushes out.
+
+        On the lower limit with the step pointing down, or on the upper pointing up.
+        """
+        mujoco.mju_mulMatTVec(self._gradient, jac, error)  # without numpy's overhead
+        gradient = self._gradient.tolist()
+        return [
+            i
+            for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
+            if (side < 0 and g < 0) or (side > 0 and g >= 0)
+        ]
 
     def repulsion(self, q: np.ndarray) -> np.ndarray:
         """(n,) push from the joint limits: ``-u^3 / half`` with u = (q - centre) / half-range.

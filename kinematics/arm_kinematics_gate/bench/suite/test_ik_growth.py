@@ -1,62 +1,107 @@
-"""Throughput and growth: a batch of 1,000 FK-sampled targets, and time against the tolerance.
+"""Throughput and growth: 1,000 FK-sampled targets, time against tolerance and batch size.
 
-The batch group solves 1,000 position targets per round from the zero seed; its time per
-target is a solver's throughput on a workload larger than the sampled set, rare hard targets
-included. The tolerance group solves the sampled position set at each tolerance of
-:data:`~arm_kinematics_gate.bench.suite.cases.TOLERANCES` (1e-6 to 1e-12 m), one row per solver and
-tolerance, for the report's growth table and chart. Both run a fixed number of rounds
-(:func:`~arm_kinematics_gate.bench.suite.cases.set_rounds`); disabled (the default ``pytest``), they
-check each row's code path on a few targets only.
+The batch group solves 1,000 position targets per round from the zero seed (the pose rows:
+the same configurations' poses); its time per target is a solver's throughput on a workload
+larger than the sampled set, rare hard targets included. The tolerance group solves the
+sampled position set at each tolerance of
+:data:`~arm_kinematics_gate.bench.suite.cases.TOLERANCES` (1e-6 to 1e-12 m), one row per solver
+and tolerance, for the report's growth table and chart. The batch-size group solves batches of
+:data:`GROWTH_SIZES` FK-sampled poses with the batched closed form, the bare batched EAIK call
+and ours (one solve per pose), and records the peak RSS of one call at the largest size. All
+run a fixed number of rounds (:func:`~arm_kinematics_gate.bench.suite.cases.set_rounds`);
+disabled (the default ``pytest``), they check each row's code path on a few targets only.
 """
 
 from __future__ import annotations
 
-from typing import Literal
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import Group, ik_extra_info, tolerance_row
+from arm_kinematics_gate.bench.schema import (
+    ANALYTIC_ROW,
+    BATCHED_SUFFIX,
+    EAIK_ROW,
+    POSE_SUFFIX,
+    Group,
+    ik_extra_info,
+    size_row,
+    tolerance_row,
+)
 from arm_kinematics_gate.bench.suite.cases import (
+    SMOKE_COUNT,
     TOLERANCES,
     assert_ours_solves_all,
     bench_solver,
+    best_output,
     set_rounds,
     smoke_trimmed,
+    solve_all,
     solve_rounds,
 )
-from arm_kinematics_gate.ik import PeerName, Target
+from arm_kinematics_gate.checks.solvers import analytic_or_skip
+from arm_kinematics_gate.ik import AnalyticSolver, IKResult, PeerName, Target
+from arm_kinematics_gate.model.sampling import uniform_configs
 
 PEERS = {s.value for s in PeerName}
 
 # ikpy and the chapter's DLS are measured as baselines (the group's speed-ups divide ikpy's
 # time), the peers beside them: how many targets each solves is the success column, never a
 # failure; ours must solve the whole batch. Every answer of ours and the baselines stays inside
-# the limits (they clip); a peer's counts as solved only inside them.
-BATCH_SOLVERS = ["ikpy", "dls-mujoco", "ours", "pinocchio", "mink"]
+# the limits (they clip); a peer's counts as solved only inside them. (solver, row): the pose
+# rows solve the same configurations' poses: ikpy's full-pose IK (the closed form's reference),
+# ours and pinocchio's CLIK (mink's QP, about 28 ms a pose, is measured on the sampled poses
+# only).
+BATCH_ROWS = [
+    *((solver, solver) for solver in ("ikpy", "dls-mujoco", "ours", "pinocchio", "mink")),
+    ("ikpy-pose", "ikpy-pose"),
+    ("ours", "ours-pose"),
+    ("pinocchio", "pinocchio-pose"),
+]
 # At each tolerance: ours and the numeric peers, with the tolerance as their only parameter.
 GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
 
+# The batch-size group: sizes, the rows, the poses' generator seed, and the poses one
+# benchmark solves at most over its rounds (at least one round): 3 rounds of the closed form
+# at 1e5 poses (about 3 s), one of ours (0.4-0.7 ms a pose: 40-70 s); the whole group takes
+# about 2-3 minutes on the shared 2-core machine.
+GROWTH_SIZES = (10, 100, 1_000, 10_000, 100_000)
+GROWTH_ROWS = (ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW + BATCHED_SUFFIX, "ours-pose")
+GROWTH_SEED = 20_261_218
+GROWTH_BUDGET = {"ours-pose": 20_000}
+CLOSED_FORM_BUDGET = 300_000
+# Linux's per-process peak resident set size, and the file whose "5" resets it to the current
+# size (since Linux 4.0): the peak of one benchmark, not of the run so far.
+_STATUS = Path("/proc/self/status")
+_CLEAR_REFS = Path("/proc/self/clear_refs")
 
-@pytest.mark.parametrize("solver", BATCH_SOLVERS)
+
+@pytest.mark.parametrize(("solver", "row"), BATCH_ROWS, ids=[row for _, row in BATCH_ROWS])
 def test_batch_throughput(
     benchmark: BenchmarkFixture,
     pytestconfig: pytest.Config,
     arm: Arm,
     zero_seed: np.ndarray,
     batch_targets: list[Target],
+    batch_pose_targets: list[Target],
     solver: str,
+    row: str,
 ) -> None:
     """Each solver over the 1,000-target batch, inside the limits; ours solves every target."""
     benchmark.group = Group.IK_BATCH.value
     ik = bench_solver(solver, arm)
-    targets = smoke_trimmed(benchmark, batch_targets)
-    # ikpy takes about 25 ms a target: one round of the batch is its whole measurement.
-    rounds = 1 if solver == "ikpy" else set_rounds(pytestconfig, share=10)
+    pose = row.endswith(POSE_SUFFIX)
+    targets = smoke_trimmed(benchmark, batch_pose_targets if pose else batch_targets)
+    # ikpy takes about 25 ms a target, 9 ms a pose: one round of the batch is its measurement.
+    rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=10)
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(solver, results))
+    benchmark.extra_info.update(ik_extra_info(row, results))
     assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
     assert_ours_solves_all(solver, results)
 
@@ -82,3 +127,85 @@ def test_time_against_tolerance(
     )
     assert all(r.position_error <= tolerance for r in results if r.converged)
     assert_ours_solves_all(solver, results)
+
+
+def growth_poses(arm: Arm, count: int) -> np.ndarray:
+    """(count, 4, 4) MuJoCo FK poses of uniform configurations: a prefix of one fixed stream."""
+    return arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(GROWTH_SEED), count))
+
+
+def peak_rss_mb() -> float | None:
+    """The process's peak resident set size [MB] since the last reset, or None off Linux."""
+    if sys.platform != "linux":
+        return None
+    for line in _STATUS.read_text(encoding="ascii").splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024  # kB
+    return None
+
+
+def reset_peak_rss() -> float | None:
+    """Reset the peak RSS to the current RSS [MB], returned (None where it cannot be reset)."""
+    try:
+        _CLEAR_REFS.write_text("5", encoding="ascii")
+    except OSError:
+        return None
+    return peak_rss_mb()
+
+
+def growth_call(
+    row: str, solver: AnalyticSolver, poses: np.ndarray, seed: np.ndarray
+) -> tuple[Callable[..., Any], tuple[Any, ...], Callable[[Any], Sequence[IKResult]]]:
+    """The timed call of a row on a batch, its arguments, and its answers judged (untimed)."""
+    if row == ANALYTIC_ROW + BATCHED_SUFFIX:
+        return solver.solve_many, (poses, seed), list
+    targets = [Target(p[:3, 3], p[:3, :3]) for p in poses]
+    if row == EAIK_ROW + BATCHED_SUFFIX:
+        bare = [solver.eaik_pose(t) for t in targets]
+
+        def judged(outputs: Any) -> Sequence[IKResult]:
+            return [best_output(solver, t, o) for t, o in zip(targets, outputs, strict=True)]
+
+        return solver.robot.calculate_IK_batched, (bare, 1), judged
+    ours = bench_solver("ours", solver.arm)
+    return solve_all, (ours, targets, seed), list
+
+
+@pytest.mark.parametrize("size", GROWTH_SIZES, ids=lambda size: f"{size}")
+@pytest.mark.parametrize("row", GROWTH_ROWS)
+def test_time_per_pose_against_the_batch_size(
+    row: str,
+    size: int,
+    arm: Arm,
+    zero_seed: np.ndarray,
+    benchmark: BenchmarkFixture,
+    pytestconfig: pytest.Config,
+) -> None:
+    """Each row over a batch of ``size`` poses; at the largest, the peak RSS of its rounds.
+
+    The analytic row solves every pose, inside the limits, to 1e-9 m and 1e-9 rad; the bare
+    call's best output reaches each pose (its success column is the limits'); ours' success
+    is its column (it misses about 5 in 100,000 poses after its 200 restarts), every answer
+    it calls converged within the tolerances and the limits.
+    """
+    benchmark.group = Group.IK_GROWTH.value
+    solver = analytic_or_skip(arm)
+    count = min(size, SMOKE_COUNT) if benchmark.disabled else size
+    function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
+    budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
+    rounds = max(1, min(set_rounds(pytestconfig), budget // size))
+    before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
+    outputs = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
+        function, args, rounds=rounds
+    )
+    peak = None if before is None else peak_rss_mb()
+    results = judged(outputs)
+    extra = ik_extra_info(size_row(row, size), results, series=row)
+    benchmark.extra_info.update(extra, peak_rss_mb=peak, rss_before_mb=before)
+    assert len(results) == count
+    reached = [r for r in results if r.converged or row.startswith(EAIK_ROW)]
+    assert max(r.position_error for r in reached) <= solver.tolerance
+    assert max(r.orientation_error or 0.0 for r in reached) <= solver.orientation_tolerance
+    assert all(r.within_bounds for r in results if r.converged)
+    if row.startswith(ANALYTIC_ROW):
+        assert len(reached) == count

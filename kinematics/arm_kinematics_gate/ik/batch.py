@@ -1,0 +1,404 @@
+"""Batches of pose targets and their results as arrays: validated, judged, read row by row.
+
+A batch of N poses is validated in a few numpy calls (building a
+:class:`~arm_kinematics_gate.ik.target.Target` per pose costs more than its closed-form solve),
+judged in FK passes over whole arrays and returned as one :class:`BatchResult` of (N, ...)
+arrays; ``result[i]`` is row i as an :class:`~arm_kinematics_gate.ik.result.IKResult`.
+
+The judge's FK is MuJoCo's (a Python loop over ``mj_kinematics``, about 5 us a pose) or the
+vectorised hand FK (about 1.5 us a pose). The hand FK is used only once it has been shown equal
+to MuJoCo's on the arm, to :data:`~arm_kinematics_gate.fk.tolerance.FK_POSITION_M` and
+:data:`~arm_kinematics_gate.fk.tolerance.FK_ROTATION_RAD` (:func:`hand_fk_agrees`, the shipped
+three-way FK check's comparison on a sample); a row whose error lies within that agreement of a
+tolerance is judged again by MuJoCo, so that every verdict is MuJoCo's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.errors import TargetError
+from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
+from arm_kinematics_gate.ik.names import AnyName
+from arm_kinematics_gate.ik.result import IKResult, Judge, inside_limits
+from arm_kinematics_gate.ik.target import MAX_DISTANCE, Target
+from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.transforms import rotation_angle
+
+# The FK a batch is judged with.
+BatchFK = Literal["hand", "mujoco"]
+# Configurations on which the hand FK must equal MuJoCo's before it judges a batch, and the
+# seed of their generator.
+AGREEMENT_SAMPLES = 64
+_AGREEMENT_SEED = 20_261_218
+# A rotation is proper to this (Target's own test: R R^T = I elementwise, det R > 0).
+_ORTHONORMAL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class BatchResult:
+    """One result per pose of a batch, as arrays.
+
+    Attributes:
+        q: (N, n) joint values found [rad].
+        converged: (N,) inside the limits, exact and within both tolerances.
+        position_error: (N,) distance from q's FK position to the target [m].
+        orientation_error: (N,) angle from q's FK orientation to the target's [rad].
+        within_bounds: (N,) q is inside every joint range (up to 1e-9).
+        least_squares: (N,) q is a least-squares approximation (never converged), or the
+            seed where the pose had no output at all.
+        solver: the solver's name.
+        tolerance: position tolerance [m].
+        orientation_tolerance: orientation tolerance [rad].
+        judged_by: the FK the errors were computed with (``"hand"``: the hand FK shown equal
+            to MuJoCo's on this arm, rows near a tolerance judged again by MuJoCo).
+    """
+
+    q: np.ndarray
+    converged: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+    within_bounds: np.ndarray
+    least_squares: np.ndarray
+    solver: AnyName
+    tolerance: float
+    orientation_tolerance: float
+    judged_by: BatchFK
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+    def __getitem__(self, index: int) -> IKResult:
+        """Row ``index`` as an IKResult (no iterations: a closed form)."""
+        return IKResult(
+            self.q[index],
+            bool(self.converged[index]),
+            float(self.position_error[index]),
+            float(self.orientation_error[index]),
+            0,
+            self.solver,
+            bool(self.within_bounds[index]),
+            self.tolerance,
+            self.orientation_tolerance,
+        )
+
+    def __iter__(self) -> Iterator[IKResult]:
+        return (self[i] for i in range(len(self)))
+
+
+@dataclass(frozen=True, eq=False)
+class BatchSolutions:
+    """Every analytic solution of every pose of a batch, as arrays of M solutions.
+
+    Attributes:
+        pose: (M,) the pose each solution solves (index into the batch), in batch order.
+        branch: (M,) its branch among the pose's branches (exact ones first).
+        least_squares: (M,) the branch is a least-squares approximation (never converged).
+        q: (M, n) the solutions: each branch's in-range representatives [rad].
+        verdicts: their judgement (errors, within the limits, converged), each (M,).
+        judged_by: the FK that judged them.
+    """
+
+    pose: np.ndarray
+    branch: np.ndarray
+    least_squares: np.ndarray
+    q: np.ndarray
+    verdicts: Verdicts
+    judged_by: BatchFK
+
+
+def joined(parts: Sequence[BatchResult]) -> BatchResult:
+    """The results of consecutive chunks of one batch (same solver and FK) as one."""
+    first = parts[0]
+    fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
+    arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
+    flags = np.concatenate([p.least_squares for p in parts])
+    return BatchResult(
+        **arrays,
+        least_squares=flags,
+        solver=first.solver,
+        tolerance=first.tolerance,
+        orientation_tolerance=first.orientation_tolerance,
+        judged_by=first.judged_by,
+    )
+
+
+def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (N, 3) [m] and rotations (N, 3, 3) of a batch of pose targets.
+
+    Args:
+        targets: Targets with rotations, or (N, 4, 4) homogeneous poses [m], validated as
+            :class:`Target` validates one (finite, within :data:`MAX_DISTANCE`, proper
+            rotations), in whole-array operations.
+
+    Raises:
+        TargetError: a Target without rotation, a wrong shape, or the first bad row, by index.
+    """
+    goals = [t for t in targets if isinstance(t, Target)] if isinstance(targets, Sequence) else []
+    if goals and len(goals) == len(targets):  # type: ignore[arg-type]  # a Sequence here
+        missing = [i for i, t in enumerate(goals) if t.rotation is None]
+        if missing:
+            raise TargetError(f"pose {missing[0]} of the batch has no orientation")
+        return np.array([t.position for t in goals]), np.array([t.rotation for t in goals])
+    try:
+        poses = np.asarray(targets, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TargetError(f"the batch is not numeric ({exc})") from None
+    if poses.ndim != 3 or poses.shape[1:] != (4, 4):
+        if poses.size == 0:
+            return np.zeros((0, 3)), np.zeros((0, 3, 3))
+        raise TargetError(f"a batch of poses has shape (N, 4, 4), not {poses.shape}")
+    positions, rotations = poses[:, :3, 3], poses[:, :3, :3]
+    gram = np.einsum("nij,nkj->nik", rotations, rotations) - np.eye(3)
+    bad = (
+        ~np.isfinite(poses).all(axis=(1, 2))
+        | (np.abs(positions).max(axis=1, initial=0.0) > MAX_DISTANCE)
+        | (np.abs(gram).max(axis=(1, 2), initial=0.0) > _ORTHONORMAL)
+        | ~(np.linalg.det(rotations) > 0)
+    )
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        Target(positions[row], rotations[row])  # raises the one-target message
+        raise TargetError(f"pose {row} of the batch is not a pose")
+    return positions.copy(), rotations.copy()
+
+
+def hand_fk_agrees(arm: Arm) -> bool:
+    """Whether the hand FK equals MuJoCo's on :data:`AGREEMENT_SAMPLES` uniform configurations.
+
+    The comparison of the shipped check ``test_hand_fk_batch_agrees_with_mujoco...``, to the
+    same tolerances, on a smaller sample (about 0.4 ms).
+    """
+    q = uniform_configs(arm.spec, np.random.default_rng(_AGREEMENT_SEED), AGREEMENT_SAMPLES)
+    hand, mujoco = arm.hand.forward(q), arm.mujoco.forward(q)
+    position = np.linalg.norm(hand[:, :3, 3] - mujoco[:, :3, 3], axis=1)
+    rotation = rotation_angle(hand[:, :3, :3], mujoco[:, :3, :3])
+    return bool(position.max() <= FK_POSITION_M and rotation.max() <= FK_ROTATION_RAD)
+
+
+@dataclass(frozen=True, eq=False)
+class Verdicts:
+    """The judgement of M candidate rows: (M,) errors [m, rad], within the limits, converged."""
+
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+    within_bounds: np.ndarray
+    converged: np.ndarray
+
+
+def judge_rows(
+    judge: Judge[float],
+    fk: BatchFK,
+    q: np.ndarray,
+    positions: np.ndarray,
+    rotations: np.ndarray,
+    exact: np.ndarray,
+) -> Verdicts:
+    """Row i of q (M, n) [rad] against pose i, by :class:`Judge`'s rule in array operations.
+
+    Args:
+        judge: the solver's judge (arm, tolerances).
+        fk: the FK to judge with (``"hand"`` only once :func:`hand_fk_agrees`).
+        q: (M, n) joint values [rad].
+        positions: (M, 3) target positions [m].
+        rotations: (M, 3, 3) target rotations.
+        exact: (M,) False for a least-squares output or no output: never converged.
+    """
+    arm = judge.arm
+    poses = arm.hand.forward(q) if fk == "hand" else arm.mujoco.forward(q)
+    position_error, orientation_error = _errors(poses, positions, rotations)
+    if fk == "hand":
+        # Within the FKs' agreement of a tolerance the hand FK could flip MuJoCo's verdict.
+        close = (np.abs(position_error - judge.tolerance) <= FK_POSITION_M) | (
+            np.abs(orientation_error - judge.orientation_tolerance) <= FK_ROTATION_RAD
+        )
+        if close.any():
+            again = _errors(arm.mujoco.forward(q[close]), positions[close], rotations[close])
+            position_error[close], orientation_error[close] = again
+    within = inside_limits(arm.spec, q)
+    converged = (
+        within
+        & exact
+        & (position_error <= judge.tolerance)
+        & (orientation_error <= judge.orientation_tolerance)
+    )
+    return Verdicts(position_error, orientation_error, within, converged)
+
+
+def _errors(
+    poses: np.ndarray, positions: np.ndarray, rotations: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(M,) distances [m] and angles [rad] from poses (M, 4, 4) to the targets."""
+    offsets = poses[:, :3, 3] - positions
+    return (
+        np.sqrt(np.einsum("ij,ij->i", offsets, offsets)),
+        rotation_angle(poses[:, :3, :3], rotations),
+    )
+
+
+def leading(
+    distance: np.ndarray, outside: np.ndarray, least_squares: np.ndarray, owner: np.ndarray
+) -> np.ndarray:
+    """Each pose's first candidate: exact before least-squares, inside before outside, nearest.
+
+    The order of a lexsort by (owner, least_squares, outside, distance), ties to the first
+    row, found by a segmented minimum of one key instead of a sort of the batch: the class
+    times a gap larger than every distance, plus the distance (exact for the exact candidates
+    inside the limits, the usual first ones).
+
+    Args:
+        distance: (k,) squared distances of the candidates to the seed [rad^2].
+        outside: (k,) whether each is outside the limits.
+        least_squares: (k,) whether each is a least-squares output.
+        owner: (k,) the pose of each, grouped in ascending order.
+
+    Returns:
+        (m,) the row of each pose's first candidate, for the m poses with any, by pose.
+    """
+    if not owner.size:
+        return np.zeros(0, dtype=int)
+    gap = float(distance.max()) + 1.0
+    key = (2.0 * least_squares + outside) * gap + distance
+    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+    minimum = np.minimum.reduceat(key, starts)
+    at_minimum = np.flatnonzero(key == np.repeat(minimum, np.diff(np.r_[starts, key.size])))
+    return at_minimum[np.r_[True, owner[at_minimum][1:] != owner[at_minimum][:-1]]]
+
+
+class Candidates:
+    """A batch's candidate answers (k,) and their verdicts, judged in FK passes by the caller.
+
+    Args:
+        judge: the solver's judge.
+        fk: the FK that judges.
+        positions: (N, 3) the poses' positions [m].
+        rotations: (N, 3, 3) their rotations.
+        q: (k, n) the candidates [rad].
+        least_squares: (k,) whether each is a least-squares output.
+        owner: (k,) the pose of each.
+    """
+
+    def __init__(
+        self,
+        judge: Judge[float],
+        fk: BatchFK,
+        positions: np.ndarray,
+        rotations: np.ndarray,
+        q: np.ndarray,
+        least_squares: np.ndarray,
+        owner: np.ndarray,
+    ) -> None:
+        self._judge, self._fk = judge, fk
+        self._positions, self._rotations = positions, rotations
+        self._q, self._least_squares, self._owner = q, least_squares, owner
+        count = q.shape[0]
+        self._position, self._orientation = np.full(count, np.nan), np.full(count, np.nan)
+        self._within, self._converged = np.zeros(count, bool), np.zeros(count, bool)
+        self._chosen = np.full(positions.shape[0], -1)
+
+    def judge(self, rows: np.ndarray) -> np.ndarray:
+        """Judge candidates ``rows`` (m,) of distinct poses in one FK pass; choose converged ones.
+
+        Returns:
+            The poses of the rows that did not converge.
+        """
+        poses = self._owner[rows]
+        verdicts = judge_rows(
+            self._judge,
+            self._fk,
+            self._q[rows],
+            self._positions[poses],
+            self._rotations[poses],
+            ~self._least_squares[rows],
+        )
+        self._position[rows] = verdicts.position_error
+        self._orientation[rows] = verdicts.orientation_error
+        self._within[rows] = verdicts.within_bounds
+        self._converged[rows] = verdicts.converged
+        self._chosen[poses[verdicts.converged]] = rows[verdicts.converged]
+        return poses[~verdicts.converged]
+
+    def judge_in_order(self, order: np.ndarray) -> None:
+        """Judge the candidates ``order`` (grouped by pose, ranked) rank by rank.
+
+        Each pose takes its first converged candidate; a pose with none takes its best:
+        inside the limits first, then the smaller position and orientation errors, ties to
+        the earlier rank (:meth:`AnalyticSolver.solve`'s choice).
+        """
+        owner = self._owner[order]
+        begins = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        sizes = np.diff(np.r_[begins, owner.size])
+        pending = np.arange(begins.size)  # indices into begins: the poses still open
+        for rank in range(int(sizes.max(initial=0))):
+            pending = pending[sizes[pending] > rank]
+            open_poses = self.judge(order[begins[pending] + rank])
+            pending = pending[np.isin(owner[begins[pending]], open_poses)]
+            if not pending.size:
+                break
+        ranked = order[np.isin(owner, np.flatnonzero(self._chosen < 0))]
+        if not ranked.size:
+            return
+        best = ranked[
+            np.lexsort(
+                (
+                    self._orientation[ranked],
+                    self._position[ranked],
+                    ~self._within[ranked],
+                    self._owner[ranked],
+                )
+            )
+        ]
+        poses = self._owner[best]
+        firsts = np.r_[True, poses[1:] != poses[:-1]]
+        self._chosen[poses[firsts]] = best[firsts]
+
+    def result(self, start: np.ndarray) -> BatchResult:
+        """The chosen candidate of each pose, or the seed (n,) judged where it has none."""
+        chosen = self._chosen
+        found, shape = chosen >= 0, chosen.shape
+        rows = chosen[found]
+        q = np.tile(start, (shape[0], 1))
+        q[found] = self._q[rows]
+        position_error, orientation_error = np.empty(shape), np.empty(shape)
+        within, converged = np.empty(shape, bool), np.zeros(shape, bool)
+        position_error[found], orientation_error[found] = (
+            self._position[rows],
+            self._orientation[rows],
+        )
+        within[found], converged[found] = self._within[rows], self._converged[rows]
+        none = ~found
+        if none.any():  # EAIK gave no output: the seed, judged, never converged
+            seeds = judge_rows(
+                self._judge,
+                self._fk,
+                q[none],
+                self._positions[none],
+                self._rotations[none],
+                np.zeros(int(none.sum()), bool),
+            )
+            position_error[none], orientation_error[none] = (
+                seeds.position_error,
+                seeds.orientation_error,
+            )
+            within[none] = seeds.within_bounds
+        flags = np.ones(shape, bool)
+        flags[found] = self._least_squares[rows]
+        judge = self._judge
+        return BatchResult(
+            q,
+            converged,
+            position_error,
+            orientation_error,
+            within,
+            flags,
+            judge.solver,
+            judge.tolerance,
+            judge.orientation_tolerance,
+            self._fk,
+        )
