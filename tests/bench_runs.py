@@ -77,6 +77,7 @@ def synthetic_run(
     skipped: tuple[tuple[str, str], ...] = (),
     recorded: bool = True,
     spread: float = 0.05,
+    rounds: int = 30,
 ) -> dict[str, Any]:
     """A pytest-benchmark JSON document with the given medians and this suite's extra_info.
 
@@ -87,7 +88,9 @@ def synthetic_run(
         skipped: (test id, reason) of benchmarks the run skipped.
         recorded: whether the run kept its rounds (30 a row) and the reference next to each
             row (20 times of each kernel, 2 % apart), as ``kinematics bench`` records them.
-        spread: the rounds' spread around the median (0.05: 5 % either side).
+        spread: the rounds' spread around the median (0.05: 5 % either side; their 10th
+            percentile, the time compare judges by, is then 0.96 times the median).
+        rounds: how many rounds a recorded row kept.
     """
     benchmarks = []
     for key, (median, units, solved) in rows.items():
@@ -148,7 +151,7 @@ def synthetic_run(
                     "total": 30 * median,
                     "iterations": 1,
                 }
-                | ({"data": spread_around(median, 30, spread)} if recorded else {}),
+                | ({"data": spread_around(median, rounds, spread)} if recorded else {}),
             }
         )
     versions = {"numpy": "2.4.6", "scipy": "1.17.1", "ikpy": "4.2.1", "mujoco": "4.0.1"}

@@ -53,8 +53,8 @@ def test_two_saved_runs_of_the_same_figures_compare_clean(
     assert "0001_base.json" in out.splitlines()[0]
     assert "0002_again.json" in out.splitlines()[1]
     row = cells(out, "ik-target-pick/ours")
-    # 250 us over the 250 us reference next to it, in both runs.
-    assert row[:6] == ["ik-target-pick/ours", "250 µs", "250 µs", "1", "1", "+0.0 %"]
+    # Its 10th percentile, 240 us (rounds 250 us +- 5 %), over the 250 us reference next to it.
+    assert row[:6] == ["ik-target-pick/ours", "240 µs", "240 µs", "0.96", "0.96", "+0.0 %"]
     low, high = interval(row[6])
     assert low < 0 < high < 0.25
     assert row[7] == "ok"
@@ -85,7 +85,7 @@ def test_doctored_slower_run_is_flagged_and_exits_1(
     assert compare(tmp_path, "base", "slower") == 1
     out = capsys.readouterr().out
     row = cells(out, "ik-target-pick/ours")
-    assert row[:6] == ["ik-target-pick/ours", "250 µs", "350 µs", "1", "1.4", "+40.0 %"]
+    assert row[:6] == ["ik-target-pick/ours", "240 µs", "336 µs", "0.96", "1.34", "+40.0 %"]
     assert 0.25 < interval(row[6])[0] < 0.4 < interval(row[6])[1]
     assert row[7] == "REGRESSED"
     assert "1 row(s) regressed past +25 %: ik-target-pick/ours +40.0 %" in out
@@ -122,7 +122,7 @@ def test_rows_in_one_run_only_are_listed_not_flagged(
     fewer = synthetic_run({k: v for k, v in TYPICAL.items() if k != "ik-target-pick/dls-mujoco"})
     save(storage, "0003_fewer", fewer)
     assert compare(tmp_path, "base", "fewer") == 0
-    assert "| ik-target-pick/dls-mujoco | 400 µs | — |" in capsys.readouterr().out
+    assert "| ik-target-pick/dls-mujoco | 384 µs | — |" in capsys.readouterr().out
 
 
 def test_unknown_run_exits_2_listing_the_saved_runs(
@@ -198,14 +198,14 @@ def test_peer_and_tolerance_rows_compare_by_the_reference_next_to_them(
     out = capsys.readouterr().out
     assert cells(out, "ik-target-pick/pinocchio")[:6] == [
         "ik-target-pick/pinocchio",
-        "400 µs",
-        "400 µs",
-        "1.6",
-        "1.6",
+        "384 µs",
+        "384 µs",
+        "1.54",
+        "1.54",
         "+0.0 %",
     ]
     row = cells(out, "ik-tolerance/ours @ 1e-12 m")
-    assert row[1:6] == ["160 µs", "240 µs", "0.64", "0.96", "+50.0 %"]
+    assert row[1:6] == ["154 µs", "230 µs", "0.614", "0.922", "+50.0 %"]
     assert row[7] == "REGRESSED"
 
 
@@ -216,7 +216,7 @@ def test_a_run_without_the_peers_extra_lists_their_rows_as_absent(
     save(storage, "0003_peers", synthetic_run(WITH_PEERS))
     assert compare(tmp_path, "peers", "base") == 0
     out = capsys.readouterr().out
-    assert "| ik-sampled/mink | 600 µs | — |" in out
+    assert "| ik-sampled/mink | 576 µs | — |" in out
     assert out.count("only in A") == len(WITH_PEERS) - len(TYPICAL)
 
 
@@ -242,8 +242,8 @@ def test_a_row_regresses_only_when_significant_and_past_the_threshold(
 def test_rows_whose_rounds_spread_widely_are_too_noisy_to_judge_not_flagged(
     tmp_path: Path, storage: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """Rounds spread +-80 % in B: ours 30 % slower at PICK is said to be too noisy, exit 0."""
-    noisy = slowed(synthetic_run(TYPICAL, spread=0.8), 1.3, only="ik-target-pick/ours")
+    """Five rounds spread +-80 % in B: ours 30 % slower at PICK is said to be too noisy, exit 0."""
+    noisy = slowed(synthetic_run(TYPICAL, spread=0.8, rounds=5), 1.3, only="ik-target-pick/ours")
     save(storage, "0003_noisy", noisy)
     assert compare(tmp_path, "base", "noisy") == 0
     out = capsys.readouterr().out

@@ -1,7 +1,8 @@
 """Two runs side by side, by figures that hold across machines, and the regressions between them.
 
-A row's raw median says as much about the machine as about the code, so a row's figure is its
-median over the reference workload timed just before and after it in the same run
+A row's raw time says as much about the machine as about the code, so a row's figure is its
+time (the 10th percentile of its rounds, :data:`ROW_PERCENTILE`) over the median of the
+reference workload timed just before and after it in the same run
 (:mod:`arm_kinematics_gate.bench.reference`); a run made without the reference falls back on
 its MuJoCo FK median. The change of a row is B's figure over A's, minus one, with a 95 %
 bootstrap interval drawn from both runs' rounds and reference times. A row regressed when the
@@ -34,6 +35,13 @@ DEFAULT_THRESHOLD_PERCENT = 25.0
 DRAWS = 2_000
 BOOTSTRAP_SEED = 20_261_218
 CONFIDENCE = 0.95
+# A row's time is the 10th percentile of its rounds: interference from outside only adds time,
+# and it often covers part of a row's rounds (run A of the published runs: ours-pose at PICK
+# 340 us for its first third, 374 us after), so a low percentile is the row's own time where
+# the median moves with the share of rounds disturbed. Same-commit runs A and B agree to within
+# +1.0 % / -15 % by it (+1.9 % / -15 % by the median); the 10th, not the minimum, so that the
+# bootstrap has a spread to draw from. A run saved without rounds has only its median.
+ROW_PERCENTILE = 10.0
 
 
 class Verdict(StrEnum):
@@ -197,29 +205,37 @@ def _figure(
         if control is None:
             return None
         reference, samples = control.median_s, [control.data]
-    value = row.median_s / reference
+    value = row_time(row) / reference
     if len(row.data) < 2 or any(len(s) < 2 for s in samples):
         return value, None
-    kernels = np.array([_medians(s, rng) for s in samples])
+    kernels = np.array([_percentiles(s, rng, 50.0) for s in samples])
     # The geometric mean over the kernels, as reference_time takes it.
-    return value, _medians(row.data, rng) / np.exp(np.log(kernels).mean(axis=0))
+    rows = _percentiles(row.data, rng, ROW_PERCENTILE)
+    return value, rows / np.exp(np.log(kernels).mean(axis=0))
 
 
-def _medians(values: Sequence[float], rng: np.random.Generator) -> np.ndarray:
-    """(DRAWS,) medians of bootstrap resamples of ``values``."""
+def row_time(row: BenchRow) -> float:
+    """A row's time per unit [s]: its rounds' :data:`ROW_PERCENTILE`, or its median without them."""
+    if len(row.data) < 2:
+        return row.median_s
+    return float(np.percentile(row.data, ROW_PERCENTILE))
+
+
+def _percentiles(values: Sequence[float], rng: np.random.Generator, q: float) -> np.ndarray:
+    """(DRAWS,) q-th percentiles of bootstrap resamples of ``values``."""
     x = np.asarray(values, dtype=float)
-    return np.median(x[rng.integers(0, len(x), (DRAWS, len(x)))], axis=1)
+    return np.percentile(x[rng.integers(0, len(x), (DRAWS, len(x)))], q, axis=1)
 
 
 def render_comparison(comparison: Comparison) -> str:
     """The comparison as Markdown: both machines, the reference, one table, and the verdict."""
     a, b = comparison.a, comparison.b
-    header = ["row", "A median", "B median", "A / ref", "B / ref", "change", "95 % interval"]
+    header = ["row", "A time", "B time", "A / ref", "B / ref", "change", "95 % interval"]
     table = [
         [
             row.key,
-            DASH if row.a is None else duration(row.a.median_s),
-            DASH if row.b is None else duration(row.b.median_s),
+            DASH if row.a is None else duration(row_time(row.a)),
+            DASH if row.b is None else duration(row_time(row.b)),
             ratio(row.figure_a),
             ratio(row.figure_b),
             signed_percent(row.change),
@@ -244,8 +260,9 @@ def render_comparison(comparison: Comparison) -> str:
     return (
         f"A: {describe_run(a)}\nB: {describe_run(b)}\n{_kernels_line(a, b)}\n"
         f"{warnings}\n"
-        "A row's figure is its median over the reference workload timed next to it in the same "
-        "run (/ ref), so it compares across machines; change = B / A - 1, with its 95 % "
+        "A row's time is the 10th percentile of its rounds (its median when the run kept no "
+        "rounds); its figure is that time over the reference workload timed next to it in the "
+        "same run (/ ref), so it compares across machines; change = B / A - 1, with its 95 % "
         "bootstrap interval over both runs' rounds. REGRESSED: the interval lies above zero "
         f"and the change exceeds {limit}.\n\n"
         f"{markdown_table([*header, 'verdict'], table)}\n{summary}\n"
