@@ -11,18 +11,19 @@ import io
 import json
 import warnings
 from collections.abc import Sequence
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import numpy.typing as npt
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.model.effect import TcpEffect, TcpSample
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
 from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, Check
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 DPI = 100
 
@@ -40,9 +41,8 @@ def chain_figure(arm: Arm, q: npt.ArrayLike) -> Figure:
     round-off agreement the marker sits on the chain's last node.
     """
     q = arm.spec.check_q(q).reshape(arm.spec.n_joints)
-    fig = Figure(figsize=(6.4, 6.4), dpi=DPI)
-    FigureCanvasAgg(fig)
-    ax = cast(Axes3D, fig.add_subplot(projection="3d"))
+    fig = _new_figure(6.4, 6.4)
+    ax = cast("Axes3D", fig.add_subplot(projection="3d"))
     with warnings.catch_warnings():
         # ikpy passes the chain's colour to scatter() as ``c``; matplotlib warns that an RGB
         # tuple could be read as values to colour-map. It is one colour, drawn as meant.
@@ -91,8 +91,7 @@ def jump_comparison_figure(
     hinges = [i for i, j in enumerate(spec.joints) if j.type is JointType.HINGE]
     columns = 2 if len(hinges) > 1 else 1
     rows = -(-len(hinges) // columns)
-    fig = Figure(figsize=(10.0, 2.2 * rows + 1.2), dpi=DPI)
-    FigureCanvasAgg(fig)
+    fig = _new_figure(10.0, 2.2 * rows + 1.2)
     axes = [fig.add_subplot(rows, columns, k + 1) for k in range(len(hinges))]
     for (label, raw), style in zip(series, STYLES, strict=False):
         degrees = np.degrees(np.atleast_2d(spec.check_q(raw))[:, hinges])
@@ -123,8 +122,7 @@ def tcp_effect_figure(sample: TcpSample, effect: TcpEffect, arm: str) -> Figure:
         effect: the change's largest effect, refined from the sample's worst (marked).
         arm: the arm's name, for the title.
     """
-    fig = Figure(figsize=(9.0, 3.6), dpi=DPI)
-    FigureCanvasAgg(fig)
+    fig = _new_figure(9.0, 3.6)
     panels = (
         (1000 * sample.moved, 1000 * effect.position, "TCP displacement [mm]"),
         (np.degrees(sample.turned), np.degrees(effect.rotation), "TCP turn [deg]"),
@@ -161,6 +159,20 @@ def recorded_path(
         if q.ndim == 2 and q.shape[0] > 0 and q.shape[1] == n_joints:
             return q
     return None
+
+
+def _new_figure(width: float, height: float) -> Figure:
+    """A figure of that size [in] on its own Agg canvas.
+
+    matplotlib is imported when a plot is drawn, not with this module: every command imports
+    it, and matplotlib's import is a third of the command line's start.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), dpi=DPI)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def png_bytes(fig: Figure) -> bytes:
