@@ -105,6 +105,21 @@ def rotation_angle(r_a: npt.ArrayLike, r_b: npt.ArrayLike) -> np.ndarray:
     return 2 * np.arcsin(np.minimum(chord, 1.0))
 
 
+def pose_differences(a: npt.ArrayLike, b: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """How far apart two sets of poses are, pose by pose.
+
+    Args:
+        a: (..., 4, 4) homogeneous poses.
+        b: (..., 4, 4) poses of the same configurations from another FK or chain.
+
+    Returns:
+        (...,) distance between the positions [m] and (...,) angle between the rotations [rad].
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    distance = np.linalg.norm(a[..., :3, 3] - b[..., :3, 3], axis=-1)
+    return distance, rotation_angle(a[..., :3, :3], b[..., :3, :3])
+
+
 def quat_angle(q_a: npt.ArrayLike, q_b: npt.ArrayLike) -> np.ndarray:
     """Angle of the rotation taking quaternion ``q_a`` to ``q_b`` (``q`` and ``-q`` agree).
 

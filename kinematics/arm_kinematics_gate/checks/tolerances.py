@@ -6,7 +6,7 @@ import numpy as np
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
-from arm_kinematics_gate.transforms import rotation_angle
+from arm_kinematics_gate.transforms import pose_differences
 
 
 def assert_poses_agree(a: np.ndarray, b: np.ndarray, label: str) -> tuple[float, float]:
@@ -20,8 +20,8 @@ def assert_poses_agree(a: np.ndarray, b: np.ndarray, label: str) -> tuple[float,
     Returns:
         The worst position difference [m] and rotation angle between them [rad].
     """
-    dp = float(np.max(np.linalg.norm(a[..., :3, 3] - b[..., :3, 3], axis=-1)))
-    dr = float(np.max(rotation_angle(a[..., :3, :3], b[..., :3, :3])))
+    position, rotation = pose_differences(a, b)
+    dp, dr = float(np.max(position)), float(np.max(rotation))
     assert dp <= FK_POSITION_M, f"{label}: positions differ by {dp:.3g} m"
     assert dr <= FK_ROTATION_RAD, f"{label}: orientations differ by {dr:.3g} rad"
     return dp, dr

@@ -29,7 +29,7 @@ from arm_kinematics_gate.ik.names import AnyName
 from arm_kinematics_gate.ik.result import IKResult, Judge, inside_limits
 from arm_kinematics_gate.ik.target import MAX_DISTANCE, Target
 from arm_kinematics_gate.model.sampling import uniform_configs
-from arm_kinematics_gate.transforms import rotation_angle
+from arm_kinematics_gate.transforms import pose_differences, rotation_angle
 
 # The FK a batch is judged with.
 BatchFK = Literal["hand", "mujoco"]
@@ -176,9 +176,7 @@ def hand_fk_agrees(arm: Arm) -> bool:
     same tolerances, on a smaller sample (about 0.4 ms).
     """
     q = uniform_configs(arm.spec, np.random.default_rng(_AGREEMENT_SEED), AGREEMENT_SAMPLES)
-    hand, mujoco = arm.hand.forward(q), arm.mujoco.forward(q)
-    position = np.linalg.norm(hand[:, :3, 3] - mujoco[:, :3, 3], axis=1)
-    rotation = rotation_angle(hand[:, :3, :3], mujoco[:, :3, :3])
+    position, rotation = pose_differences(arm.hand.forward(q), arm.mujoco.forward(q))
     return bool(position.max() <= FK_POSITION_M and rotation.max() <= FK_ROTATION_RAD)
 
 

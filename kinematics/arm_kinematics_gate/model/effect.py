@@ -18,7 +18,7 @@ from scipy.optimize import minimize
 from arm_kinematics_gate.fk.hand import HandFK
 from arm_kinematics_gate.model.diff import Tolerances
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
-from arm_kinematics_gate.transforms import rotation_angle
+from arm_kinematics_gate.transforms import pose_differences
 
 SAMPLES = 4096
 REFINE_STEPS = 30
@@ -167,8 +167,7 @@ def tcp_sample(
     lower, upper = _common_bounds(old, new)
     q = rng.uniform(lower, upper, size=(samples, old.n_joints))
     a, b = HandFK(old).forward(q), HandFK(new).forward(q)
-    moved = np.linalg.norm(a[..., :3, 3] - b[..., :3, 3], axis=-1)
-    return TcpSample(q, moved, rotation_angle(a[..., :3, :3], b[..., :3, :3]))
+    return TcpSample(q, *pose_differences(a, b))
 
 
 def tcp_effect(
@@ -199,12 +198,10 @@ def tcp_effect(
     before, after = HandFK(old), HandFK(new)
 
     def moved(qs: np.ndarray) -> np.ndarray:
-        a, b = before.forward(qs), after.forward(qs)
-        return np.linalg.norm(a[..., :3, 3] - b[..., :3, 3], axis=-1)
+        return pose_differences(before.forward(qs), after.forward(qs))[0]
 
     def turned(qs: np.ndarray) -> np.ndarray:
-        a, b = before.forward(qs), after.forward(qs)
-        return rotation_angle(a[..., :3, :3], b[..., :3, :3])
+        return pose_differences(before.forward(qs), after.forward(qs))[1]
 
     position, position_q = _largest(moved, sample.q, sample.moved, lower, upper)
     rotation, rotation_q = _largest(turned, sample.q, sample.turned, lower, upper)
