@@ -14,7 +14,6 @@ from __future__ import annotations
 import contextlib
 import io
 import shutil
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -120,21 +119,21 @@ def test_log_of_twenty_commits_lists_the_kinematic_ones_under_a_second_each(
 ) -> None:
     """Every arm's log lists exactly its kinematic commits; under 1 s per kinematic commit."""
     repo, listed = history
-    seconds: list[float] = []
 
     def log() -> str:
         out = io.StringIO()
-        start = time.perf_counter()
         with contextlib.chdir(repo), contextlib.redirect_stdout(out):
             assert main(["log"]) == 0
-        seconds.append(time.perf_counter() - start)
         return out.getvalue()
 
     benchmark.group = "kinematics log, 4 arms, 20 commits"
     text = benchmark.pedantic(log, rounds=3, warmup_rounds=0)
     assert listed_subjects(text, list(listed)) == listed
     kinematic = {subject for subjects in listed.values() for subject in subjects}
-    per_commit = min(seconds) / len(kinematic)
+    if benchmark.stats is None:
+        pytest.skip("the floor is timed only with --benchmark-enable")
+    # pytest-benchmark's fastest round: the least disturbed one on a shared machine.
+    per_commit = benchmark.stats.stats.min / len(kinematic)
     benchmark.extra_info["kinematic_commits"] = len(kinematic)
     benchmark.extra_info["s_per_kinematic_commit"] = round(per_commit, 3)
     assert per_commit < FLOOR_S, f"{per_commit:.2f} s per kinematic commit (floor 1 s)"

@@ -32,7 +32,8 @@ def host(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A repository with one test, a pyproject.toml and no arm."""
     root = tmp_path_factory.mktemp("host")
     (root / "pyproject.toml").write_text('[project]\nname = "lab"\n', encoding="utf-8")
-    (root / "test_lab.py").write_text("def test_lab():\n    assert True\n", encoding="utf-8")
+    test = "def test_lab():\n    assert sorted([3, 1, 2]) == [1, 2, 3]\n"
+    (root / "test_lab.py").write_text(test, encoding="utf-8")
     return root
 
 
