@@ -11,6 +11,7 @@ import numpy as np
 from pytest_benchmark.utils import get_machine_id
 
 from arm_kinematics_gate.bench.machine import MACHINE_KEY
+from arm_kinematics_gate.bench.passes import merge_passes
 from arm_kinematics_gate.bench.reference import Kernel
 from arm_kinematics_gate.bench.results import REFERENCE_KEY, RUN_KEY, SKIPPED_KEY
 
@@ -210,3 +211,16 @@ def save(storage: Path, stem: str, run: dict[str, Any], machine: str = MACHINE) 
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(run), encoding="utf-8")
     return path
+
+
+def in_passes(rows: Rows, factors: tuple[float, ...], **options: Any) -> dict[str, Any]:
+    """A run of ``len(factors)`` passes, each pass a synthetic run with every row times its factor.
+
+    The passes are merged as ``kinematics bench`` merges them (the reference is not slowed:
+    each factor is a process that runs the code, and only the code, slower).
+    """
+    passes = [synthetic_run(rows, **options) for _ in factors]
+    for document, factor in zip(passes, factors, strict=True):
+        for bench in document["benchmarks"]:
+            bench["stats"]["data"] = [t * factor for t in bench["stats"]["data"]]
+    return merge_passes(passes)

@@ -27,22 +27,21 @@ ARM = ArmConfig(CX4_SPEC, name="cx4")
 TINY = Timing(min_rounds=1, max_time_s=1e-4, min_time_s=1e-5, warmup=False)
 
 
-def test_command_times_the_shipped_suite_on_the_arm_into_json_and_the_storage(
+def test_command_times_one_pass_of_the_shipped_suite_on_the_arm_into_json(
     tmp_path: Path,
 ) -> None:
-    """The subprocess times the packaged suite, hermetic, on the arm, into JSON and storage."""
-    timing = Timing.for_mode(Mode.FULL)
-    command = pytest_command(
-        ARM, tmp_path / "b.json", timing, tmp_path / "s", tmp_path, save="base"
-    )
+    """The subprocess times the packaged suite, hermetic, on the arm, as pass 2 of 3, into JSON."""
+    timing = Timing.for_mode(Mode.FULL).per_pass()
+    command = pytest_command(ARM, tmp_path / "b.json", timing, tmp_path, bench_pass=(2, 3))
     assert command[1:3] == ["-m", "pytest"]
     assert str(SUITE) in command
     assert f"--confcutdir={SUITE}" in command
     assert f"--spec={CX4_SPEC}" in command
     assert f"--benchmark-json={tmp_path / 'b.json'}" in command
-    assert f"--benchmark-storage=file://{tmp_path / 's'}" in command
-    assert "--benchmark-save=base" in command
-    assert "--benchmark-min-rounds=30" in command
+    assert "--bench-pass=2/3" in command
+    # The run saves the merged passes itself: no child saves into the storage.
+    assert not [a for a in command if a.startswith(("--benchmark-save=", "--benchmark-storage"))]
+    assert "--benchmark-min-rounds=10" in command
 
 
 def test_quick_mode_measures_less_than_the_full_run() -> None:
@@ -91,7 +90,7 @@ def test_an_mjcf_and_end_effector_alone_are_benchmarked_without_a_spec(tmp_path:
     """bench --mjcf --ee: no --spec passed on, a real (tiny) run on a Menagerie arm."""
     ur5e = OTHER_ARMS[0]
     arm = ArmConfig(None, ur5e.mjcf, ur5e.end_effector)
-    command = pytest_command(arm, tmp_path / "b.json", TINY, tmp_path / "s", tmp_path)
+    command = pytest_command(arm, tmp_path / "b.json", TINY, tmp_path)
     assert not [a for a in command if a.startswith("--spec")]
     assert f"--mjcf={ur5e.mjcf}" in command
     outcome = run_benchmarks(arm, tmp_path, TINY, keyword="fk")
@@ -109,9 +108,9 @@ def test_failed_benchmark_writes_no_report_and_keeps_no_partial_save(
     (reports / "benchmark-cx4.md").write_text("previous")
 
     def failing_pytest(command: list[str], **kwargs: object) -> subprocess.CompletedProcess[str]:
-        # What pytest-benchmark does when a benchmark's assertion fails: it still saves the
-        # run, failed benchmark included (seen with pytest-benchmark 5.2.3); pytest exits 1.
-        save(reports / "benchmarks", "0002_broken", synthetic_run(TYPICAL))
+        # A benchmark's assertion failed: pytest exits 1 (its JSON holds the failed row).
+        json_path = next(a for a in command if a.startswith("--benchmark-json="))
+        Path(json_path.partition("=")[2]).write_text(json.dumps(synthetic_run(TYPICAL)))
         return subprocess.CompletedProcess(command, 1)
 
     monkeypatch.setattr(subprocess, "run", failing_pytest)

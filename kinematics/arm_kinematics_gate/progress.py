@@ -137,6 +137,12 @@ class Progress:
             elif self.done == self.total or self._quiet_too_long():
                 self._log()
 
+    def restart(self, label: str) -> None:
+        """Show another child run from here on (the next pass of a benchmark run)."""
+        self.label, self.done, self.running = label, 0, ""
+        if self.bar is not None:
+            self.bar.set_description_str(label, refresh=False)
+
     def close(self) -> None:
         """Remove the live bar (the command's own lines follow)."""
         if self.bar is not None:

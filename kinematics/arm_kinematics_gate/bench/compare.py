@@ -13,7 +13,7 @@ whose interval is wider than the threshold, and not a regression, is too noisy t
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -196,33 +196,56 @@ def judge(change: float, interval: tuple[float, float] | None, threshold: float)
 def _figure(
     run: BenchRun, row: BenchRow, rng: np.random.Generator
 ) -> tuple[float, np.ndarray | None] | None:
-    """A row's median over its reference, and bootstrap draws of it (None without rounds)."""
-    if row.reference:
-        reference = reference_time(row.reference)
-        samples: list[Sequence[float]] = list(row.reference.values())
-    else:
+    """A row's figure, and bootstrap draws of it (None when there is nothing to draw from).
+
+    The figure is the median over the row's passes of each pass's time over the reference
+    next to it in that pass. A draw resamples the passes, and within each the rounds and the
+    reference times, so that the interval holds both the spread between processes and the
+    rounds' own; a run of one pass is drawn from its rounds alone.
+    """
+    passes = row.passes()
+    samples: list[Mapping[str, Sequence[float]]] = [reference for _, reference in passes]
+    if not all(samples):
         control = run.find(CONTROL_GROUP, CONTROL_ROW)
         if control is None:
             return None
-        reference, samples = control.median_s, [control.data]
-    value = row_time(row) / reference
-    if len(row.data) < 2 or any(len(s) < 2 for s in samples):
+        # Without the reference, MuJoCo FK's rounds over the whole run stand in for it.
+        samples = [{CONTROL_ROW: control.data or (control.median_s,)}] * len(passes)
+    times = [_time(rounds, row.median_s) for rounds, _ in passes]
+    values = [t / reference_time(k) for t, k in zip(times, samples, strict=True)]
+    value = float(np.median(values))
+    if len(passes) == 1 and (len(row.data) < 2 or any(len(s) < 2 for s in samples[0].values())):
         return value, None
-    kernels = np.array([_percentiles(s, rng, 50.0) for s in samples])
-    # The geometric mean over the kernels, as reference_time takes it.
-    rows = _percentiles(row.data, rng, ROW_PERCENTILE)
-    return value, rows / np.exp(np.log(kernels).mean(axis=0))
+    draws = np.array(
+        [
+            _draws(rounds, t, rng, ROW_PERCENTILE)
+            # The geometric mean over the kernels, as reference_time takes it.
+            / np.exp(
+                np.log([_draws(s, float(np.median(s)), rng, 50.0) for s in k.values()]).mean(axis=0)
+            )
+            for (rounds, _), t, k in zip(passes, times, samples, strict=True)
+        ]
+    )
+    picked = rng.integers(0, len(passes), (DRAWS, len(passes)))
+    return value, np.median(draws[picked, np.arange(DRAWS)[:, None]], axis=1)
 
 
 def row_time(row: BenchRow) -> float:
-    """A row's time per unit [s]: its rounds' :data:`ROW_PERCENTILE`, or its median without them."""
-    if len(row.data) < 2:
-        return row.median_s
-    return float(np.percentile(row.data, ROW_PERCENTILE))
+    """A row's time per unit [s]: the median over its passes of :func:`_time`."""
+    return float(np.median([_time(rounds, row.median_s) for rounds, _ in row.passes()]))
 
 
-def _percentiles(values: Sequence[float], rng: np.random.Generator, q: float) -> np.ndarray:
-    """(DRAWS,) q-th percentiles of bootstrap resamples of ``values``."""
+def _time(rounds: Sequence[float], median_s: float) -> float:
+    """A pass's time per unit [s]: its rounds' :data:`ROW_PERCENTILE`, the median without them."""
+    if len(rounds) < 2:
+        return float(rounds[0]) if rounds else median_s
+    return float(np.percentile(rounds, ROW_PERCENTILE))
+
+
+def _draws(values: Sequence[float], value: float, rng: np.random.Generator, q: float) -> np.ndarray:
+    """(DRAWS,) q-th percentiles of bootstrap resamples of ``values`` (``value`` without two)."""
+    if len(values) < 2:
+        return np.full(DRAWS, value)
     x = np.asarray(values, dtype=float)
     return np.percentile(x[rng.integers(0, len(x), (DRAWS, len(x)))], q, axis=1)
 

@@ -36,9 +36,11 @@ _CHAIN_XML = """<mujoco><worldbody>
 <body pos="0 0 .1"><joint axis="1 0 0"/><geom size=".05"/>
 </body></body></body></body></body></body></worldbody></mujoco>"""
 
-# Each kernel this many times before a row and as many after it: 20 times of ~0.3 ms per
-# kernel and row, so that their median holds while a few are cut short by other processes.
-REPEATS = 10
+# Each kernel this many times before a row and as many after it: 40 times of ~0.3 ms per
+# kernel, row and pass (2.9 s a pass of 81 rows). With 10, a row's reference before it and
+# after it differed by 2.0-3.0 % (standard deviation over a run's rows), which made the
+# figure of a row noisier than its raw time (same-commit runs: 2.6 % against 2.2 %).
+REPEATS = 20
 
 
 class Kernel(StrEnum):

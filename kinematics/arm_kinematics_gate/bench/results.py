@@ -11,6 +11,7 @@ to it (:mod:`arm_kinematics_gate.bench.reference`), from which ``bench compare``
 
 from __future__ import annotations
 
+import itertools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +32,10 @@ RUN_KEY = "kinematics"
 SKIPPED_KEY = "skipped"
 # The key of a row's ``extra_info`` holding the reference kernels' times next to it.
 REFERENCE_KEY = "reference_s"
+# A row's ``extra_info`` keys in a run of several passes (:mod:`.passes`): how many of its
+# rounds, and of each kernel's reference times, each pass contributed, in order.
+PASS_ROUNDS_KEY = "pass_rounds"
+PASS_REFERENCE_KEY = "pass_reference"
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,10 @@ class BenchRow:
         data: (rounds,) time per unit of each round [s], empty when the run kept no rounds.
         reference: kernel name -> times of the reference kernel just before and after the
             row [s] (whole kernel runs, not per unit); empty for runs made without it.
+        pass_rounds: (passes,) rounds of ``data`` from each pass of a run of several passes
+            (:mod:`.passes`), in order; empty for a run of one.
+        pass_reference: (passes,) times of each reference kernel from each pass; empty for a
+            run of one.
         peak_rss_mb: the process's peak resident set size over the rounds [MB], where
             recorded (the batch-size group's largest batches), and ``rss_before_mb`` the
             resident size when they started [MB].
@@ -83,6 +92,8 @@ class BenchRow:
     series: str = ""
     data: tuple[float, ...] = ()
     reference: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    pass_rounds: tuple[int, ...] = ()
+    pass_reference: tuple[int, ...] = ()
     peak_rss_mb: float | None = None
     rss_before_mb: float | None = None
 
@@ -90,6 +101,16 @@ class BenchRow:
     def key(self) -> str:
         """``group/row``: the row's identity across runs."""
         return f"{self.group}/{self.row}"
+
+    def passes(self) -> list[tuple[tuple[float, ...], dict[str, tuple[float, ...]]]]:
+        """Each pass's rounds [s] and reference kernel times [s]; one pass for a run of one."""
+        if not self.pass_rounds:
+            return [(self.data, self.reference)]
+        rounds = _split(self.data, self.pass_rounds)
+        if not self.pass_reference:
+            return [(r, {}) for r in rounds]
+        kernels = {k: _split(v, self.pass_reference) for k, v in self.reference.items()}
+        return [(r, {k: v[i] for k, v in kernels.items()}) for i, r in enumerate(rounds)]
 
     @property
     def success_rate(self) -> float | None:
@@ -243,6 +264,20 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         series=str(extra.get("series") or extra.get("row", bench["name"])),
         data=tuple(float(t) / units for t in stats.get("data", ())),
         reference={str(k): tuple(float(t) for t in v) for k, v in reference.items()},
+        pass_rounds=tuple(int(n) for n in extra.get(PASS_ROUNDS_KEY, ())),
+        pass_reference=tuple(int(n) for n in extra.get(PASS_REFERENCE_KEY, ())),
         peak_rss_mb=optional("peak_rss_mb"),
         rss_before_mb=optional("rss_before_mb"),
     )
+
+
+def _split(values: tuple[float, ...], counts: tuple[int, ...]) -> list[tuple[float, ...]]:
+    """``values`` cut into consecutive pieces of ``counts`` values.
+
+    Raises:
+        ValueError: the counts do not add up to the values.
+    """
+    if sum(counts) != len(values):
+        raise ValueError(f"passes of {sum(counts)} values for {len(values)}")
+    ends = itertools.accumulate(counts)
+    return [values[end - n : end] for n, end in zip(counts, ends, strict=True)]

@@ -12,6 +12,7 @@ call) has it on the same CPU in every run.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import sys
@@ -24,8 +25,9 @@ from pathlib import Path
 
 from arm_kinematics_gate.bench.chart import chart_png
 from arm_kinematics_gate.bench.markdown import render_bench_report
-from arm_kinematics_gate.bench.results import load_run
-from arm_kinematics_gate.bench.storage import check_save_name, saved_runs
+from arm_kinematics_gate.bench.passes import check_passes, merge_passes
+from arm_kinematics_gate.bench.results import parse_run
+from arm_kinematics_gate.bench.storage import check_save_name, save_run
 from arm_kinematics_gate.child_run import child_pytest_command, child_pytest_env
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import OutputError
@@ -80,6 +82,8 @@ class Timing:
             process waits for a core while other processes run is not counted (on a 2-core
             machine with 3-4 busy processes, a 2.5 ms batched hand FK reads 2.5 ms by CPU time
             and 10 ms by the wall clock).
+        passes: child runs of the suite sharing the rounds and time above, >= 1
+            (:mod:`arm_kinematics_gate.bench.passes`).
     """
 
     min_rounds: int
@@ -87,6 +91,10 @@ class Timing:
     min_time_s: float
     warmup: bool = True
     timer: str = "time.process_time"
+    passes: int = 1
+
+    def __post_init__(self) -> None:
+        check_passes(self.passes)
 
     @classmethod
     def for_mode(cls, mode: Mode) -> Timing:
@@ -95,7 +103,18 @@ class Timing:
             return cls(min_rounds=5, max_time_s=0.3, min_time_s=1e-3)
         # 30 rounds give the median and quartiles of the slowest rows (ikpy over 50 targets,
         # ~1 s a round) a few percent of spread; 3 s fill the fast rows with thousands.
-        return cls(min_rounds=30, max_time_s=3.0, min_time_s=1e-3)
+        # Three passes: the spread between processes is in the run (see bench.passes).
+        return cls(min_rounds=30, max_time_s=3.0, min_time_s=1e-3, passes=3)
+
+    def per_pass(self) -> Timing:
+        """The timing of each pass: the run's rounds and time shared among its passes."""
+        return Timing(
+            min_rounds=max(1, -(-self.min_rounds // self.passes)),
+            max_time_s=self.max_time_s / self.passes,
+            min_time_s=self.min_time_s,
+            warmup=self.warmup,
+            timer=self.timer,
+        )
 
     def pytest_args(self) -> list[str]:
         """The pytest-benchmark options for this timing."""
@@ -135,22 +154,20 @@ def pytest_command(
     arm: ArmConfig,
     json_path: Path,
     timing: Timing,
-    storage: Path,
     ini_folder: Path,
     *,
-    save: str | None = None,
     keyword: str | None = None,
+    bench_pass: tuple[int, int] = (1, 1),
 ) -> list[str]:
-    """The pytest invocation of a benchmark run.
+    """The pytest invocation of one pass of a benchmark run.
 
     Args:
         arm: the arm to time.
         json_path: where pytest-benchmark writes its JSON.
-        timing: timing options.
-        storage: pytest-benchmark storage folder (used with ``save``).
+        timing: timing options of the pass.
         ini_folder: a temporary folder for the child's own ini file.
-        save: name to save the run under in ``storage``, or None.
         keyword: pytest ``-k`` expression selecting benchmarks, or None for all.
+        bench_pass: (K, N): the pass is the K-th (from 1) of N.
     """
     command = [
         *child_pytest_command(SUITE, ini_folder, arm),
@@ -159,9 +176,8 @@ def pytest_command(
         # The rounds themselves, in a saved run too: bench compare judges from them.
         "--benchmark-save-data",
         *timing.pytest_args(),
+        f"--bench-pass={bench_pass[0]}/{bench_pass[1]}",
     ]
-    if save is not None:
-        command += [f"--benchmark-storage=file://{storage}", f"--benchmark-save={save}"]
     if keyword is not None:
         command += ["-k", keyword]
     return command
@@ -178,13 +194,15 @@ def run_benchmarks(
 ) -> BenchOutcome:
     """Run the benchmark suite on one arm and write its report files into ``output_dir``.
 
-    With ``progress`` the run's output is held and printed when it ends, so that it does not
-    interleave with the progress shown.
+    With several passes (``timing.passes``) the suite runs that many times, one process each,
+    sharing the timing's rounds and time, and the passes are merged into one run
+    (:mod:`arm_kinematics_gate.bench.passes`). With ``progress`` the run's output is held and
+    printed when it ends, so that it does not interleave with the progress shown.
 
     Args:
         arm: the arm to time (the report files are ``benchmark-<its name>.*``).
         output_dir: the reports folder (saved runs go to its ``benchmarks/`` subfolder).
-        timing: timing options (see :meth:`Timing.for_mode`).
+        timing: timing options of the whole run (see :meth:`Timing.for_mode`).
         save: also keep the run in pytest-benchmark's storage under this name.
         keyword: run only the benchmarks matching this pytest ``-k`` expression.
         progress: where to show the benchmarks' progress (done / all, the row being timed).
@@ -195,34 +213,41 @@ def run_benchmarks(
     """
     if save is not None:
         check_save_name(save)
+    passes = timing.passes
     output_dir = ensure_dir(output_dir.resolve())
     paths = bench_paths(output_dir, arm.name)
-    storage = output_dir / STORAGE_NAME
-    before = set(saved_runs(storage))
     try:
         tmp = Path(tempfile.mkdtemp(dir=output_dir, prefix=".bench-"))
     except OSError as exc:
         raise OutputError(output_dir, exc.strerror or str(exc)) from None
-    raw = tmp / paths.json.name
     try:
-        command = pytest_command(arm, raw, timing, storage, tmp, save=save, keyword=keyword)
-        with _on_one_cpu():
-            child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
-        # Held while the progress showed: printed now (empty when not held).
-        sys.stdout.write(child.stdout or "")
-        sys.stderr.write(child.stderr or "")
-        status = child.returncode
-        added = tuple(sorted(set(saved_runs(storage)) - before))
-        if status != 0:
-            # pytest-benchmark saves even when checks fail; a failed run must not be compared.
-            for path in added:
-                path.unlink()
-            return BenchOutcome(status)
-        run = load_run(raw)
+        documents = []
+        for k in range(1, passes + 1):
+            if progress is not None and passes > 1:
+                progress.restart(f"{arm.name} benchmarks, pass {k} of {passes}")
+            raw = tmp / f"pass-{k}.json"
+            command = pytest_command(
+                arm, raw, timing.per_pass(), tmp, keyword=keyword, bench_pass=(k, passes)
+            )
+            with _on_one_cpu():
+                child = run_watched(
+                    command, child_pytest_env(), progress, capture=progress is not None
+                )
+            # Held while the progress showed: printed now (empty when not held).
+            sys.stdout.write(child.stdout or "")
+            sys.stderr.write(child.stderr or "")
+            if child.returncode != 0:
+                # Nothing of a failed run is written or saved: it must not be compared.
+                return BenchOutcome(child.returncode)
+            documents.append(json.loads(raw.read_text(encoding="utf-8")))
+        document = merge_passes(documents)
+        run = parse_run(document, str(paths.json))
+        text = json.dumps(document, ensure_ascii=True, indent=4)
+        saved = () if save is None else (save_run(output_dir / STORAGE_NAME, save, document),)
         write_atomic(paths.markdown, render_bench_report(run, json_name=paths.json.name))
         write_atomic(paths.chart, chart_png(run))
-        write_atomic(paths.json, raw.read_bytes())
-        return BenchOutcome(status, paths.markdown, paths.json, paths.chart, added)
+        write_atomic(paths.json, text)
+        return BenchOutcome(0, paths.markdown, paths.json, paths.chart, saved)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -8,8 +8,13 @@ a JSON path, its number (``3`` or ``0003``), its name, its file stem (``0003_NAM
 
 from __future__ import annotations
 
+import logging
 import re
 from pathlib import Path
+from typing import Any
+
+from pytest_benchmark.storage.file import FileStorage
+from pytest_benchmark.utils import get_machine_id
 
 from arm_kinematics_gate.errors import BenchmarkOptionError, BenchmarkRunError
 
@@ -24,6 +29,23 @@ def saved_runs(storage: Path) -> list[Path]:
         return []
     files = [p for p in storage.glob("*/*.json") if _SAVED.match(p.stem)]
     return sorted(files, key=lambda p: (p.parent.name, p.name))
+
+
+def save_run(storage: Path, name: str, document: dict[str, Any]) -> Path:
+    """Save a run's document as pytest-benchmark's ``--benchmark-save NAME`` would.
+
+    The run is this machine's next number in ``storage`` (pytest-benchmark's own storage
+    class numbers and writes it).
+
+    Returns:
+        The file written.
+    """
+    before = set(saved_runs(storage))
+    machine = get_machine_id()  # type: ignore[no-untyped-call]  # untyped upstream
+    files = FileStorage(storage, logging.getLogger(__name__), default_machine_id=machine)  # type: ignore[no-untyped-call]
+    files.save(document, check_save_name(name))  # type: ignore[no-untyped-call]  # untyped upstream
+    (added,) = set(saved_runs(storage)) - before
+    return added
 
 
 def check_save_name(name: str) -> str:

@@ -10,6 +10,7 @@ per target against the number of joints.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 from pathlib import Path
@@ -58,6 +59,13 @@ def add_parser(subcommands: Any) -> None:
     bench.add_argument("--ee", help="the end effector (with --mjcf, or overriding the spec's)")
     bench.add_argument(
         "--quick", action="store_true", help="fewer rounds: a check in well under a minute"
+    )
+    bench.add_argument(
+        "--passes",
+        type=int,
+        metavar="N",
+        help="time the suite in N processes one after the other, sharing the rounds, so "
+        "that the spread between processes is in the run (default: 3, --quick 1)",
     )
     bench.add_argument(
         "--save",
@@ -145,6 +153,8 @@ def _add_saved_runs_dir(parser: argparse.ArgumentParser) -> None:
 def cmd_bench(args: argparse.Namespace) -> int:
     """``kinematics bench``: run the benchmark suite on each arm named and write its reports."""
     timing = Timing.for_mode(Mode.QUICK if args.quick else Mode.FULL)
+    if args.passes is not None:
+        timing = dataclasses.replace(timing, passes=args.passes)
     if VARIABLE in os.environ:
         # Checked here too, so that a bad value is one line and exit 2, not a failed child run.
         Slowdown.parse(os.environ[VARIABLE])

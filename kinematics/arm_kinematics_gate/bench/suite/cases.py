@@ -98,6 +98,33 @@ def smoke_trimmed(benchmark: BenchmarkFixture, targets: Sequence[T]) -> Sequence
     return targets[:SMOKE_COUNT] if benchmark.disabled else targets
 
 
+def bench_pass(config: pytest.Config) -> tuple[int, int]:
+    """This child run's pass of the benchmark run, and the run's number of passes.
+
+    ``kinematics bench`` times the suite in several passes (:mod:`arm_kinematics_gate.bench.passes`)
+    and gives each its ``--bench-pass=K/N`` (1-based); a run started by hand is one pass.
+
+    Returns:
+        (index from 0, count).
+    """
+    text = str(config.getoption("bench_pass"))
+    index, _, count = text.partition("/")
+    if not (index.isdigit() and count.isdigit() and 1 <= int(index) <= int(count)):
+        raise pytest.UsageError(f"--bench-pass={text}: must be K/N with 1 <= K <= N")
+    return int(index) - 1, int(count)
+
+
+def timed_once_per_run(config: pytest.Config) -> None:
+    """Skip a row that the run times in one round in every pass but the first.
+
+    One round of such a row lasts seconds to a minute (ikpy over the 1,000-target batch,
+    ours over 100,000 poses): timing it in each pass would add minutes to a run.
+    """
+    index, count = bench_pass(config)
+    if index > 0:
+        pytest.skip(f"one round per run: timed in pass 1 of {count}")
+
+
 def set_rounds(config: pytest.Config, *, share: int = 3) -> int:
     """Rounds of a benchmark that solves a whole set per round: the minimum rounds / ``share``.
 

@@ -51,6 +51,15 @@ _SKIPPED = pytest.StashKey[list[dict[str, str]]]()
 _SLOWDOWN = pytest.StashKey[Slowdown | None]()
 
 
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--bench-pass",
+        default="1/1",
+        help="K/N: this run is pass K of N of a kinematics bench run (rows timed once per "
+        "run are skipped after the first)",
+    )
+
+
 def pytest_configure(config: pytest.Config) -> None:
     config.stash[_MACHINE] = collect_machine_info()
     config.stash[_SKIPPED] = []

@@ -38,12 +38,14 @@ from arm_kinematics_gate.bench.suite.cases import (
     SMOKE_COUNT,
     TOLERANCES,
     assert_ours_solves_all,
+    bench_pass,
     bench_solver,
     best_output,
     set_rounds,
     smoke_trimmed,
     solve_all,
     solve_rounds,
+    timed_once_per_run,
 )
 from arm_kinematics_gate.checks.solvers import analytic_or_skip
 from arm_kinematics_gate.ik import AnalyticSolver, IKResult, PeerName, Target
@@ -99,6 +101,8 @@ def test_batch_throughput(
     pose = row.endswith(POSE_SUFFIX)
     targets = smoke_trimmed(benchmark, batch_pose_targets if pose else batch_targets)
     # ikpy takes about 25 ms a target, 9 ms a pose: one round of the batch is its measurement.
+    if solver.startswith("ikpy"):
+        timed_once_per_run(pytestconfig)
     rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=10)
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row, results))
@@ -192,8 +196,11 @@ def test_time_per_pose_against_the_batch_size(
     solver = analytic_or_skip(arm)
     count = min(size, SMOKE_COUNT) if benchmark.disabled else size
     function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
+    # The budget is the run's, shared by its passes.
     budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
-    rounds = max(1, min(set_rounds(pytestconfig), budget // size))
+    if budget // size <= 1:
+        timed_once_per_run(pytestconfig)
+    rounds = max(1, min(set_rounds(pytestconfig), budget // size // bench_pass(pytestconfig)[1]))
     before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
     outputs = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
         function, args, rounds=rounds
