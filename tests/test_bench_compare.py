@@ -1,6 +1,6 @@
 """``kinematics bench compare``: saved runs side by side, regressions judged from the rounds.
 
-A row's figure is its median over the reference workload timed next to it; a regression is a
+A row's figure is its time over the reference workload timed next to it; a regression is a
 change whose bootstrap interval lies above zero and which exceeds the threshold.
 """
 
@@ -53,8 +53,9 @@ def test_two_saved_runs_of_the_same_figures_compare_clean(
     assert "0001_base.json" in out.splitlines()[0]
     assert "0002_again.json" in out.splitlines()[1]
     row = cells(out, "ik-target-pick/ours")
-    # Its 10th percentile, 240 us (rounds 250 us +- 5 %), over the 250 us reference next to it.
-    assert row[:6] == ["ik-target-pick/ours", "240 µs", "240 µs", "0.96", "0.96", "+0.0 %"]
+    # Its 10th percentile, 240 us (rounds 250 us +- 5 %), over the reference next to it: the
+    # 10th percentile of kernel times 250 us +- 2 %, 246 us.
+    assert row[:6] == ["ik-target-pick/ours", "240 µs", "240 µs", "0.976", "0.976", "+0.0 %"]
     low, high = interval(row[6])
     assert low < 0 < high < 0.25
     assert row[7] == "ok"
@@ -85,7 +86,7 @@ def test_doctored_slower_run_is_flagged_and_exits_1(
     assert compare(tmp_path, "base", "slower") == 1
     out = capsys.readouterr().out
     row = cells(out, "ik-target-pick/ours")
-    assert row[:6] == ["ik-target-pick/ours", "240 µs", "336 µs", "0.96", "1.34", "+40.0 %"]
+    assert row[:6] == ["ik-target-pick/ours", "240 µs", "336 µs", "0.976", "1.37", "+40.0 %"]
     assert 0.25 < interval(row[6])[0] < 0.4 < interval(row[6])[1]
     assert row[7] == "REGRESSED"
     assert "1 row(s) regressed past +25 %: ik-target-pick/ours +40.0 %" in out
@@ -200,12 +201,12 @@ def test_peer_and_tolerance_rows_compare_by_the_reference_next_to_them(
         "ik-target-pick/pinocchio",
         "384 µs",
         "384 µs",
-        "1.54",
-        "1.54",
+        "1.56",
+        "1.56",
         "+0.0 %",
     ]
     row = cells(out, "ik-tolerance/ours @ 1e-12 m")
-    assert row[1:6] == ["154 µs", "230 µs", "0.614", "0.922", "+50.0 %"]
+    assert row[1:6] == ["154 µs", "230 µs", "0.624", "0.937", "+50.0 %"]
     assert row[7] == "REGRESSED"
 
 

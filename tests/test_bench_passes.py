@@ -9,14 +9,13 @@ import pytest
 
 from arm_kinematics_gate.bench.compare import Verdict, compare_runs
 from arm_kinematics_gate.bench.passes import merge_passes
-from arm_kinematics_gate.bench.reference import REPEATS, Kernel
-from arm_kinematics_gate.bench.results import load_run, parse_run
-from arm_kinematics_gate.bench.runner import Mode, Timing, run_benchmarks
+from arm_kinematics_gate.bench.reference import Kernel
+from arm_kinematics_gate.bench.results import parse_run
+from arm_kinematics_gate.bench.runner import Mode, Timing
 from arm_kinematics_gate.cli.main import main
-from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import BenchmarkOptionError
 from tests.arms import CX4_SPEC
-from tests.bench_runs import MACHINE, TYPICAL, in_passes, synthetic_run
+from tests.bench_runs import TYPICAL, in_passes, synthetic_run
 
 KEY = "ik-sampled/ours"
 
@@ -110,24 +109,6 @@ def test_the_full_run_has_three_passes_sharing_its_rounds_and_quick_one() -> Non
     each = full.per_pass()
     assert (each.min_rounds, each.max_time_s, each.passes) == (10, 1.0, 1)
     assert quick.per_pass() == quick
-
-
-def test_a_real_run_of_two_passes_keeps_both_and_saves_one_run(tmp_path: Path) -> None:
-    """Two real (tiny) passes: each row two passes of rounds and reference, saved as one run."""
-    tiny = Timing(min_rounds=2, max_time_s=1e-4, min_time_s=1e-5, warmup=False, passes=2)
-    outcome = run_benchmarks(
-        ArmConfig(CX4_SPEC, name="cx4"), tmp_path, tiny, save="p", keyword="fk"
-    )
-    assert outcome.status == 0
-    assert [(p.parent.name, p.name) for p in outcome.saved] == [(MACHINE, "0001_p.json")]
-    for run in (load_run(tmp_path / "benchmark-cx4.json"), load_run(outcome.saved[0])):
-        assert {r.row for r in run.rows} == {"ikpy", "mujoco", "hand", "hand-batched"}
-        for row in run.rows:
-            assert len(row.pass_rounds) == 2
-            assert sum(row.pass_rounds) == len(row.data)
-            assert [{len(v) for v in reference.values()} for _, reference in row.passes()] == [
-                {2 * REPEATS}
-            ] * 2
 
 
 @pytest.mark.parametrize("passes", ["0", "-1"])

@@ -6,6 +6,7 @@ few seconds and says nothing about timings. The failure path replaces the subpro
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 from pathlib import Path
@@ -51,11 +52,14 @@ def test_quick_mode_measures_less_than_the_full_run() -> None:
     assert quick.max_time_s < full.max_time_s
 
 
-def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) -> None:
-    """A real (tiny) run writes md, json and png and saves as 0002 beside an earlier 0001."""
+def test_run_writes_three_reports_and_saves_its_passes_as_one_run_without_overwriting(
+    tmp_path: Path,
+) -> None:
+    """A real (tiny) run of two passes writes md, json and png and saves 0002 beside 0001."""
     earlier = save(tmp_path / "benchmarks", "0001_e2e", synthetic_run(TYPICAL))
     before = earlier.read_bytes()
-    outcome = run_benchmarks(ARM, tmp_path, TINY, save="e2e", keyword="fk")
+    two_passes = dataclasses.replace(TINY, min_rounds=2, passes=2)
+    outcome = run_benchmarks(ARM, tmp_path, two_passes, save="e2e", keyword="fk")
     assert outcome.status == 0
     assert {p.name for p in tmp_path.iterdir()} == {
         "benchmark-cx4.md",
@@ -70,15 +74,17 @@ def test_run_writes_three_reports_and_saves_without_overwriting(tmp_path: Path) 
     assert {r.row for r in run.rows} == {"ikpy", "mujoco", "hand", "hand-batched"}
     assert run.machine.version("mujoco") != "unknown"
     assert run.machine.load_average_after is not None
-    # What bench compare judges from, in the report's JSON and in the saved run: every round,
-    # and each reference kernel timed REPEATS times before the row and as many after it.
+    # What bench compare judges from, in the report's JSON and in the saved run: every round
+    # of both passes, and in each pass each reference kernel timed REPEATS times before the row
+    # and as many after it.
     for recorded in (run, load_run(outcome.saved[0])):
-        assert all(len(r.data) == r.rounds for r in recorded.rows)
-        assert all(
-            sorted(r.reference) == sorted(k.value for k in Kernel)
-            and {len(v) for v in r.reference.values()} == {2 * REPEATS}
-            for r in recorded.rows
-        )
+        for row in recorded.rows:
+            assert len(row.data) == row.rounds == sum(row.pass_rounds)
+            assert len(row.pass_rounds) == 2
+            assert [
+                (sorted(reference), {len(v) for v in reference.values()})
+                for _, reference in row.passes()
+            ] == [(sorted(k.value for k in Kernel), {2 * REPEATS})] * 2
     assert "| hand-batched |" in (tmp_path / "benchmark-cx4.md").read_text()
     # The real JSON, doctored: MuJoCo FK 3x slower relative to ikpy must be flagged.
     real = json.loads((tmp_path / "benchmark-cx4.json").read_text())

@@ -86,11 +86,11 @@ def test_the_named_solver_lasts_factor_times_as_long_and_no_other(
 
 
 def test_the_reference_times_each_kernel_interleaved_and_takes_their_geometric_mean() -> None:
-    """REPEATS times per kernel, all three; the reference of kernels at 1, 4, 16 ms is 4 ms."""
+    """REPEATS times per kernel, all three; kernels whose 10th percentiles are 1, 4, 16 ms: 4 ms."""
     times = ReferenceWorkload().measure()
     assert set(times) == {k.value for k in Kernel}
     assert all(len(v) == REPEATS and min(v) > 0 for v in times.values())
-    assert reference_time({"a": [1e-3, 1e-3], "b": [4e-3], "c": [16e-3, 15e-3, 17e-3]}) == (
+    assert reference_time({"a": [1e-3, 1e-3], "b": [4e-3], "c": [16e-3, 16e-3, 17e-3]}) == (
         pytest.approx(4e-3, rel=1e-12)
     )
 

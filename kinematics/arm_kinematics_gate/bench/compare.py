@@ -1,11 +1,13 @@
 """Two runs side by side, by figures that hold across machines, and the regressions between them.
 
 A row's raw time says as much about the machine as about the code, so a row's figure is its
-time (the 10th percentile of its rounds, :data:`ROW_PERCENTILE`) over the median of the
-reference workload timed just before and after it in the same run
-(:mod:`arm_kinematics_gate.bench.reference`); a run made without the reference falls back on
-its MuJoCo FK median. The change of a row is B's figure over A's, minus one, with a 95 %
-bootstrap interval drawn from both runs' rounds and reference times. A row regressed when the
+time (the 10th percentile of its rounds, :data:`ROW_PERCENTILE`) over the reference workload
+timed just before and after it in the same process
+(:mod:`arm_kinematics_gate.bench.reference`), and in a run of several passes
+(:mod:`arm_kinematics_gate.bench.passes`) the median over the passes of that; a run made
+without the reference falls back on its MuJoCo FK rounds. The change of a row is B's figure
+over A's, minus one, with a 95 % bootstrap interval drawn from both runs' passes, rounds and
+reference times. A row regressed when the
 change is significant (the interval lies above zero) and larger than the threshold; a row
 whose interval is wider than the threshold, and not a regression, is too noisy to judge.
 """
@@ -24,7 +26,7 @@ from arm_kinematics_gate.bench.comparable import (
     describe_run,
     kernel_medians,
 )
-from arm_kinematics_gate.bench.reference import reference_time
+from arm_kinematics_gate.bench.reference import KERNEL_PERCENTILE, reference_time
 from arm_kinematics_gate.bench.results import BenchRow, BenchRun
 from arm_kinematics_gate.bench.schema import CONTROL_GROUP, CONTROL_ROW
 from arm_kinematics_gate.bench.text import DASH, duration, markdown_table, ratio, signed_percent
@@ -64,7 +66,7 @@ class RowComparison:
         key: the row, ``group/row``.
         a: the row in run A, or None.
         b: the row in run B, or None.
-        figure_a: A's median over the reference next to it, or None.
+        figure_a: A's time over the reference next to it (median over passes), or None.
         figure_b: B's, or None.
         change: figure_b / figure_a - 1 (+0.3 = 30 % slower), or None.
         interval: the 95 % bootstrap interval of the change, or None when a run kept no
@@ -218,16 +220,24 @@ def _figure(
         return value, None
     draws = np.array(
         [
-            _draws(rounds, t, rng, ROW_PERCENTILE)
-            # The geometric mean over the kernels, as reference_time takes it.
-            / np.exp(
-                np.log([_draws(s, float(np.median(s)), rng, 50.0) for s in k.values()]).mean(axis=0)
-            )
+            _draws(rounds, t, rng, ROW_PERCENTILE) / _reference_draws(k, rng)
             for (rounds, _), t, k in zip(passes, times, samples, strict=True)
         ]
     )
     picked = rng.integers(0, len(passes), (DRAWS, len(passes)))
     return value, np.median(draws[picked, np.arange(DRAWS)[:, None]], axis=1)
+
+
+def _reference_draws(
+    samples: Mapping[str, Sequence[float]], rng: np.random.Generator
+) -> np.ndarray:
+    """(DRAWS,) bootstrap draws of :func:`reference_time` of one pass's kernel times."""
+    lows = [
+        _draws(s, float(np.percentile(s, KERNEL_PERCENTILE)), rng, KERNEL_PERCENTILE)
+        for s in samples.values()
+    ]
+    # The geometric mean over the kernels, as reference_time takes it.
+    return np.exp(np.log(lows).mean(axis=0))
 
 
 def row_time(row: BenchRow) -> float:
@@ -285,8 +295,9 @@ def render_comparison(comparison: Comparison) -> str:
         f"{warnings}\n"
         "A row's time is the 10th percentile of its rounds (its median when the run kept no "
         "rounds); its figure is that time over the reference workload timed next to it in the "
-        "same run (/ ref), so it compares across machines; change = B / A - 1, with its 95 % "
-        "bootstrap interval over both runs' rounds. REGRESSED: the interval lies above zero "
+        "same process (/ ref), so it compares across machines, and the median of that over a "
+        "run's passes; change = B / A - 1, with its 95 % bootstrap interval over both runs' "
+        "passes and rounds. REGRESSED: the interval lies above zero "
         f"and the change exceeds {limit}.\n\n"
         f"{markdown_table([*header, 'verdict'], table)}\n{summary}\n"
     )

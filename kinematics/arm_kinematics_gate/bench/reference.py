@@ -10,9 +10,10 @@ of work the rows do, each about 0.3 ms, timed interleaved (mujoco, numpy, python
 - ``numpy``: 5 products and sines of a stack of 200 4x4 matrices (small-array numpy);
 - ``python``: a 5,000-step integer loop (the interpreter).
 
-The reference time of a row is the geometric mean of the three kernels' medians, so no one
-kind of work decides it. Like the rows (:class:`~arm_kinematics_gate.bench.runner.Timing`),
-the kernels are timed by the process's CPU time. ``docs/commands.md`` gives the measurements
+The reference time of a row is the geometric mean of the three kernels' 10th percentiles
+(:data:`KERNEL_PERCENTILE`), so no one kind of work decides it. Like the rows
+(:class:`~arm_kinematics_gate.bench.runner.Timing`), the kernels are timed by the process's
+CPU time. ``docs/commands.md`` gives the measurements
 behind the choice.
 """
 
@@ -41,6 +42,10 @@ _CHAIN_XML = """<mujoco><worldbody>
 # after it differed by 2.0-3.0 % (standard deviation over a run's rows), which made the
 # figure of a row noisier than its raw time (same-commit runs: 2.6 % against 2.2 %).
 REPEATS = 20
+# A kernel's time next to a row is the 10th percentile of its times, as a row's time is of its
+# rounds (bench.compare): interference only adds time. By the median, a pass of a run beside
+# one `yes` read its reference up to 60 % high for a few rows while their rounds were not.
+KERNEL_PERCENTILE = 10.0
 
 
 class Kernel(StrEnum):
@@ -99,10 +104,10 @@ def _python() -> int:
 
 
 def reference_time(samples: Mapping[str, Sequence[float]]) -> float:
-    """The reference time of one row: the geometric mean of its kernels' medians [s].
+    """The reference time of one row: the geometric mean of its kernels' 10th percentiles [s].
 
     Args:
         samples: kernel name -> times measured next to the row [s] (at least one each).
     """
-    medians = [float(np.median(times)) for times in samples.values()]
-    return math.exp(sum(math.log(m) for m in medians) / len(medians))
+    lows = [float(np.percentile(times, KERNEL_PERCENTILE)) for times in samples.values()]
+    return math.exp(sum(math.log(m) for m in lows) / len(lows))

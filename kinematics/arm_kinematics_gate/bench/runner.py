@@ -22,6 +22,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
+from typing import Any
 
 from arm_kinematics_gate.bench.chart import chart_png
 from arm_kinematics_gate.bench.markdown import render_bench_report
@@ -213,7 +214,6 @@ def run_benchmarks(
     """
     if save is not None:
         check_save_name(save)
-    passes = timing.passes
     output_dir = ensure_dir(output_dir.resolve())
     paths = bench_paths(output_dir, arm.name)
     try:
@@ -221,25 +221,10 @@ def run_benchmarks(
     except OSError as exc:
         raise OutputError(output_dir, exc.strerror or str(exc)) from None
     try:
-        documents = []
-        for k in range(1, passes + 1):
-            if progress is not None and passes > 1:
-                progress.restart(f"{arm.name} benchmarks, pass {k} of {passes}")
-            raw = tmp / f"pass-{k}.json"
-            command = pytest_command(
-                arm, raw, timing.per_pass(), tmp, keyword=keyword, bench_pass=(k, passes)
-            )
-            with _on_one_cpu():
-                child = run_watched(
-                    command, child_pytest_env(), progress, capture=progress is not None
-                )
-            # Held while the progress showed: printed now (empty when not held).
-            sys.stdout.write(child.stdout or "")
-            sys.stderr.write(child.stderr or "")
-            if child.returncode != 0:
-                # Nothing of a failed run is written or saved: it must not be compared.
-                return BenchOutcome(child.returncode)
-            documents.append(json.loads(raw.read_text(encoding="utf-8")))
+        documents = _run_passes(arm, timing, tmp, keyword, progress)
+        if isinstance(documents, int):
+            # Nothing of a failed run is written or saved: it must not be compared.
+            return BenchOutcome(documents)
         document = merge_passes(documents)
         run = parse_run(document, str(paths.json))
         text = json.dumps(document, ensure_ascii=True, indent=4)
@@ -250,6 +235,30 @@ def run_benchmarks(
         return BenchOutcome(0, paths.markdown, paths.json, paths.chart, saved)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _run_passes(
+    arm: ArmConfig, timing: Timing, tmp: Path, keyword: str | None, progress: Progress | None
+) -> list[dict[str, Any]] | int:
+    """Each pass's pytest-benchmark document, in order, or the exit status of a failed pass."""
+    documents = []
+    passes = timing.passes
+    for k in range(1, passes + 1):
+        if progress is not None and passes > 1:
+            progress.restart(f"{arm.name} benchmarks, pass {k} of {passes}")
+        raw = tmp / f"pass-{k}.json"
+        command = pytest_command(
+            arm, raw, timing.per_pass(), tmp, keyword=keyword, bench_pass=(k, passes)
+        )
+        with _on_one_cpu():
+            child = run_watched(command, child_pytest_env(), progress, capture=progress is not None)
+        # Held while the progress showed: printed now (empty when not held).
+        sys.stdout.write(child.stdout or "")
+        sys.stderr.write(child.stderr or "")
+        if child.returncode != 0:
+            return child.returncode
+        documents.append(json.loads(raw.read_text(encoding="utf-8")))
+    return documents
 
 
 @contextmanager

@@ -70,9 +70,9 @@ BATCH_ROWS = [
 GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
 
 # The batch-size group: sizes, the rows, the poses' generator seed, and the poses one
-# benchmark solves at most over its rounds (at least one round): 3 rounds of the closed form
-# at 1e5 poses (about 3 s), one of ours (0.4-0.7 ms a pose: 40-70 s); the whole group takes
-# about 2-3 minutes on the shared 2-core machine.
+# benchmark solves at most over its rounds in a run (at least one round): 3 rounds of the
+# closed form at 1e5 poses (about 3 s), one of ours (0.4-0.7 ms a pose: 40-70 s); the whole
+# group takes about 2-3 minutes on the shared 2-core machine.
 GROWTH_SIZES = (10, 100, 1_000, 10_000, 100_000)
 GROWTH_ROWS = (ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW + BATCHED_SUFFIX, "ours-pose")
 GROWTH_SEED = 20_261_218
@@ -196,11 +196,13 @@ def test_time_per_pose_against_the_batch_size(
     solver = analytic_or_skip(arm)
     count = min(size, SMOKE_COUNT) if benchmark.disabled else size
     function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
-    # The budget is the run's, shared by its passes.
+    # The budget is the run's, shared by its passes; small batches take up to ten times a set's
+    # rounds (a round of 10 poses lasts 0.1-8 ms: three rounds gave their passes 20 % apart).
     budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
     if budget // size <= 1:
         timed_once_per_run(pytestconfig)
-    rounds = max(1, min(set_rounds(pytestconfig), budget // size // bench_pass(pytestconfig)[1]))
+    share = budget // size // bench_pass(pytestconfig)[1]
+    rounds = max(1, min(10 * set_rounds(pytestconfig), share))
     before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
     outputs = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
         function, args, rounds=rounds
