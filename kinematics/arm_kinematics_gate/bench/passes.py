@@ -10,8 +10,8 @@ in several passes, one process each, spread over the run, puts that spread into 
 the same format: each row's rounds and reference times are the passes' in order, its
 statistics are recomputed by pytest-benchmark's own :class:`~pytest_benchmark.stats.Stats`,
 and :data:`PASS_ROUNDS_KEY` / :data:`PASS_REFERENCE_KEY` in its ``extra_info`` say how many of
-them each pass contributed. A row timed in fewer passes (one whose single round lasts tens of
-seconds is timed in the first alone) keeps the passes it has.
+them each pass contributed. A row timed in fewer passes (ikpy's single round over the
+1,000-target batch is timed in the first alone) keeps the passes it has.
 """
 
 from __future__ import annotations

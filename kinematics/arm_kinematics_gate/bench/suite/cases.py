@@ -117,8 +117,8 @@ def bench_pass(config: pytest.Config) -> tuple[int, int]:
 def timed_once_per_run(config: pytest.Config) -> None:
     """Skip a row that the run times in one round in every pass but the first.
 
-    One round of such a row lasts seconds to a minute (ikpy over the 1,000-target batch,
-    ours over 100,000 poses): timing it in each pass would add minutes to a run.
+    One round of such a row lasts 15-35 s (ikpy over the 1,000-target batch): timing it in
+    each pass would add minutes to a run.
     """
     index, count = bench_pass(config)
     if index > 0:

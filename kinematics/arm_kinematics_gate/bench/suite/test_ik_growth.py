@@ -66,13 +66,17 @@ BATCH_ROWS = [
     ("ours", "ours-pose"),
     ("pinocchio", "pinocchio-pose"),
 ]
+# The batch rows of 10 ms or more a target (a round lasts 10 s or more): a round a pass. The
+# others (at most 1 ms a target) take three, so that one disturbed round does not decide a pass
+# (ours' single round in one pass of a quiet run once took 1.7 times as long as in the others).
+SLOW_BATCH_ROWS = {"mink", "pinocchio-pose"}
 # At each tolerance: ours and the numeric peers, with the tolerance as their only parameter.
 GROWTH_SOLVERS = ["ours", "pinocchio", "mink"]
 
 # The batch-size group: sizes, the rows, the poses' generator seed, and the poses one
-# benchmark solves at most over its rounds in a run (at least one round): 3 rounds of the
-# closed form at 1e5 poses (about 3 s), one of ours (0.4-0.7 ms a pose: 40-70 s); the whole
-# group takes about 2-3 minutes on the shared 2-core machine.
+# benchmark solves at most over its rounds in a run (at least one round a pass): 3 rounds of
+# the closed form at 1e5 poses (about 3 s), one a pass of ours (0.7-0.8 ms a pose: 70-80 s);
+# the whole group takes about 5 minutes on the shared 2-core machine.
 GROWTH_SIZES = (10, 100, 1_000, 10_000, 100_000)
 GROWTH_ROWS = (ANALYTIC_ROW + BATCHED_SUFFIX, EAIK_ROW + BATCHED_SUFFIX, "ours-pose")
 GROWTH_SEED = 20_261_218
@@ -103,7 +107,8 @@ def test_batch_throughput(
     # ikpy takes about 25 ms a target, 9 ms a pose: one round of the batch is its measurement.
     if solver.startswith("ikpy"):
         timed_once_per_run(pytestconfig)
-    rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=10)
+    share = 10 if row in SLOW_BATCH_ROWS else 3
+    rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=share)
     results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
     benchmark.extra_info.update(ik_extra_info(row, results))
     assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
@@ -196,11 +201,11 @@ def test_time_per_pose_against_the_batch_size(
     solver = analytic_or_skip(arm)
     count = min(size, SMOKE_COUNT) if benchmark.disabled else size
     function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
-    # The budget is the run's, shared by its passes; small batches take up to ten times a set's
-    # rounds (a round of 10 poses lasts 0.1-8 ms: three rounds gave their passes 20 % apart).
+    # The budget is the run's, shared by its passes, at least a round a pass (timed once per
+    # run, ours at 100,000 poses changed +21.5 % where its other rows changed +27 to +37 % when
+    # ours was slowed 1.3x); small batches take up to ten times a set's rounds (a round of 10
+    # poses lasts 0.1-8 ms: three rounds left their passes 20 % apart).
     budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
-    if budget // size <= 1:
-        timed_once_per_run(pytestconfig)
     share = budget // size // bench_pass(pytestconfig)[1]
     rounds = max(1, min(10 * set_rounds(pytestconfig), share))
     before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
