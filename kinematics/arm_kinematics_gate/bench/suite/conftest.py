@@ -52,12 +52,9 @@ _SLOWDOWN = pytest.StashKey[Slowdown | None]()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
-    parser.addoption(
-        "--bench-pass",
-        default="1/1",
-        help="K/N: this run is pass K of N of a kinematics bench run (rows timed once per "
-        "run are skipped after the first)",
-    )
+    # Given by kinematics bench to each of its passes; a run started by hand is one pass.
+    group = parser.getgroup("kinematics bench")
+    group.addoption("--bench-pass", default="1/1", help="K/N: this run is pass K of N")
 
 
 def pytest_configure(config: pytest.Config) -> None:
