@@ -149,7 +149,9 @@ def test_closed_form_batch_throughput(
     benchmark.group = Group.IK_BATCH.value
     solver = analytic_or_skip(arm)
     targets = smoke_trimmed(benchmark, batch_pose_targets)
-    rounds = set_rounds(pytestconfig, share=10)
+    # A round lasts 5-50 ms: three a pass, so that no pass is one cold first round (one round
+    # a pass read analytic-batched 11.9 us a pose where three had read 8.7 us).
+    rounds = set_rounds(pytestconfig)
     results = timed_set(benchmark, row, solver, targets, zero_seed, rounds)
     benchmark.extra_info.update(ik_extra_info(row, results))
     check_closed_form(row, solver, results)
