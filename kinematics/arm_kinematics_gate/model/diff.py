@@ -133,14 +133,8 @@ def diff_specs(
             for old, new in zip(reviewed.frames[i1:i2], actual.frames[j1:j2], strict=True):
                 changes += _frame_changes(old, new, tol)
         else:
-            changes.append(
-                Change(
-                    "chain",
-                    "frames",
-                    _names(reviewed.frames[i1:i2]) or "(none)",
-                    _names(actual.frames[j1:j2]) or "(none)",
-                )
-            )
+            old_frames, new_frames = reviewed.frames[i1:i2], actual.frames[j1:j2]
+            changes.append(Change("chain", "frames", _names(old_frames), _names(new_frames)))
     return tuple(changes)
 
 
@@ -199,24 +193,14 @@ def _frame_changes(old: Frame, new: Frame, tol: Tolerances) -> list[Change]:
         out.append(Change(where, "kind", str(old.kind), str(new.kind)))
     out += _vector(where, "translation", old.translation, new.translation, tol.translation)
     angle = float(quat_angle(old.rotation, new.rotation))
-    if angle > tol.rotation:
-        out.append(
-            Change(
-                where,
-                "rotation (quaternion w x y z)",
-                _fmt(old.rotation),
-                _fmt(new.rotation),
-                angle,
-                tol.rotation,
-                "rad",
-            )
-        )
+    rotation = "rotation (quaternion w x y z)"
+    out += _sized(
+        where, rotation, _fmt(old.rotation), _fmt(new.rotation), angle, tol.rotation, "rad"
+    )
     old_joints = {j.name: j for j in old.joints}
     new_joints = {j.name: j for j in new.joints}
     if list(old_joints) != list(new_joints):
-        out.append(
-            Change(where, "joints", _names(old.joints) or "(none)", _names(new.joints) or "(none)")
-        )
+        out.append(Change(where, "joints", _names(old.joints), _names(new.joints)))
     for name in (n for n in old_joints if n in new_joints):
         out += _joint_changes(f"joint {name!r} ({where})", old_joints[name], new_joints[name], tol)
     return out
@@ -227,42 +211,25 @@ def _joint_changes(where: str, old: Joint, new: Joint, tol: Tolerances) -> list[
     if old.type != new.type:
         out.append(Change(where, "type", str(old.type), str(new.type)))
     angle = float(vector_angle(old.axis, new.axis))
-    if angle > tol.rotation:
-        out.append(
-            Change(where, "axis", _fmt(old.axis), _fmt(new.axis), angle, tol.rotation, "rad")
-        )
+    out += _sized(where, "axis", _fmt(old.axis), _fmt(new.axis), angle, tol.rotation, "rad")
     out += _vector(where, "anchor", old.anchor, new.anchor, tol.translation)
     unit = "rad" if old.type is JointType.HINGE else "m"
+    old_range, new_range = _fmt_range(old.range), _fmt_range(new.range)
     if (old.range is None) != (new.range is None):
-        out.append(Change(where, "range", _fmt_range(old.range), _fmt_range(new.range)))
+        out.append(Change(where, "range", old_range, new_range))
     elif old.range is not None and new.range is not None:
         size = float(np.max(np.abs(np.subtract(old.range, new.range))))
-        if size > tol.range:
-            out.append(
-                Change(
-                    where,
-                    "range",
-                    _fmt_range(old.range),
-                    _fmt_range(new.range),
-                    size,
-                    tol.range,
-                    unit,
-                )
-            )
+        out += _sized(where, "range", old_range, new_range, size, tol.range, unit)
     size = abs(old.reference - new.reference)
-    if size > tol.range:
-        out.append(
-            Change(
-                where,
-                "reference",
-                f"{old.reference:.10g}",
-                f"{new.reference:.10g}",
-                size,
-                tol.range,
-                unit,
-            )
-        )
-    return out
+    old_ref, new_ref = f"{old.reference:.10g}", f"{new.reference:.10g}"
+    return out + _sized(where, "reference", old_ref, new_ref, size, tol.range, unit)
+
+
+def _sized(
+    where: str, quantity: str, old: str, new: str, size: float, tolerance: float, unit: str
+) -> list[Change]:
+    """The change of that size, if it is beyond the tolerance."""
+    return [Change(where, quantity, old, new, size, tolerance, unit)] if size > tolerance else []
 
 
 def _vector(
@@ -283,4 +250,4 @@ def _fmt_range(limits: tuple[float, float] | None) -> str:
 
 
 def _names(items: Sequence[Frame] | Sequence[Joint]) -> str:
-    return ", ".join(repr(item.name) for item in items)
+    return ", ".join(repr(item.name) for item in items) or "(none)"
