@@ -117,9 +117,8 @@ def compare_arm(name: str, old: Side | None, new: Side | None) -> ArmDiff:
     changes = diff_specs(old.spec, new.spec)
     review = None
     if new.reviewed is not None:
-        regenerated = old.reviewed is None or bool(diff_specs(old.reviewed, new.reviewed))
         passes = not diff_specs(new.reviewed, new.spec)
-        review = Review(new.reviewed_label, regenerated, passes)
+        review = Review(new.reviewed_label, regenerated(old, new), passes)
     if not changes:
         return ArmDiff(name, old.label, new.label, review=review)
     return ArmDiff(
@@ -132,3 +131,10 @@ def compare_arm(name: str, old: Side | None, new: Side | None) -> ArmDiff:
         review,
         (old.spec, new.spec),
     )
+
+
+def regenerated(old: Side, new: Side) -> bool:
+    """Whether the reviewed spec's kinematics changed from ``old`` to ``new`` (it is ``new``'s)."""
+    if new.reviewed is None:
+        return False
+    return old.reviewed is None or bool(diff_specs(old.reviewed, new.reviewed))

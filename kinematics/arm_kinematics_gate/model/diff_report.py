@@ -10,9 +10,10 @@ line when nothing kinematic changed.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import asdict
 
 from arm_kinematics_gate.model.arm_diff import ArmDiff
-from arm_kinematics_gate.model.diff import Change, format_diff
+from arm_kinematics_gate.model.diff import format_diff
 from arm_kinematics_gate.model.history import ArmHistory, LogEntry
 
 
@@ -47,7 +48,8 @@ def diff_fields(diff: ArmDiff) -> dict[str, object]:
         "old": diff.old or None,
         "new": diff.new or None,
         "changed": diff.changed,
-        "changes": [_change_fields(c) for c in diff.changes],
+        # Every field of the change but its tolerance.
+        "changes": [{k: v for k, v in asdict(c).items() if k != "tolerance"} for c in diff.changes],
         "tcp_effect": None if diff.effect is None else diff.effect.to_json(),
         "tcp_effect_plot": diff.plot,
     }
@@ -55,29 +57,11 @@ def diff_fields(diff: ArmDiff) -> dict[str, object]:
 
 def arm_fields(diff: ArmDiff) -> dict[str, object]:
     """One arm's change among several, as JSON-ready fields: its name, presence and review."""
-    review = diff.review
     return {
         "arm": diff.name,
         "presence": diff.presence,
         **diff_fields(diff),
-        "review": None
-        if review is None
-        else {
-            "spec": review.spec,
-            "regenerated": review.regenerated,
-            "gate_passes": review.gate_passes,
-        },
-    }
-
-
-def _change_fields(change: Change) -> dict[str, object]:
-    return {
-        "where": change.where,
-        "quantity": change.quantity,
-        "old": change.old,
-        "new": change.new,
-        "size": change.size,
-        "unit": change.unit,
+        "review": None if diff.review is None else asdict(diff.review),
     }
 
 

@@ -24,8 +24,7 @@ import numpy as np
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.config import ArmConfig, read_pyproject
 from arm_kinematics_gate.errors import KinematicsError
-from arm_kinematics_gate.model.arm_diff import ArmDiff, Side, compare_arm
-from arm_kinematics_gate.model.diff import diff_specs
+from arm_kinematics_gate.model.arm_diff import ArmDiff, Side, compare_arm, regenerated
 from arm_kinematics_gate.model.revisions import Commit, Repository, Snapshot
 from arm_kinematics_gate.model.spec_file import read_spec_file
 
@@ -263,8 +262,8 @@ class _Walk:
             rev_range,
             commits,
             tuple(self.entries),
-            tuple(c for c, old, new in self.quiet if _touches(old, new)),
-            tuple(c for c, old, new in self.quiet if _regenerates(old, new)),
+            tuple(c for c, a, b in self.quiet if a.model != b.model or regenerated(a, b)),
+            tuple(c for c, old, new in self.quiet if regenerated(old, new)),
         )
 
 
@@ -292,15 +291,3 @@ class _Sides:
                 return arm.side(tree, lambda p: self.snapshot.name(str(p)))
         except KinematicsError as exc:
             return str(exc)
-
-
-def _touches(old: Side, new: Side) -> bool:
-    """Whether the arm's compiled model or reviewed spec changed from ``old`` to ``new``."""
-    return old.model != new.model or _regenerates(old, new)
-
-
-def _regenerates(old: Side, new: Side) -> bool:
-    """Whether the reviewed spec's kinematics changed from ``old`` to ``new``."""
-    if new.reviewed is None:
-        return False
-    return old.reviewed is None or bool(diff_specs(old.reviewed, new.reviewed))
