@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import math
+import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from arm_kinematics_gate.errors import FileFormatError, listed
+
+
+def is_number(value: object) -> bool:
+    """Whether a TOML value is a finite number (bool is an int subclass: true is not one)."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
 @dataclass(frozen=True)
@@ -24,6 +31,13 @@ class FieldReader:
     def fail(self, where: str, problem: str) -> FileFormatError:
         """The error for ``problem`` at field ``where`` (raise it)."""
         return self.error(self.source, where, problem)
+
+    def toml(self, text: str) -> dict[str, Any]:
+        """The document ``text`` parsed."""
+        try:
+            return tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise self.fail("file", f"not valid TOML ({exc})") from None
 
     def known(self, table: Any, keys: Iterable[str], where: str) -> None:
         """Refuse anything but a table whose keys are among ``keys``.

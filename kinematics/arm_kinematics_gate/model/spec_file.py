@@ -26,7 +26,7 @@ from typing import Any, TypeVar
 from arm_kinematics_gate.errors import SpecFormatError, listed
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.canonical import canonical_spec
-from arm_kinematics_gate.model.fields import FieldReader
+from arm_kinematics_gate.model.fields import FieldReader, is_number
 from arm_kinematics_gate.model.twin import (
     TWIN_KEYS,
     TwinFields,
@@ -206,8 +206,8 @@ def read_spec_file(path: str | Path) -> SpecFile:
         raise SpecFormatError(p, "file", "is a directory, not a spec file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecFormatError(p, "file", f"cannot read ({exc})") from None
-    spec, mjcf = _parse(text, str(p))
-    twin = read_twin(tomllib.loads(text), str(p), p.parent)
+    spec, mjcf, doc = _parse(text, str(p))
+    twin = read_twin(doc, str(p), p.parent)
     return SpecFile(path=p, spec=spec, mjcf=None if mjcf is None else p.parent / mjcf, urdf=twin)
 
 
@@ -229,13 +229,10 @@ def spec_from_toml(text: str, *, source: str = "<string>") -> KinematicSpec:
     return _parse(text, source)[0]
 
 
-def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None]:
-    """The spec in ``text`` and the MJCF path it names (relative to the file), if any."""
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecFormatError(source, "file", f"not valid TOML ({exc})") from None
+def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None, dict[str, Any]]:
+    """The spec in ``text``, the MJCF path it names (relative to the file) if any, the document."""
     r = _Reader(source, SpecFormatError)
+    doc = r.toml(text)
     r.known(doc, _TOP_KEYS, "top level")
     version = r.get(doc, "format", int, "top level")
     if version != FORMAT_VERSION:
@@ -257,7 +254,7 @@ def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None]:
         )
     except SpecFormatError as exc:
         raise SpecFormatError(source, exc.where, exc.problem) from None
-    return spec, mjcf
+    return spec, mjcf, doc
 
 
 _T = TypeVar("_T")
@@ -284,14 +281,14 @@ class _Reader(FieldReader):
 
     def floats(self, table: Any, key: str, size: int, where: str) -> tuple[float, ...]:
         values = self.get(table, key, list, where)
-        if not (len(values) == size and all(_is_number(v) for v in values)):
+        if not (len(values) == size and all(is_number(v) for v in values)):
             raise self.fail(f"{where}.{key}", f"expected {size} finite numbers, got {values!r}")
         return tuple(float(v) for v in values)
 
     def number(self, table: Any, key: str, where: str) -> float:
         if not isinstance(table, Mapping) or key not in table:
             raise self.fail(where, f"missing field {key!r}")
-        if not _is_number(table[key]):
+        if not is_number(table[key]):
             raise self.fail(f"{where}.{key}", f"expected a finite number, got {table[key]!r}")
         return float(table[key])
 
@@ -343,11 +340,6 @@ class _Reader(FieldReader):
             range=limits,
             reference=self.number(raw, "reference", where),
         )
-
-
-def _is_number(value: object) -> bool:
-    # bool is an int subclass in Python; TOML's true/false must not pass as a number.
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _toml_float(value: float) -> str:

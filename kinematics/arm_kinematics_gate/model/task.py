@@ -41,7 +41,6 @@ Unknown or misspelt fields are refused, never dropped.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -212,11 +211,8 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
     Raises:
         TaskFormatError: naming the field at fault.
     """
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise TaskFormatError(source, "file", f"not valid TOML ({exc})") from None
     r = _Reader(source, TaskFormatError)
+    doc = r.toml(text)
     r.known(doc, {"format", "tolerance", "target", "grid", "path", "region"}, "top level")
     version = doc.get("format")
     if version != FORMAT_VERSION or isinstance(version, bool):

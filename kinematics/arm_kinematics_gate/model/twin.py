@@ -22,7 +22,6 @@ number as its shortest exact float, so the same fields always give the same text
 
 from __future__ import annotations
 
-import math
 import os
 import re
 from collections.abc import Mapping, Sequence
@@ -31,6 +30,7 @@ from pathlib import Path, PurePosixPath
 from typing import Any
 
 from arm_kinematics_gate.errors import SpecFormatError
+from arm_kinematics_gate.model.fields import is_number
 
 TWIN_KEYS = frozenset(
     {"urdf", "urdf_tip", "urdf_joints", "urdf_base", "urdf_tool", "urdf_tolerance"}
@@ -181,14 +181,7 @@ def read_twin(doc: Mapping[str, Any], source: str, folder: Path) -> UrdfTwin | N
 def _numbers(doc: Mapping[str, Any], key: str, size: int) -> list[float] | None:
     """The field's ``size`` finite numbers, or None when it is not that."""
     values = doc[key]
-    numbers = (
-        isinstance(values, list)
-        and len(values) == size
-        and all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
-            for v in values
-        )
-    )
+    numbers = isinstance(values, list) and len(values) == size and all(map(is_number, values))
     return [float(v) for v in values] if numbers else None
 
 
