@@ -1,12 +1,33 @@
-"""Poses of an ikpy chain's links at MuJoCo joint values (both of ikpy's readers share this)."""
+"""What both of ikpy's readers share: building the chain, its joints' ranges, its links' poses."""
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.readers.chain import Poses
+
+
+def ikpy_chain(build: str, path: str | Path, elements: Sequence[str], *ignored: str) -> Any:
+    """``ikpy.chain.Chain.<build>`` of a file along ``elements`` (its ``base_elements``).
+
+    ``ignored``: messages of further warnings to silence while ikpy reads.
+    """
+    import_ikpy()
+    from ikpy.chain import Chain
+
+    with warnings.catch_warnings():
+        # Without a mask ikpy marks its fixed links active and warns; the mask only
+        # matters to ikpy's IK, and only FK is used here.
+        warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
+        for message in ignored:
+            warnings.filterwarnings("ignore", message=message)
+        return getattr(Chain, build)(str(path), base_elements=list(elements), symbolic=False)
 
 
 def link_axis(link: Any) -> np.ndarray:
@@ -17,7 +38,7 @@ def link_axis(link: Any) -> np.ndarray:
 
 
 class LinkPoses:
-    """World poses of chosen links of an ikpy chain, batched over configurations.
+    """An ikpy reading's joint ranges and the world poses of chosen links of its chain.
 
     Args:
         chain: the ikpy ``Chain``.
@@ -34,8 +55,12 @@ class LinkPoses:
         self.frame_links = frame_links
         self.tip_link = tip_link
         self._axes = [link_axis(chain.links[i]) for i in joint_links]
+        bounds = [chain.links[i].bounds for i in joint_links]
+        # ikpy's bound of an unlimited side is None (URDF) or infinite (MJCF).
+        self.lower = np.array([-np.inf if lo is None else float(lo) for lo, _ in bounds])
+        self.upper = np.array([np.inf if hi is None else float(hi) for _, hi in bounds])
 
-    def poses(self, q: np.ndarray) -> Poses:
+    def raw_poses(self, q: np.ndarray) -> Poses:
         """The links' poses at joint values q (N, n), in the chain's root frame.
 
         ikpy wants one value per link, fixed links included; the joints' links get q, the

@@ -31,7 +31,6 @@ Sites are not read: the tip is the end effector's body.
 from __future__ import annotations
 
 import math
-import warnings
 from typing import Any
 
 import mujoco
@@ -39,11 +38,10 @@ import numpy as np
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError
-from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
 from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
-from arm_kinematics_gate.readers.chain import Declared, Poses, ReaderName, Tolerance
-from arm_kinematics_gate.readers.ikpy_links import LinkPoses
+from arm_kinematics_gate.readers.chain import Declared, ReaderName, Tolerance
+from arm_kinematics_gate.readers.ikpy_links import LinkPoses, ikpy_chain
 from arm_kinematics_gate.readers.limits import (
     Explanation,
     Fix,
@@ -74,23 +72,15 @@ def read_chain(arm: Arm) -> Any:
     Raises:
         ReaderMismatchError: ikpy cannot parse the file at all.
     """
-    import_ikpy()
-    from ikpy.chain import Chain
-
     bodies = [f.name for f in arm.spec.frames if f.kind is FrameKind.BODY]
-    with warnings.catch_warnings():
-        # Without a mask ikpy marks its fixed links active and warns; the mask only
-        # matters to ikpy's IK, and only FK is used here.
-        warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
-        try:
-            return Chain.from_mjcf_file(str(arm.mjcf), base_elements=bodies, symbolic=False)
-        except (ValueError, KeyError, IndexError) as exc:
-            raise ReaderMismatchError(
-                ReaderName.IKPY_MJCF, arm.mjcf, f"ikpy cannot parse it ({exc})"
-            ) from None
+    try:
+        return ikpy_chain("from_mjcf_file", arm.mjcf, bodies)
+    except (ValueError, KeyError, IndexError) as exc:
+        problem = f"ikpy cannot parse it ({exc})"
+        raise ReaderMismatchError(ReaderName.IKPY_MJCF, arm.mjcf, problem) from None
 
 
-class IkpyMjcfReading:
+class IkpyMjcfReading(LinkPoses):
     """An arm as ikpy's MJCF reader reads it (see the module docstring).
 
     Args:
@@ -108,10 +98,8 @@ class IkpyMjcfReading:
         self.arm = arm
         self.source = str(arm.mjcf) if source is None else source
         self.declared = Declared()
-        bodies = [f for f in arm.spec.frames if f.kind is FrameKind.BODY]
-        self.chain = read_chain(arm)
-        links: list[Any] = list(self.chain.links)
-        names = [link.name for link in links]
+        chain = read_chain(arm)
+        names = [link.name for link in chain.links]
         self.joint_names = arm.spec.joint_names
         self.reader_joint_names = self.joint_names
         missing = [name for name in self.joint_names if name not in names]
@@ -119,24 +107,17 @@ class IkpyMjcfReading:
             raise ReaderMismatchError(
                 self.reader, self.source, f"no link for joint(s) {missing}", names
             )
-        joint_links = [names.index(name) for name in self.joint_names]
-        self.lower = np.array([float(links[i].bounds[0]) for i in joint_links])
-        self.upper = np.array([float(links[i].bounds[1]) for i in joint_links])
         # A body's frame is its last joint's link, or the fixed link named after it.
         frame_links: dict[str, int] = {}
-        for body in bodies:
+        for body in (f for f in arm.spec.frames if f.kind is FrameKind.BODY):
             if body.joints:
                 frame_links[body.name] = names.index(body.joints[-1].name)
             elif body.name in names:
                 frame_links[body.name] = names.index(body.name)
         self.frame_names = tuple(frame_links)
-        self.tip_frame = self.frame_names[-1]
-        self.tip_name = self.tip_frame
-        self._links = LinkPoses(self.chain, joint_links, frame_links, frame_links[self.tip_frame])
-
-    def raw_poses(self, q: np.ndarray) -> Poses:
-        """ikpy's poses at MuJoCo joint values q (N, n) (ikpy ignores MJCF ``ref``)."""
-        return self._links.poses(q)
+        self.tip_frame = self.tip_name = self.frame_names[-1]
+        joint_links = [names.index(name) for name in self.joint_names]
+        super().__init__(chain, joint_links, frame_links, frame_links[self.tip_frame])
 
 
 def explain_ikpy(arm: Arm, q: np.ndarray) -> Explanation | None:

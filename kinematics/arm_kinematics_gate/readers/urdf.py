@@ -8,27 +8,23 @@ limits) is read by the readers themselves, ikpy's and pinocchio's.
 
 from __future__ import annotations
 
-import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError, UrdfError
-from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.model.diff import Tolerances
 from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.chain import (
     Declared,
-    Poses,
     ReaderName,
     Tolerance,
     transform_from_xyz_rpy,
 )
-from arm_kinematics_gate.readers.ikpy_links import LinkPoses
+from arm_kinematics_gate.readers.ikpy_links import LinkPoses, ikpy_chain
 
 _GATE = Tolerances()
 TOLERANCE = Tolerance(
@@ -154,8 +150,10 @@ def match_joints(arm: Arm, twin: UrdfTwin, chain: UrdfPath, reader: ReaderName) 
     return names
 
 
-class IkpyUrdfReading:
+class IkpyUrdfReading(LinkPoses):
     """The URDF twin as ikpy's URDF reader (``Chain.from_urdf_file``) reads it.
+
+    Its poses are in the URDF root link's frame.
 
     Args:
         arm: the arm whose joints the URDF's are matched to.
@@ -169,9 +167,6 @@ class IkpyUrdfReading:
     frame_names: tuple[str, ...] = ()
 
     def __init__(self, arm: Arm, twin: UrdfTwin) -> None:
-        import_ikpy()
-        from ikpy.chain import Chain
-
         self.source = str(twin.urdf)
         chain_path = urdf_path(twin.urdf, twin.tip)
         self.joint_names = arm.spec.joint_names
@@ -180,27 +175,11 @@ class IkpyUrdfReading:
         self.tolerance = twin_tolerance(twin)
         self.tip_name = twin.tip
         self.tip_frame = arm.spec.end_effector
-        with warnings.catch_warnings():
-            # Without a mask ikpy marks its fixed links active and warns; the mask only
-            # matters to ikpy's IK, and only FK is used here. (ikpy follows the tree past the
-            # tip when the path ends, so a mask could not be sized before reading.)
-            warnings.filterwarnings("ignore", message=".*of type 'fixed' but set as active")
-            # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too.
-            warnings.filterwarnings("ignore", message=".*type: fixed, but has an 'axis'")
-            self.chain = Chain.from_urdf_file(
-                str(twin.urdf), base_elements=list(chain_path.elements), symbolic=False
-            )
-        links: list[Any] = list(self.chain.links)
-        names = [link.name for link in links]
+        # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too. (No
+        # mask quiets the fixed links: ikpy follows the tree past the tip when the path ends,
+        # so one could not be sized before reading.)
+        fixed_axis = ".*type: fixed, but has an 'axis'"
+        chain = ikpy_chain("from_urdf_file", twin.urdf, chain_path.elements, fixed_axis)
+        names = [link.name for link in chain.links]
         joint_links = [names.index(u) for u in self.reader_joint_names]
-        self.lower = np.array([_bound(links[i].bounds[0], -np.inf) for i in joint_links])
-        self.upper = np.array([_bound(links[i].bounds[1], np.inf) for i in joint_links])
-        self._links = LinkPoses(self.chain, joint_links, {}, names.index(chain_path.elements[-2]))
-
-    def raw_poses(self, q: np.ndarray) -> Poses:
-        """ikpy's poses of the URDF at joint values q (N, n), in the URDF root link's frame."""
-        return self._links.poses(q)
-
-
-def _bound(value: Any, unlimited: float) -> float:
-    return unlimited if value is None else float(value)
+        super().__init__(chain, joint_links, {}, names.index(chain_path.elements[-2]))
