@@ -197,14 +197,11 @@ def tcp_effect(
     lower, upper = _common_bounds(old, new)
     before, after = HandFK(old), HandFK(new)
 
-    def moved(qs: np.ndarray) -> np.ndarray:
-        return pose_differences(before.forward(qs), after.forward(qs))[0]
+    def gaps(qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return pose_differences(before.forward(qs), after.forward(qs))
 
-    def turned(qs: np.ndarray) -> np.ndarray:
-        return pose_differences(before.forward(qs), after.forward(qs))[1]
-
-    position, position_q = _largest(moved, sample.q, sample.moved, lower, upper)
-    rotation, rotation_q = _largest(turned, sample.q, sample.turned, lower, upper)
+    position, position_q = _largest(lambda x: gaps(x)[0], sample.q, sample.moved, lower, upper)
+    rotation, rotation_q = _largest(lambda x: gaps(x)[1], sample.q, sample.turned, lower, upper)
     return TcpEffect(position, position_q, rotation, rotation_q, samples, ranges)
 
 

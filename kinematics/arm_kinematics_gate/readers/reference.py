@@ -67,9 +67,4 @@ class MujocoReference:
                 pos, mat = (d.site_xpos, d.site_xmat) if is_site else (d.xpos, d.xmat)
                 out[name][i, :3, :3] = mat[obj].reshape(3, 3)
                 out[name][i, :3, 3] = pos[obj]
-        return Poses(
-            axes=axes,
-            anchors=anchors,
-            frames={name: out[name] for name in frames},
-            tip=out[tip],
-        )
+        return Poses(axes, anchors, {name: out[name] for name in frames}, out[tip])
