@@ -99,19 +99,15 @@ def _pinocchio() -> ModuleType:
 class PinocchioReading:
     """An arm as one of pinocchio's parsers reads it, matched to MuJoCo's chain by joint name.
 
-    Build it with :meth:`from_mjcf` or :meth:`from_urdf`.
+    Build it with :meth:`from_mjcf` or :meth:`from_urdf`. ``reader``, ``source``,
+    ``reader_joint_names``, ``tip_name``, ``declared`` and ``tolerance`` are those of
+    :class:`~arm_kinematics_gate.readers.chain.Reading`.
 
     Args:
-        reader: which of pinocchio's parsers built ``model``.
-        model: the pinocchio model.
-        source: the file it was read from, as reports name it.
+        model: the pinocchio model ``reader`` built.
         arm: the MuJoCo arm whose joints are matched.
-        reader_joint_names: pinocchio's names of the arm's joints, base to tip.
-        tip_name: pinocchio's frame that is the tip.
         frame_ids: MuJoCo frame name -> pinocchio frame id, for the frames both have.
         tip_id: pinocchio's id of the tip frame.
-        declared: declared base and tool transforms.
-        tolerance: the tolerance of this reading.
 
     Raises:
         ReaderMismatchError: a joint is missing from the model or of another type.
@@ -143,12 +139,12 @@ class PinocchioReading:
         self._tip_id = tip_id
         self.declared = declared
         self.tolerance = tolerance
-        joints = [model.getJointId(name) for name in reader_joint_names]
         valid = [str(n) for n in model.names][1:]
         neutral = pin.neutral(model)
         self._joints: list[tuple[int, int, int]] = []
-        axes = []
-        for joint, name, jid in zip(arm.spec.joints, reader_joint_names, joints, strict=True):
+        axes, lower, upper = [], [], []
+        for joint, name in zip(arm.spec.joints, reader_joint_names, strict=True):
+            jid = model.getJointId(name)
             if jid >= model.njoints:
                 raise ReaderMismatchError(reader, source, f"no joint {name!r}", valid)
             jm = model.joints[jid]
@@ -160,14 +156,12 @@ class PinocchioReading:
                 )
             axes.append(part / np.linalg.norm(part))
             self._joints.append((jid, int(jm.idx_q), int(jm.nq)))
-        self._local_axes = np.array(axes)
-        lower, upper = [], []
-        for _, idx_q, nq in self._joints:
             # A two-coordinate revolute joint (cos, sin) is pinocchio's unbounded joint.
-            lo = model.lowerPositionLimit[idx_q] if nq == 1 else -np.inf
-            hi = model.upperPositionLimit[idx_q] if nq == 1 else np.inf
+            lo = model.lowerPositionLimit[jm.idx_q] if jm.nq == 1 else -np.inf
+            hi = model.upperPositionLimit[jm.idx_q] if jm.nq == 1 else np.inf
             lower.append(-np.inf if lo <= -_UNLIMITED else float(lo))
             upper.append(np.inf if hi >= _UNLIMITED else float(hi))
+        self._local_axes = np.array(axes)
         self.lower = np.array(lower)
         self.upper = np.array(upper)
         self._frame_ids = frame_ids
