@@ -395,8 +395,7 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
 
 
 def _class_ref_limitations(spec: Any, arm: Arm, model: Any) -> list[Limitation]:
-    out = []
-    classes: set[str] = set()
+    out: dict[str, Limitation] = {}  # one per class, at its first joint
     for joint in arm.spec.joints:
         cls = spec.joint(joint.name).classname
         # In the model's angle unit for a hinge, as the range MuJoCo compiled from it.
@@ -406,41 +405,27 @@ def _class_ref_limitations(spec: Any, arm: Arm, model: Any) -> list[Limitation]:
             continue
         idx = model.joints[model.getJointId(joint.name)].idx_q
         read = (float(model.lowerPositionLimit[idx]), float(model.upperPositionLimit[idx]))
+        lo, hi = joint.range
         # The ref in radians, or as written: pinocchio converts a class's ref from degrees by
         # the class's own joint type, so not at all when the class says slide and the joint
         # hinge (measured on the UR5e with its angles in degrees).
-        ref = next(
-            (
-                r
-                for r in (written * unit, written)
-                if np.allclose(
-                    read,
-                    (joint.range[0] - r, joint.range[1] - r),
-                    rtol=0,
-                    atol=MJCF_TOLERANCE.range,
-                )
-            ),
-            None,
-        )
-        if ref is None or cls.name in classes:
+        refs = [
+            r
+            for r in (written * unit, written)
+            if np.allclose(read, (lo - r, hi - r), rtol=0, atol=MJCF_TOLERANCE.range)
+        ]
+        if not refs or cls.name in out:
             continue
-        classes.add(cls.name)
-        out.append(
-            Limitation(
-                "class",
-                cls.name,
-                "MJCF bounds qpos itself by range, and ref (the joint's own overriding its "
-                "class's) is only the qpos of the model's reference configuration",
-                f"pinocchio subtracts the class's ref {ref:g}"
-                + (
-                    " (not converted from degrees: the class's joint type is "
-                    f"{'slide' if cls.joint.type == mujoco.mjtJoint.mjJNT_SLIDE else 'hinge'})"
-                    if ref != written * unit
-                    else ""
-                )
-                + f" from the range of joint {joint.name!r}: MuJoCo {list(joint.range)}, "
-                f"pinocchio {list(read)}",
-                Fix.CLASS_REF,
-            )
+        kind = "slide" if cls.joint.type == mujoco.mjtJoint.mjJNT_SLIDE else "hinge"
+        unconverted = f" (not converted from degrees: the class's joint type is {kind})"
+        out[cls.name] = Limitation(
+            "class",
+            cls.name,
+            "MJCF bounds qpos itself by range, and ref (the joint's own overriding its "
+            "class's) is only the qpos of the model's reference configuration",
+            f"pinocchio subtracts the class's ref {refs[0]:g}"
+            f"{unconverted if refs[0] != written * unit else ''} from the range of joint "
+            f"{joint.name!r}: MuJoCo {list(joint.range)}, pinocchio {list(read)}",
+            Fix.CLASS_REF,
         )
-    return out
+    return list(out.values())
