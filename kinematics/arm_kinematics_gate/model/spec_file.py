@@ -115,7 +115,7 @@ def spec_to_toml(
             ]
             if joint.range is not None:
                 lines.append(f"range = {_toml_floats(joint.range)}")
-            lines.append(f"reference = {_toml_float(joint.reference)}")
+            lines.append(f"reference = {float(joint.reference)!r}")
     return "\n".join(lines) + "\n"
 
 
@@ -342,11 +342,6 @@ class _Reader(FieldReader):
         )
 
 
-def _toml_float(value: float) -> str:
-    if not math.isfinite(value):
-        raise ValueError(f"cannot write non-finite {value!r} to a spec")
-    return repr(float(value))
-
-
 def _toml_floats(values: Sequence[float]) -> str:
-    return "[" + ", ".join(_toml_float(v) for v in values) + "]"
+    # Shortest exact text; canonical_spec has refused non-finite values already.
+    return "[" + ", ".join(repr(float(v)) for v in values) + "]"
