@@ -108,7 +108,9 @@ def render_verify_report(
         source = (
             "From this folder's benchmark report (written by `kinematics bench`, not by this run):"
         )
-        lines += ["", "## Benchmark", "", source, "", *_demote_headings(benchmark)]
+        # The benchmark file's own "# ..." headings nest below this report's "## Benchmark".
+        demoted = [f"##{line}" if line.startswith("#") else line for line in benchmark.splitlines()]
+        lines += ["", "## Benchmark", "", source, "", *demoted]
     lines += ["", "## All checks"]
     for file in dict.fromkeys(c.file for c in checks):
         lines += ["", *_check_table(file, [c for c in checks if c.file == file])]
@@ -137,7 +139,13 @@ def _head(run: VerifyRun) -> list[str]:
         f"Reproduce: `{run.reproduce}`",
     ]
     if run.spec_extracted:
-        lines += ["", _extracted_note(run.spec_path)]
+        lines += [
+            "",
+            f"`--extract-spec`: the spec was extracted from this MJCF to `{run.spec_path}` and "
+            "the gate ran against it, so the gate only confirms the extraction round trip. "
+            "Review that file, commit it beside the MJCF (`kinematics init` does both) and "
+            "verify against it to gate later edits.",
+        ]
     return lines
 
 
@@ -147,15 +155,6 @@ def read_benchmark(path: Path) -> str | None:
         return path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
         return None
-
-
-def _extracted_note(spec_path: Path) -> str:
-    return (
-        f"`--extract-spec`: the spec was extracted from this MJCF to `{spec_path}` and the gate "
-        "ran against it, so the gate only confirms the extraction round trip. Review that file, "
-        "commit it beside the MJCF (`kinematics init` does both) and verify against it to gate "
-        "later edits."
-    )
 
 
 def _summary_table(run: VerifyRun) -> list[str]:
@@ -251,8 +250,3 @@ def figure_text(text: str) -> str:
 def _cell(text: str) -> str:
     # One table row per check: no line breaks or column separators inside a cell.
     return " ".join(text.split()).replace("|", "\\|")
-
-
-def _demote_headings(markdown: str) -> list[str]:
-    # The benchmark file's own "# ..." headings nest below this report's "## Benchmark".
-    return [f"##{line}" if line.startswith("#") else line for line in markdown.splitlines()]
