@@ -342,11 +342,7 @@ def describe_task(spec_path: str | Path) -> str:
     table = find_task(spec_path)
     if table is None:
         return f"none (no `{path}`): the jump check uses a region from the arm's conditioning"
-    counts = [
-        (len(table.targets), "target"),
-        (len(table.grids), "grid"),
-        (len(table.paths), "path"),
-        (len(table.regions), "region"),
-    ]
+    tables = (table.targets, table.grids, table.paths, table.regions)
+    counts = zip(map(len, tables), ("target", "grid", "path", "region"), strict=True)
     held = ", ".join(f"{n} {word}{'s' if n != 1 else ''}" for n, word in counts if n)
     return f"`{path}`: {held or 'empty'}"

@@ -20,6 +20,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from arm_kinematics_gate.errors import ParameterError
+from arm_kinematics_gate.transforms import homogeneous
 
 
 class ReaderName(StrEnum):
@@ -84,11 +85,8 @@ def transform_from_xyz_rpy(values: tuple[float, ...] | list[float]) -> np.ndarra
     arr = np.asarray(values, dtype=float)
     if arr.shape != (6,) or not np.all(np.isfinite(arr)):
         raise ParameterError("origin (x y z roll pitch yaw)", list(values), "six finite numbers")
-    pose = np.eye(4)
     # URDF's rpy: fixed axes, roll about x, then pitch about y, then yaw about z (scipy "xyz").
-    pose[:3, :3] = Rotation.from_euler("xyz", arr[3:]).as_matrix()
-    pose[:3, 3] = arr[:3]
-    return pose
+    return homogeneous(Rotation.from_euler("xyz", arr[3:]).as_matrix(), arr[:3])
 
 
 def xyz_rpy(pose: np.ndarray) -> tuple[float, ...]:

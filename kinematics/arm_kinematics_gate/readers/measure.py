@@ -36,7 +36,7 @@ from arm_kinematics_gate.readers.text import (
     fmt_vec,
     is_rotation,
 )
-from arm_kinematics_gate.transforms import rotation_angle
+from arm_kinematics_gate.transforms import homogeneous, rotation_angle
 
 # Differences listed in the text form (the JSON form has them all): the first is where the
 # readings part, the rest mostly follow from it.
@@ -419,9 +419,7 @@ def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
     lhs = projectors.sum(axis=0)
     rhs = np.einsum("kij,kj->i", projectors, target)
     shift = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
-    base = np.eye(4)
-    base[:3, :3] = rot
-    base[:3, 3] = shift
+    base = homogeneous(rot, shift)
     tool = np.linalg.inv(mj.tip[0]) @ base @ raw.tip[0]
     seen = Declared(base=base, tool=tool).apply(raw)
     angle, distance = _line_gaps(mj.axes, seen.axes, mj.anchors, seen.anchors)
