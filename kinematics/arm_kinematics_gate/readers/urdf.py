@@ -127,26 +127,20 @@ def match_joints(arm: Arm, twin: UrdfTwin, chain: UrdfPath, reader: ReaderName) 
             the path holds a movable joint the arm does not have.
     """
     names = tuple(twin.urdf_joint(j) for j in arm.spec.joint_names)
-    missing = [
-        m for m, u in zip(arm.spec.joint_names, names, strict=True) if u not in chain.movable
-    ]
+    between = f"between {chain.root!r} and {twin.tip!r}"
+    pairs = zip(arm.spec.joint_names, names, strict=True)
+    missing = [m for m, u in pairs if u not in chain.movable]
     if missing:
-        raise ReaderMismatchError(
-            reader,
-            twin.urdf,
+        problem = (
             f"MJCF joint(s) {', '.join(map(repr, missing))} have no movable URDF joint of that "
-            f"name between {chain.root!r} and {twin.tip!r} (declare urdf_joints in the spec)",
-            chain.movable,
+            f"name {between} (declare urdf_joints in the spec)"
         )
+        raise ReaderMismatchError(reader, twin.urdf, problem, chain.movable)
     extra = [u for u in chain.movable if u not in names]
     if extra:
-        raise ReaderMismatchError(
-            reader,
-            twin.urdf,
-            f"URDF joint(s) {', '.join(map(repr, extra))} between {chain.root!r} and "
-            f"{twin.tip!r} match no joint of the MJCF chain",
-            arm.spec.joint_names,
-        )
+        joints = ", ".join(map(repr, extra))
+        problem = f"URDF joint(s) {joints} {between} match no joint of the MJCF chain"
+        raise ReaderMismatchError(reader, twin.urdf, problem, arm.spec.joint_names)
     return names
 
 

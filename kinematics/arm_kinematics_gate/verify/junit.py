@@ -89,8 +89,7 @@ class Check:
 
     def get(self, name: str) -> str | None:
         """The last value recorded for property ``name``, or None."""
-        values = [v for k, v in self.properties if k == name]
-        return values[-1] if values else None
+        return next((v for k, v in reversed(self.properties) if k == name), None)
 
 
 @dataclass(frozen=True)
