@@ -62,9 +62,7 @@ def chain_figure(arm: Arm, q: npt.ArrayLike) -> Figure:
         for v, j in zip(q, arm.spec.joints, strict=True)
     )
     ax.set_title(f"{arm.spec.model}: ikpy chain at q = ({degrees}) deg")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
     ax.legend(loc="upper left")
     return fig
 
@@ -131,8 +129,7 @@ def tcp_effect_figure(sample: TcpSample, effect: TcpEffect, arm: str) -> Figure:
         ax = fig.add_subplot(1, 2, k + 1)
         ax.hist(values, bins=40)
         ax.axvline(float(largest), color="C3", linestyle="--", label=f"largest {largest:.3g}")
-        ax.set_xlabel(label)
-        ax.set_ylabel("configurations")
+        ax.set(xlabel=label, ylabel="configurations")
         ax.set_title(f"median {np.median(values):.3g}", fontsize="small")
         ax.legend(fontsize="small")
         ax.grid(True, alpha=0.3)
