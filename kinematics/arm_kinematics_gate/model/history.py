@@ -12,6 +12,7 @@ commits that changed the kinematics.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from collections.abc import Callable, Sequence
@@ -221,7 +222,16 @@ def kinematic_log(
     commits = repo.commits(rev_range)
     walks = [_Walk(arm.config.name) for arm in arms]
     with Snapshot(repo) as snapshot:
-        sides = _Sides(snapshot, arms)
+
+        @functools.cache  # each commit's arms compiled once
+        def sides(commit: str | None) -> tuple[Side | str | None, ...]:
+            """Each arm at ``commit`` (None: absent there, or no commit); a text: why it fails."""
+            if commit is None:
+                return (None,) * len(arms)
+            # A log entry names its commit: the files go by their paths alone.
+            tree = snapshot.checkout(commit, "")
+            return tuple(_side(snapshot, arm, tree) for arm in arms)
+
         for commit in commits:
             before, after = sides(commit.parent), sides(commit.hash)
             for walk, old, new in zip(walks, before, after, strict=True):
@@ -267,27 +277,10 @@ class _Walk:
         )
 
 
-class _Sides:
-    """The arms at each commit (or why one does not load), compiled once, in one snapshot."""
-
-    def __init__(self, snapshot: Snapshot, arms: Sequence[TrackedArm]) -> None:
-        self.snapshot = snapshot
-        self.arms = arms
-        self.found: dict[str, tuple[Side | str | None, ...]] = {}
-
-    def __call__(self, commit: str | None) -> tuple[Side | str | None, ...]:
-        """Each arm at ``commit`` (None: absent there, or no commit); a text: why it fails."""
-        if commit is None:
-            return (None,) * len(self.arms)
-        if commit not in self.found:
-            # A log entry names its commit: the files go by their paths alone.
-            tree = self.snapshot.checkout(commit, "")
-            self.found[commit] = tuple(self._side(arm, tree) for arm in self.arms)
-        return self.found[commit]
-
-    def _side(self, arm: TrackedArm, tree: Path) -> Side | str | None:
-        try:
-            with self.snapshot.naming():
-                return arm.side(tree, lambda p: self.snapshot.name(str(p)))
-        except KinematicsError as exc:
-            return str(exc)
+def _side(snapshot: Snapshot, arm: TrackedArm, tree: Path) -> Side | str | None:
+    """The arm compiled from ``tree`` of ``snapshot``, or why it does not load."""
+    try:
+        with snapshot.naming():
+            return arm.side(tree, lambda p: snapshot.name(str(p)))
+    except KinematicsError as exc:
+        return str(exc)
