@@ -38,7 +38,7 @@ def link_axis(link: Any) -> np.ndarray:
 
 
 class LinkPoses:
-    """An ikpy reading's joint ranges and the world poses of chosen links of its chain.
+    """The base of both ikpy readings: their joints' ranges, the world poses of chosen links.
 
     Args:
         chain: the ikpy ``Chain``.

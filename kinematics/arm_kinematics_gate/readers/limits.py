@@ -357,9 +357,8 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
             text = _first_in_world(text, item.name)
     path = folder / f"rewritten-{len(list(folder.iterdir()))}-{Path(arm.mjcf).name}"
     path.write_text(text, encoding="utf-8")
-    last = arm.spec.frames[-1]
     try:
-        candidate = Arm.load(path, f"{last.kind.value}:{last.name}")
+        candidate = Arm.load(path, f"{arm.spec.end_effector_kind}:{arm.spec.end_effector}")
     except KinematicsError:
         return None
     return None if diff_specs(arm.spec, candidate.spec, EQUIVALENT) else candidate
