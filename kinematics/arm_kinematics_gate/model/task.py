@@ -41,7 +41,6 @@ Unknown or misspelt fields are refused, never dropped.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -212,11 +211,8 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
     Raises:
         TaskFormatError: naming the field at fault.
     """
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise TaskFormatError(source, "file", f"not valid TOML ({exc})") from None
     r = _Reader(source, TaskFormatError)
+    doc = r.toml(text)
     r.known(doc, {"format", "tolerance", "target", "grid", "path", "region"}, "top level")
     version = doc.get("format")
     if version != FORMAT_VERSION or isinstance(version, bool):
@@ -346,11 +342,7 @@ def describe_task(spec_path: str | Path) -> str:
     table = find_task(spec_path)
     if table is None:
         return f"none (no `{path}`): the jump check uses a region from the arm's conditioning"
-    counts = [
-        (len(table.targets), "target"),
-        (len(table.grids), "grid"),
-        (len(table.paths), "path"),
-        (len(table.regions), "region"),
-    ]
+    tables = (table.targets, table.grids, table.paths, table.regions)
+    counts = zip(map(len, tables), ("target", "grid", "path", "region"), strict=True)
     held = ", ".join(f"{n} {word}{'s' if n != 1 else ''}" for n, word in counts if n)
     return f"`{path}`: {held or 'empty'}"
