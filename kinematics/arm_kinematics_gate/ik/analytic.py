@@ -59,6 +59,7 @@ from arm_kinematics_gate.ik.names import SolverName
 from arm_kinematics_gate.ik.result import BOUNDS_SLACK, IKResult
 from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import KinematicSpec
+from arm_kinematics_gate.transforms import homogeneous
 
 TWO_PI = 2 * math.pi
 # ||R_a - R_b||_F = 2 sqrt(2) sin(angle / 2) (transforms.rotation_angle).
@@ -245,7 +246,7 @@ class AnalyticSolver(JudgedSolver[float]):
 
     def eaik_pose(self, target: Target) -> np.ndarray:
         """(4, 4) the pose EAIK is given for a target: the target in the world frame [m]."""
-        return _posed(np.eye(4), required_rotation(self.name, target), target.position)
+        return homogeneous(required_rotation(self.name, target), target.position)
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
@@ -309,16 +310,18 @@ class AnalyticSolver(JudgedSolver[float]):
         goal = Target.parse(target)
         start = self._start(seed)
         # EAIK copies the pose: the buffer is reused (eaik_pose's values).
-        solution = self.robot.calculate_IK(
-            _posed(self._pose, required_rotation(self.name, goal), goal.position)
-        )
+        self._pose[:3, :3] = required_rotation(self.name, goal)
+        self._pose[:3, 3] = goal.position
+        solution = self.robot.calculate_IK(self._pose)
         theta, least_squares = self._signed(solution.Q), solution.is_LS
         if theta.ndim == 2 and theta.shape[0] and least_squares.shape == theta.shape[:1]:
             result = self._first_inside(goal, theta, least_squares, start)
             if result is not None:
                 return result
         theta, least_squares = _finite(*self._outputs(theta, least_squares))
-        near, order = self._ranked(theta, least_squares, start)
+        near, distance, outside = self._nearest(theta, start)
+        # Exact before least-squares, inside the limits before outside, nearest first.
+        order = np.lexsort((distance, outside, least_squares))
         return self._first_converged(goal, near, least_squares, order, start)
 
     def solve_many(
@@ -349,8 +352,7 @@ class AnalyticSolver(JudgedSolver[float]):
         """
         positions, rotations = batch_poses(targets)
         start = self._start(seed)
-        if fk == "hand" and not self._hand_agrees():
-            fk = "mujoco"
+        fk = self._batch_fk(fk)
         if positions.shape[0] <= BATCH_CHUNK:
             return self._solve_chunk(positions, rotations, start, fk)
         return joined(
@@ -368,8 +370,6 @@ class AnalyticSolver(JudgedSolver[float]):
         """:meth:`solve_many` of positions (N, 3) [m] and rotations (N, 3, 3), validated."""
         theta, least_squares, owner = self._batch_outputs(positions, rotations)
         near, distance, outside = self._nearest(theta, start)
-        if outside is None:
-            outside = np.zeros(near.shape[0], dtype=bool)
         candidates = Candidates(self.judge, fk, positions, rotations, near, least_squares, owner)
         # Usually each pose's first candidate converges: one FK pass decides the batch.
         pending = candidates.judge(leading(distance, outside, least_squares, owner))
@@ -379,11 +379,11 @@ class AnalyticSolver(JudgedSolver[float]):
             candidates.judge_in_order(rows[np.lexsort(keys)])
         return candidates.result(start)
 
-    def _hand_agrees(self) -> bool:
-        """Whether the hand FK may judge this arm's batches (checked once per solver)."""
-        if self._hand_fk is None:
+    def _batch_fk(self, fk: BatchFK) -> BatchFK:
+        """The FK asked for, MuJoCo's where the hand FK is not shown equal (once per solver)."""
+        if fk == "hand" and self._hand_fk is None:
             self._hand_fk = hand_fk_agrees(self.arm)
-        return self._hand_fk
+        return "mujoco" if fk == "hand" and not self._hand_fk else fk
 
     def _batch_outputs(
         self, positions: np.ndarray, rotations: np.ndarray
@@ -397,8 +397,7 @@ class AnalyticSolver(JudgedSolver[float]):
         n = self._reference.shape[0]
         if not positions.shape[0]:
             return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
-        poses = _posed(np.tile(np.eye(4), (positions.shape[0], 1, 1)), rotations, positions)
-        solutions = self.robot.calculate_IK_batched(poses, 1)
+        solutions = self.robot.calculate_IK_batched(homogeneous(rotations, positions), 1)
         flags = [solution.is_LS for solution in solutions]
         angles = [solution.Q for solution in solutions]
         try:  # each a (k, n) array: one concatenation (a reshape each costs 0.3 us a pose)
@@ -417,16 +416,14 @@ class AnalyticSolver(JudgedSolver[float]):
         """
         goal = Target.parse(target)
         q, least_squares = self.branches(goal)
-        representatives = [self._representatives(row) for row in q]
-        if not representatives:
+        if not len(q):
             return PoseSolutions(goal, self.family, ())
         # Every branch's representatives in one MuJoCo pass, split back by branch.
-        counts = [len(rows) for rows in representatives]
-        stacked = np.concatenate(representatives)
+        rows, stacked = self._representatives(q)
         judged = self.judge.evaluate_many(
-            [goal] * len(stacked), stacked, exact=np.repeat(~least_squares, counts)
+            [goal] * len(stacked), stacked, exact=~least_squares[rows]
         )
-        bounds = [0, *itertools.accumulate(counts)]
+        bounds = np.searchsorted(rows, np.arange(len(q) + 1))
         branches = tuple(
             Branch(i, row, bool(ls), judged[bounds[i] : bounds[i + 1]])
             for i, (row, ls) in enumerate(zip(q, least_squares, strict=True))
@@ -448,8 +445,7 @@ class AnalyticSolver(JudgedSolver[float]):
             fk: the FK that judges, as for :meth:`solve_many`.
         """
         positions, rotations = batch_poses(targets)
-        if fk == "hand" and not self._hand_agrees():
-            fk = "mujoco"
+        fk = self._batch_fk(fk)
         theta, least_squares, owner = self._batch_outputs(positions, rotations)
         q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
         order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
@@ -457,7 +453,7 @@ class AnalyticSolver(JudgedSolver[float]):
         kept = _distinct(q, owner)
         q, least_squares, owner = q[kept], least_squares[kept], owner[kept]
         branch = np.arange(owner.size) - np.searchsorted(owner, owner)
-        rows, solutions = self._representatives_many(q)
+        rows, solutions = self._representatives(q)
         verdicts = judge_rows(
             self.judge,
             fk,
@@ -470,13 +466,13 @@ class AnalyticSolver(JudgedSolver[float]):
             owner[rows], branch[rows], least_squares[rows], solutions, verdicts, fk
         )
 
-    def _representatives_many(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`_representatives` of every branch q (b, n): their branch rows (m,), (m, n).
+    def _representatives(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every in-range ``q + 2 pi k`` of each branch q (b, n) [rad]: their branches (m,), (m, n).
 
         Per joint, the turns that bring a branch into the range, ``ceil((lower - q) / 2 pi)``
-        up to ``floor((upper - q) / 2 pi)``; the combinations in ``itertools.product``'s
-        order, as :meth:`_representatives` lists them; a branch with a joint no turn brings
-        into range is itself, once.
+        up to ``floor((upper - q) / 2 pi)``, in ``itertools.product``'s order (locked and
+        unlimited joints are one value); a branch with a joint no turn brings into range is
+        itself, once.
         """
         limited = np.isfinite(self._lower) & np.isfinite(self._upper)
         limited[self._locked] = False
@@ -511,25 +507,6 @@ class AnalyticSolver(JudgedSolver[float]):
     def _signed(self, theta: np.ndarray) -> np.ndarray:
         """EAIK's angles (k, n) [rad] in the joints' own senses (reversed axes negated)."""
         return theta if self._signs is None else theta * self._signs
-
-    def _ranked(
-        self, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Each output's representative nearest ``start``, and the order to judge them in.
-
-        Args:
-            theta: (k, n) finite EAIK outputs [rad].
-            least_squares: (k,) their flags.
-            start: (n,) the seed.
-
-        Returns:
-            (k, n) representatives and the (k,) order: exact before least-squares, inside
-            the limits before outside, nearest first (:meth:`solve_many` keeps this order).
-        """
-        near, distance, outside = self._nearest(theta, start)
-        if outside is None:
-            outside = np.zeros(near.shape[0], dtype=bool)
-        return near, np.lexsort((distance, outside, least_squares))
 
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each output moved by whole turns to within pi of the seed, joint by joint.
@@ -574,7 +551,7 @@ class AnalyticSolver(JudgedSolver[float]):
 
     def _nearest(
         self, theta: np.ndarray, start: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each output's representative nearest the seed, a turn away where that is in range.
 
         Args:
@@ -583,15 +560,17 @@ class AnalyticSolver(JudgedSolver[float]):
 
         Returns:
             (k, n) representatives [rad], (k,) their squared distances to the seed [rad^2],
-            and (k,) whether each is outside the limits, or None when none is.
+            and (k,) whether each is outside the limits.
         """
         near, step, outside = self._moved(*self._turns(theta, start))
+        if outside is None:
+            outside = np.zeros(near.shape[0], dtype=bool)
         return near, np.square(step).sum(axis=1), outside
 
     def _first_inside(
         self, goal: Target, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
     ) -> IKResult | None:
-        """The first candidate of :meth:`_ranked`'s order, judged, if it converges; else None.
+        """The first candidate of :meth:`solve`'s order, judged, if it converges; else None.
 
         That candidate is the nearest exact output inside the limits. An output that
         :meth:`_moved` moves a turn further has a joint at least pi from the seed, so when an
@@ -694,25 +673,9 @@ class AnalyticSolver(JudgedSolver[float]):
                 return result
             if best is None or _rank(result) < _rank(best):
                 best = result
-        return best if best is not None else self._unsolved(goal, start)
-
-    def _unsolved(self, goal: Target, start: np.ndarray) -> IKResult:
-        """The seed (n,) judged, not converged: the answer when EAIK gave no output."""
-        return self.judge.evaluate(goal, start, iterations=0, exact=False)
-
-    def _representatives(self, q: np.ndarray) -> np.ndarray:
-        """(m, n) every in-range ``q + 2 pi k`` of a branch; ``q`` alone when none is."""
-        choices: list[np.ndarray] = []
-        for j, value in enumerate(q):
-            lower, upper = self._lower[j], self._upper[j]
-            if j in self._locked or not (np.isfinite(lower) and np.isfinite(upper)):
-                choices.append(np.array([value]))  # locked, or unlimited: wrapped to one
-                continue
-            turns = np.arange(math.ceil((lower - value) / TWO_PI), (upper - value) // TWO_PI + 1)
-            if turns.size == 0:
-                return q[None]
-            choices.append(value + TWO_PI * turns)
-        return np.array(list(itertools.product(*choices)))
+        if best is None:
+            return self.judge.evaluate(goal, start, iterations=0, exact=False)
+        return best
 
 
 def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
@@ -736,22 +699,9 @@ def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
     return (q[finite], *(c[finite] for c in columns))
 
 
-def _posed(out: np.ndarray, rotation: npt.ArrayLike, position: npt.ArrayLike) -> np.ndarray:
-    """out (..., 4, 4), its bottom rows 0 0 0 1, given rotations (..., 3, 3), positions [m]."""
-    out[..., :3, :3] = rotation
-    out[..., :3, 3] = position
-    return out
-
-
 def _rank(result: IKResult) -> tuple[bool, float, float]:
     """Sort key of unconverged results: inside the limits first, then the smaller errors."""
     return (not result.within_bounds, result.position_error, result.orientation_error or 0.0)
-
-
-def _rows(targets: Sequence[Target] | npt.ArrayLike) -> Sequence[Any]:
-    if isinstance(targets, np.ndarray) and targets.ndim == 3:
-        return list(targets)
-    return targets  # type: ignore[return-value]  # a sequence of Targets or (4, 4) poses
 
 
 def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict[str, float]:
