@@ -573,30 +573,6 @@ class _Home:
     room: float
 
 
-class _Draws:
-    """The draws, best-conditioned first, each settled into a home when first asked for.
-
-    Attributes:
-        q: (k, n) the draws [rad or m], ranked by sigma.
-        best: the best sigma of the draws [m/rad].
-        reach: the arm's scale: the draws' farthest tool point from the base anchor [m].
-    """
-
-    def __init__(self, surveyor: _Surveyor, draws: np.ndarray, anchor: np.ndarray) -> None:
-        self.surveyor = surveyor
-        sigmas = np.array([surveyor.conditioning(q)[0] for q in draws])
-        self.q, self.best = draws[np.argsort(-sigmas, kind="stable")], float(sigmas.max())
-        points = np.array([surveyor.arm.mujoco.position(q) for q in draws])
-        self.reach = float(np.max(np.linalg.norm(points - anchor, axis=1)))
-        self._homes: dict[int, _Home] = {}
-
-    def home(self, index: int) -> _Home:
-        """The draw of that rank, settled (once)."""
-        if index not in self._homes:
-            self._homes[index] = self.surveyor.home(self.q[index])
-        return self._homes[index]
-
-
 def measure_region(
     arm: Arm,
     lower: npt.ArrayLike,
@@ -681,20 +657,30 @@ _Candidate = tuple[_Home, _Box] | Rejection
 
 
 class _Finder:
-    """One search: its base, surveyor, draws and edges, and the rejections counted so far."""
+    """One search: its base, surveyor, draws and edges, and the rejections counted so far.
+
+    Attributes:
+        ranked: (k, n) the draws [rad or m], best-conditioned first.
+        best: the best sigma of the draws [m/rad].
+        reach: the arm's scale: the draws' farthest tool point from the base anchor [m].
+    """
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
         self.search, self.base = search, _Base.of(arm)
         draws = _draw(arm, search)
         self.motion = _Motion.of(arm, search, draws)
         self.surveyor = _Surveyor(arm, search, self.motion.rank)
-        self.draws = _Draws(self.surveyor, draws, self.base.anchor)
-        self.needed = search.keep * self.draws.best
+        sigmas = np.array([self.surveyor.conditioning(q)[0] for q in draws])
+        self.ranked, self.best = draws[np.argsort(-sigmas, kind="stable")], float(sigmas.max())
+        points = np.array([arm.mujoco.position(q) for q in draws])
+        self.reach = float(np.max(np.linalg.norm(points - self.base.anchor, axis=1)))
+        self._homes: dict[int, _Home] = {}
+        self.needed = search.keep * self.best
         self.rejections: Counter[Rejection] = Counter()
         self.nearest: tuple[_Miss, np.ndarray, _Box] | None = None
         # The cube edges to try [m], from `edge` down to `min_edge` of the reach.
-        self.edges, edge = [], search.edge * self.draws.reach
-        while edge >= search.min_edge * self.draws.reach * (1 - 1e-9):
+        self.edges, edge = [], search.edge * self.reach
+        while edge >= search.min_edge * self.reach * (1 - 1e-9):
             self.edges.append(edge)
             edge *= _EDGE_SHRINK
 
@@ -706,8 +692,10 @@ class _Finder:
         half = edge / 2 * self.motion.moves
         roomy: list[_Home] = []
         cramped: list[_Home] = []
-        for index in range(len(self.draws.q)):
-            home = self.draws.home(index)
+        for index, q in enumerate(self.ranked):
+            if index not in self._homes:  # settled once, for every edge
+                self._homes[index] = self.surveyor.home(q)
+            home = self._homes[index]
             (roomy if home.room >= np.linalg.norm(half) else cramped).append(home)
             if len(roomy) == self.search.homes:
                 break
@@ -720,7 +708,7 @@ class _Finder:
         The box is the arm's own: its homes are not judged by their first-order room.
         """
         solver = OurSolver(self.surveyor.arm)
-        for seed in self.draws.q[: self.search.homes]:
+        for seed in self.ranked[: self.search.homes]:
             result = solver.solve((box[0] + box[1]) / 2, seed)
             home = _unreached(result) or replace(self.surveyor.home(result.q), room=math.inf)
             yield home if isinstance(home, Rejection) else (home, box)
@@ -730,7 +718,7 @@ class _Finder:
         if isinstance(candidate, Rejection):
             return _Miss(candidate)
         home, box = candidate
-        base, clearance = self.base, self.search.axis_clearance * self.draws.reach
+        base, clearance = self.base, self.search.axis_clearance * self.reach
         rejection = (
             _cramped(home.room, box)
             or _ill_conditioned(home.sigma, floor)  # the home is below the floor to beat
@@ -761,14 +749,14 @@ class _Finder:
 
     def not_found(self, box: _Box | None = None) -> RegionNotFoundError:
         """The error when no home passed: what was tried, every rejection, the nearest miss."""
-        search, draws = self.search, self.draws
+        search = self.search
         homes = f"the {search.homes} best-conditioned of {_tried(search)}"
         if box is None:
             edges = ", ".join(f"{e:.3f}" for e in self.edges)
             tried = (
                 f"tried as homes {homes}, settled, those with room for the cube first, for "
-                f"cubes of edge {edges} m{self.motion.flat} (reach {draws.reach:.3f} m), needing "
-                f"sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, {draws.best:.4f})"
+                f"cubes of edge {edges} m{self.motion.flat} (reach {self.reach:.3f} m), needing "
+                f"sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, {self.best:.4f})"
             )
         else:
             tried = (
