@@ -8,15 +8,14 @@ link comes last, without which the last joint could not move the end effector at
 
 from __future__ import annotations
 
-import warnings
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial.transform import Rotation
 
 from arm_kinematics_gate.fk.ikpy_import import import_ikpy
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
+from arm_kinematics_gate.readers.chain import xyz_rpy
 from arm_kinematics_gate.transforms import homogeneous, quat_to_matrix
 
 TOOL_LINK = "end_effector_offset"
@@ -91,11 +90,6 @@ def _link(
     rotation: npt.ArrayLike | None = None,
     translation: npt.ArrayLike | None = None,
 ) -> Any:
-    with warnings.catch_warnings():
-        # At pitch = +-90 deg roll and yaw are not unique; scipy warns and picks yaw = 0,
-        # which still represents the rotation exactly. Any other warning still surfaces.
-        warnings.filterwarnings("ignore", message="Gimbal lock detected", category=UserWarning)
-        rpy = Rotation.from_matrix(origin[:3, :3]).as_euler("xyz")
     moves = rotation is not None or translation is not None
     joint_type = ("revolute" if rotation is not None else "prismatic") if moves else "fixed"
     from ikpy.link import URDFLink  # imported by IkpyArm through the guard already
@@ -103,7 +97,7 @@ def _link(
     return URDFLink(
         name=name,
         origin_translation=origin[:3, 3],
-        origin_orientation=rpy,
+        origin_orientation=xyz_rpy(origin)[3:],
         rotation=None if rotation is None else np.asarray(rotation, float),
         translation=None if translation is None else np.asarray(translation, float),
         bounds=bounds,
