@@ -125,6 +125,8 @@ class Linearisation:
     every call: callers copy what they keep. Build it with :meth:`MujocoArm.linearisation`.
 
     Attributes:
+        data: the evaluator's own ``MjData``, at the configuration of the last
+            :meth:`kinematics`.
         position: (3,) end-effector position [m], a view into the ``MjData``.
         rotation: (9,) end-effector rotation matrix, row-major, a view into the ``MjData``.
         jacobian: (6, n) rows 0-2 linear [m/unit], rows 3-5 angular [rad/unit], world frame,
@@ -141,10 +143,10 @@ class Linearisation:
         is_site: bool,
     ) -> None:
         self._model = model
-        self._data = mujoco.MjData(model)
+        self.data = mujoco.MjData(model)
         self._qpos = qpos
         self._ee = ee
-        data = self._data
+        data = self.data
         self.position = (data.site_xpos if is_site else data.xpos)[ee]
         self.rotation = (data.site_xmat if is_site else data.xmat)[ee]
         self._jac = mujoco.mj_jacSite if is_site else mujoco.mj_jacBody
@@ -157,15 +159,10 @@ class Linearisation:
         out = self.jacobian if self._full is None else self._full
         self._linear, self._angular = out[:3], out[3:]  # MuJoCo's jacp and jacr blocks
 
-    @property
-    def data(self) -> mujoco.MjData:
-        """The evaluator's own ``MjData``, at the configuration of the last :meth:`kinematics`."""
-        return self._data
-
     def kinematics(self, q: np.ndarray) -> None:
         """Set the chain to q (n,) [rad or m], already validated by the caller; update the pose."""
-        self._data.qpos[self._qpos] = q
-        mujoco.mj_kinematics(self._model, self._data)
+        self.data.qpos[self._qpos] = q
+        mujoco.mj_kinematics(self._model, self.data)
 
     def jacobian_at_pose(self, *, angular: bool) -> None:
         """Compute the Jacobian at the configuration of the last :meth:`kinematics`.
@@ -173,7 +170,7 @@ class Linearisation:
         Args:
             angular: also compute the angular rows (pose targets).
         """
-        model, data = self._model, self._data
+        model, data = self._model, self.data
         mujoco.mj_comPos(model, data)
         self._jac(model, data, self._linear, self._angular if angular else None, self._ee)
         if self._full is not None:
