@@ -77,11 +77,6 @@ class Jumps:
         """Largest step norm over the path [deg]."""
         return float(self.norm_deg.max(initial=0.0))
 
-    @property
-    def mean_norm_deg(self) -> float:
-        """Mean step norm over the path [deg]."""
-        return float(self.norm_deg.mean()) if self.norm_deg.size else 0.0
-
 
 def joint_jumps(spec: KinematicSpec, q: npt.ArrayLike) -> Jumps:
     """Step-to-step joint changes along a path of configurations.
