@@ -73,7 +73,7 @@ from arm_kinematics_gate.errors import (
     ParameterError,
     RegionNotFoundError,
 )
-from arm_kinematics_gate.ik import OurSolver
+from arm_kinematics_gate.ik import OurSolver, default_seed
 from arm_kinematics_gate.ik.result import IKResult
 from arm_kinematics_gate.model.types import JointType, KinematicSpec
 from arm_kinematics_gate.trajectory.path import solve_path, straight_line
@@ -392,8 +392,7 @@ class _Base:
     def of(cls, arm: Arm) -> _Base:
         spec = arm.spec
         # Nothing moves the chain's first joint: its world axis is the same at every q.
-        q = np.clip(np.zeros(spec.n_joints), spec.lower, spec.upper)
-        anchors, axes = arm.mujoco.joint_axes(q)
+        anchors, axes = arm.mujoco.joint_axes(default_seed(spec))
         origin = np.array(spec.frames[0].translation)  # the world's child, placed in the world
         height = float((anchors[0] - origin) @ axes[0])
         axis = axes[0] if height >= 0 else -axes[0]
@@ -502,11 +501,6 @@ class _Surveyor:
         too_far = floor > 0 and push > self.search.push_share * self.search.spacing / floor
         return Rejection.PUSHED if too_far else None
 
-    def overpushed(self, region: JumpRegion) -> Rejection | None:
-        """PUSHED when the region's largest push is above its share of its first-order figure."""
-        first_order = self.search.spacing / region.sigma_min
-        return Rejection.PUSHED if region.push > self.search.push_share * first_order else None
-
     def off_branch(self, region: JumpRegion, qs: np.ndarray, far: np.ndarray) -> Rejection | None:
         """OTHER_BRANCH when a grid solution is farther from home than the bound allows.
 
@@ -558,8 +552,8 @@ class _Surveyor:
             margin=self.search.margin,
             samples=len(solutions),
         )
-        on_grid = np.array(solutions[: len(grid)])
-        why = self.overpushed(region) or self.off_branch(region, on_grid, distance)
+        pushed = self.pushed(region.push, region.sigma_min)  # at the survey's own floor
+        why = pushed or self.off_branch(region, np.array(solutions[: len(grid)]), distance)
         return region if why is None else _Miss(why, len(accepted))
 
 
