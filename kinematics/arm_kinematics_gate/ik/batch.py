@@ -16,7 +16,7 @@ tolerance is judged again by MuJoCo, so that every verdict is MuJoCo's.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -115,18 +115,9 @@ class BatchSolutions:
 
 def joined(parts: Sequence[BatchResult]) -> BatchResult:
     """The results of consecutive chunks of one batch (same solver and FK) as one."""
-    first = parts[0]
-    fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
-    arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
-    flags = np.concatenate([p.least_squares for p in parts])
-    return BatchResult(
-        **arrays,
-        least_squares=flags,
-        solver=first.solver,
-        tolerance=first.tolerance,
-        orientation_tolerance=first.orientation_tolerance,
-        judged_by=first.judged_by,
-    )
+    names = ("q", "converged", "position_error", "orientation_error", "within_bounds")
+    arrays = {n: np.concatenate([getattr(p, n) for p in parts]) for n in (*names, "least_squares")}
+    return replace(parts[0], **arrays)
 
 
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
