@@ -143,7 +143,9 @@ class OurSolver(JudgedSolver[float]):
             mujoco.mju_mat2Quat(wanted, goal.rotation.ravel())
         rng: np.random.Generator | None = None  # made on the first restart: most solves need none
         # Beyond the workspace's outer sphere no configuration can do better: do not restart.
-        restart_limit = self.max_restarts if self._may_reach(goal) else 0
+        offset = goal.position - self._centre
+        reachable = math.sqrt(offset.dot(offset)) <= self._radius + self.tolerance
+        restart_limit = self.max_restarts if reachable else 0
         best_q, best_cost, iterations, restarts = start, np.inf, 0, 0
         q0 = start
         while True:
@@ -183,10 +185,6 @@ class OurSolver(JudgedSolver[float]):
             angles = rotation_angle(rotations.reshape(-1, 3, 3), goal.rotation)
             score = score + _RESTART_METRE_PER_RAD * angles
         return candidates[int(np.argmin(score))]
-
-    def _may_reach(self, goal: Target) -> bool:
-        offset = goal.position - self._centre
-        return math.sqrt(offset.dot(offset)) <= self._radius + self.tolerance
 
     def _error(
         self, goal: Target, state: Linearisation, wanted: np.ndarray | None
