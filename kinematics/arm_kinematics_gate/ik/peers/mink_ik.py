@@ -12,7 +12,6 @@ iteration cap. mink works on the arm's MuJoCo model itself: joints off the chain
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -71,7 +70,6 @@ class MinkSolver(JudgedSolver[float]):
         self._configuration = mink.Configuration(model)
         self._limits = [mink.ConfigurationLimit(model)]
         is_site = arm.spec.end_effector_kind is FrameKind.SITE
-        self._frame_type = "site" if is_site else "body"
         data = self._configuration.data
         ee = (model.site if is_site else model.body)(arm.spec.end_effector).id
         self._position = (data.site_xpos if is_site else data.xpos)[ee]
@@ -80,32 +78,28 @@ class MinkSolver(JudgedSolver[float]):
         self._tasks = {
             posed: mink.FrameTask(
                 frame_name=arm.spec.end_effector,
-                frame_type=self._frame_type,
+                frame_type=arm.spec.end_effector_kind.value,
                 position_cost=1.0,
                 orientation_cost=1.0 if posed else 0.0,
             )
             for posed in (False, True)
         }
 
-    def _task(self, goal: Target) -> Any:
-        """The frame task for the goal: built once per kind, its target set per solve."""
-        mink = self._mink
-        task = self._tasks[goal.rotation is not None]
+    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
+        """Iterate ``solve_ik`` from the seed (default: zero, clipped into the limits)."""
+        goal = Target.parse(target)
+        configuration = self._configuration
+        full = self.arm.model.qpos0.copy()
+        full[self._qpos] = checked_seed(self.arm.spec, seed)
+        configuration.update(full)
+        mink, task = (
+            self._mink,
+            self._tasks[goal.rotation is not None],
+        )  # aimed per solve
         rotation = np.eye(3) if goal.rotation is None else goal.rotation
         task.set_target(
             mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), goal.position)
         )
-        return task
-
-    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
-        """Iterate ``solve_ik`` from the seed (default: zero, clipped into the limits)."""
-        goal = Target.parse(target)
-        q = checked_seed(self.arm.spec, seed)
-        configuration = self._configuration
-        full = self.arm.model.qpos0.copy()
-        full[self._qpos] = q
-        configuration.update(full)
-        task = self._task(goal)
         iterations = 0
         while True:
             offset = self._position - goal.position
@@ -116,10 +110,10 @@ class MinkSolver(JudgedSolver[float]):
             if done or iterations >= self.max_iterations:
                 break
             try:
-                velocity = self._mink.solve_ik(
+                velocity = mink.solve_ik(
                     configuration, [task], _DT, QP_SOLVER, damping=self.damping, limits=self._limits
                 )
-            except self._mink.NoSolutionFound:
+            except mink.NoSolutionFound:
                 break  # an infeasible QP ends the attempt; evaluate reports where it stopped
             configuration.integrate_inplace(velocity, _DT)
             iterations += 1
