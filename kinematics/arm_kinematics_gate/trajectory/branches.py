@@ -11,6 +11,7 @@ wrist flip, an elbow change), any other step a motion within one branch.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import StrEnum
@@ -82,7 +83,7 @@ def label_branches(solver: AnalyticSolver, q: npt.ArrayLike) -> BranchPath:
     labels: list[int | None] = []
     previous = np.empty((0, path.shape[1]))
     previous_labels: list[int] = []
-    fresh = 0
+    fresh = itertools.count()  # the next new label
     for pose, config in zip(solver.arm.mujoco.forward(path).reshape(-1, 4, 4), path, strict=True):
         q_branches, least_squares = solver.branches(pose)
         exact = q_branches[~least_squares]
@@ -92,11 +93,7 @@ def label_branches(solver: AnalyticSolver, q: npt.ArrayLike) -> BranchPath:
             rows, cols = linear_sum_assignment(branch_distance(previous[:, None], exact[None]))
             for row, col in zip(rows, cols, strict=True):
                 current[col] = previous_labels[row]
-        named: list[int] = []
-        for label in current:
-            if label is None:
-                label, fresh = fresh, fresh + 1
-            named.append(label)
+        named = [next(fresh) if label is None else label for label in current]
         distance = branch_distance(exact, config)
         nearest = int(np.argmin(distance)) if exact.shape[0] else -1
         on_branch = nearest >= 0 and distance[nearest] <= MATCH_RAD
