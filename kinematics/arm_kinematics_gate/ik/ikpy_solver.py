@@ -54,13 +54,8 @@ class IkpySolver(JudgedSolver[float]):
         orientation_tolerance: float = 1e-6,
     ) -> None:
         self.mode = IkpyMode(mode)
-        name = (
-            SolverName.IKPY_POSE
-            if self.mode is IkpyMode.POSE
-            else SolverName.IKPY
-            if regularization is None
-            else SolverName.IKPY_REGULARIZED
-        )
+        plain = SolverName.IKPY if regularization is None else SolverName.IKPY_REGULARIZED
+        name = SolverName.IKPY_POSE if self.mode is IkpyMode.POSE else plain
         super().__init__(arm, name, tolerance, orientation_tolerance)
         if regularization is not None:
             require_positive(name, regularization=regularization)
