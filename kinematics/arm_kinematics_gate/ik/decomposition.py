@@ -19,8 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from enum import StrEnum
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -44,13 +43,6 @@ NEAR_MISS = 1e-3
 _ITERATIVE = f"use an iterative solver such as {SolverName.OURS.value!r}"
 
 
-class Relation(StrEnum):
-    """What two joint axes almost are."""
-
-    PARALLEL = "parallel"
-    INTERSECTING = "intersecting"
-
-
 @dataclass(frozen=True)
 class NearMiss:
     """Two joint axes that EAIK's exact tests just miss.
@@ -63,12 +55,12 @@ class NearMiss:
     """
 
     joints: tuple[str, str]
-    relation: Relation
+    relation: Literal["parallel", "intersecting"]
     miss: float
 
     def __str__(self) -> str:
         a, b = self.joints
-        if self.relation is Relation.PARALLEL:
+        if self.relation == "parallel":
             return f"{a} and {b} are {self.miss:.2g} rad from parallel"
         return f"the axes of {a} and {b} pass {self.miss:.2g} m apart"
 
@@ -128,11 +120,11 @@ def near_misses(spec: KinematicSpec, lock: Mapping[str, float] | None = None) ->
             if sine <= EAIK_PARALLEL:
                 continue
             if sine < NEAR_MISS:
-                found.append(NearMiss(pair, Relation.PARALLEL, float(np.arcsin(sine))))
+                found.append(NearMiss(pair, "parallel", float(np.arcsin(sine))))
                 continue
             product = abs(float(normal @ (anchors[b] - anchors[a])))
             if product >= EAIK_INTERSECTING and product / sine < NEAR_MISS:
-                found.append(NearMiss(pair, Relation.INTERSECTING, product / sine))
+                found.append(NearMiss(pair, "intersecting", product / sine))
     return found
 
 
