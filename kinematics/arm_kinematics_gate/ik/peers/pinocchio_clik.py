@@ -117,9 +117,9 @@ class PinocchioSolver(JudgedSolver[float]):
             ]
         )
 
-    def _placement(self, q: np.ndarray) -> Any:
+    def _placement(self, config: np.ndarray) -> Any:
         pin = self._pin
-        pin.forwardKinematics(self._model, self._data, self._to_pinocchio(q))
+        pin.forwardKinematics(self._model, self._data, config)
         return pin.updateFramePlacement(self._model, self._data, self._frame)
 
     def _root_transform(self) -> np.ndarray:
@@ -132,7 +132,7 @@ class PinocchioSolver(JudgedSolver[float]):
         world = None
         for q in samples:
             mine = self.arm.mujoco.forward(q)
-            theirs = self._placement(q).homogeneous
+            theirs = self._placement(self._to_pinocchio(q)).homogeneous
             if world is None:
                 world = mine @ np.linalg.inv(theirs)
             moved = world @ theirs
@@ -161,8 +161,7 @@ class PinocchioSolver(JudgedSolver[float]):
         eye = self._eye[3 if wanted is None else 6]
         iterations = 0
         while iterations < self.max_iterations:
-            pin.forwardKinematics(model, data, config)
-            placement = pin.updateFramePlacement(model, data, frame)
+            placement = self._placement(config)
             offset = placement.translation - position
             reached = math.sqrt(offset @ offset) <= self.tolerance
             if wanted is None:
