@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -115,9 +115,10 @@ class BatchSolutions:
 
 def joined(parts: Sequence[BatchResult]) -> BatchResult:
     """The results of consecutive chunks of one batch (same solver and FK) as one."""
-    names = ("q", "converged", "position_error", "orientation_error", "within_bounds")
-    arrays = {n: np.concatenate([getattr(p, n) for p in parts]) for n in (*names, "least_squares")}
-    return replace(parts[0], **arrays)
+    fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
+    arrays: dict[str, Any] = {f: np.concatenate([getattr(p, f) for p in parts]) for f in fields}
+    flags = np.concatenate([p.least_squares for p in parts])
+    return replace(parts[0], least_squares=flags, **arrays)
 
 
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
