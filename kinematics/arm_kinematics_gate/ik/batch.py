@@ -357,10 +357,8 @@ class Candidates:
         q[found] = self._q[rows]
         position_error, orientation_error = np.empty(shape), np.empty(shape)
         within, converged = np.empty(shape, bool), np.zeros(shape, bool)
-        position_error[found], orientation_error[found] = (
-            self._position[rows],
-            self._orientation[rows],
-        )
+        position_error[found] = self._position[rows]
+        orientation_error[found] = self._orientation[rows]
         within[found], converged[found] = self._within[rows], self._converged[rows]
         none = ~found
         if none.any():  # EAIK gave no output: the seed, judged, never converged
@@ -372,10 +370,8 @@ class Candidates:
                 self._rotations[none],
                 np.zeros(int(none.sum()), bool),
             )
-            position_error[none], orientation_error[none] = (
-                seeds.position_error,
-                seeds.orientation_error,
-            )
+            position_error[none] = seeds.position_error
+            orientation_error[none] = seeds.orientation_error
             within[none] = seeds.within_bounds
         flags = np.ones(shape, bool)
         flags[found] = self._least_squares[rows]
