@@ -16,8 +16,8 @@ tolerance is judged again by MuJoCo, so that every verdict is MuJoCo's.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
-from typing import Literal
+from dataclasses import dataclass, replace
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -115,18 +115,10 @@ class BatchSolutions:
 
 def joined(parts: Sequence[BatchResult]) -> BatchResult:
     """The results of consecutive chunks of one batch (same solver and FK) as one."""
-    first = parts[0]
     fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
-    arrays = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
+    arrays: dict[str, Any] = {f: np.concatenate([getattr(p, f) for p in parts]) for f in fields}
     flags = np.concatenate([p.least_squares for p in parts])
-    return BatchResult(
-        **arrays,
-        least_squares=flags,
-        solver=first.solver,
-        tolerance=first.tolerance,
-        orientation_tolerance=first.orientation_tolerance,
-        judged_by=first.judged_by,
-    )
+    return replace(parts[0], least_squares=flags, **arrays)
 
 
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -365,10 +357,8 @@ class Candidates:
         q[found] = self._q[rows]
         position_error, orientation_error = np.empty(shape), np.empty(shape)
         within, converged = np.empty(shape, bool), np.zeros(shape, bool)
-        position_error[found], orientation_error[found] = (
-            self._position[rows],
-            self._orientation[rows],
-        )
+        position_error[found] = self._position[rows]
+        orientation_error[found] = self._orientation[rows]
         within[found], converged[found] = self._within[rows], self._converged[rows]
         none = ~found
         if none.any():  # EAIK gave no output: the seed, judged, never converged
@@ -380,10 +370,8 @@ class Candidates:
                 self._rotations[none],
                 np.zeros(int(none.sum()), bool),
             )
-            position_error[none], orientation_error[none] = (
-                seeds.position_error,
-                seeds.orientation_error,
-            )
+            position_error[none] = seeds.position_error
+            orientation_error[none] = seeds.orientation_error
             within[none] = seeds.within_bounds
         flags = np.ones(shape, bool)
         flags[found] = self._least_squares[rows]
