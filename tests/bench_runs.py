@@ -127,7 +127,7 @@ def synthetic_run(
                 ),
                 "options": {
                     "disable_gc": False,
-                    "timer": "perf_counter",
+                    "timer": "process_time",
                     "min_rounds": 30,
                     "max_time": 3.0,
                     "min_time": 0.001,

@@ -220,8 +220,8 @@ def _figure(
         return value, None
     draws = np.array(
         [
-            _draws(rounds, t, rng, ROW_PERCENTILE) / _reference_draws(k, rng)
-            for (rounds, _), t, k in zip(passes, times, samples, strict=True)
+            _draws(rounds, rng, ROW_PERCENTILE) / _reference_draws(k, rng)
+            for (rounds, _), k in zip(passes, samples, strict=True)
         ]
     )
     picked = rng.integers(0, len(passes), (DRAWS, len(passes)))
@@ -232,10 +232,7 @@ def _reference_draws(
     samples: Mapping[str, Sequence[float]], rng: np.random.Generator
 ) -> np.ndarray:
     """(DRAWS,) bootstrap draws of :func:`reference_time` of one pass's kernel times."""
-    lows = [
-        _draws(s, float(np.percentile(s, KERNEL_PERCENTILE)), rng, KERNEL_PERCENTILE)
-        for s in samples.values()
-    ]
+    lows = [_draws(s, rng, KERNEL_PERCENTILE) for s in samples.values()]
     # The geometric mean over the kernels, as reference_time takes it.
     return np.exp(np.log(lows).mean(axis=0))
 
@@ -252,10 +249,10 @@ def _time(rounds: Sequence[float], median_s: float) -> float:
     return float(np.percentile(rounds, ROW_PERCENTILE))
 
 
-def _draws(values: Sequence[float], value: float, rng: np.random.Generator, q: float) -> np.ndarray:
-    """(DRAWS,) q-th percentiles of bootstrap resamples of ``values`` (``value`` without two)."""
+def _draws(values: Sequence[float], rng: np.random.Generator, q: float) -> np.ndarray:
+    """(DRAWS,) q-th percentiles of bootstrap resamples of ``values`` (>= 1; one: itself)."""
     if len(values) < 2:
-        return np.full(DRAWS, value)
+        return np.full(DRAWS, float(values[0]))
     x = np.asarray(values, dtype=float)
     return np.percentile(x[rng.integers(0, len(x), (DRAWS, len(x)))], q, axis=1)
 
