@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Generic, Protocol
+from abc import ABC, abstractmethod
+from typing import Any, Generic, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -15,34 +16,12 @@ from arm_kinematics_gate.ik.target import Target
 from arm_kinematics_gate.model.types import KinematicSpec
 
 
-class Solver(Protocol):
-    """An IK solver: ``solve(target, seed) -> IKResult``, with its name and tolerance."""
+class JudgedSolver(ABC, Generic[Orientation]):
+    """An IK solver: ``solve(target, seed) -> IKResult``; its arm, name, tolerances and judge.
 
-    @property
-    def tolerance(self) -> float:
-        """Position tolerance [m] the solver's results are judged with."""
-        ...
-
-    @property
-    def name(self) -> AnyName:
-        """The solver's name (a :class:`SolverName`, or a :class:`PeerName` for a peer)."""
-        ...
-
-    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
-        """Solve for a target.
-
-        Args:
-            target: a Target, a position (3,) [m] or a pose (4, 4).
-            seed: (n,) starting joint values inside the limits; None for the default seed.
-        """
-        ...
-
-
-class JudgedSolver(Generic[Orientation]):
-    """A solver's arm, name and tolerances, fixed when it is built, and the judge of its answers.
-
-    Every path of a solver reads its tolerances from its :attr:`judge` (read-only), whose
-    verdict decides each answer by MuJoCo's FK, never the solver's own test.
+    The tolerances are fixed when it is built; every path of a solver reads them from its
+    :attr:`judge` (read-only), whose verdict decides each answer by MuJoCo's FK, never the
+    solver's own test.
 
     Args:
         arm: the arm.
@@ -65,6 +44,15 @@ class JudgedSolver(Generic[Orientation]):
         self.name = name
         self._judge = Judge(arm, name, tolerance, orientation_tolerance)
 
+    @abstractmethod
+    def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
+        """Solve for a target.
+
+        Args:
+            target: a Target, a position (3,) [m] or a pose (4, 4).
+            seed: (n,) starting joint values inside the limits; None for the default seed.
+        """
+
     @property
     def judge(self) -> Judge[Orientation]:
         """The judge of the solver's answers: its arm, name and tolerances."""
@@ -79,6 +67,10 @@ class JudgedSolver(Generic[Orientation]):
     def orientation_tolerance(self) -> Orientation:
         """Orientation tolerance [rad] for pose targets (None: the solver takes positions only)."""
         return self._judge.orientation_tolerance
+
+
+# Any solver, of poses or of positions only.
+Solver: TypeAlias = JudgedSolver[Any]
 
 
 def default_seed(spec: KinematicSpec) -> np.ndarray:
