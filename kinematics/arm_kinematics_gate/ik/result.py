@@ -71,10 +71,7 @@ class IKResult:
 
 @dataclass(frozen=True, eq=False)
 class Judge(Generic[Orientation]):
-    """What a solver's answers are judged with: its arm, name and tolerances, by MuJoCo's FK.
-
-    :meth:`verdict` is the one verdict of every solver and path; a solver holds its judge,
-    read-only, so that every path reads the same tolerances.
+    """A solver's arm, name and tolerances, and the one verdict of its every answer and path.
 
     Attributes:
         arm: the arm.
@@ -94,25 +91,15 @@ class Judge(Generic[Orientation]):
         q: np.ndarray,
         position_error: float,
         orientation_error: float | None,
-        *,
         within: bool,
         iterations: int = 0,
         restarts: int = 0,
         exact: bool = True,
     ) -> IKResult:
-        """The result of q from its true errors: the one verdict of every solver and path.
+        """The result of q (n,) [rad or m] from its true errors [m, rad; None: a position target].
 
-        Converged: inside the limits, an exact answer, and within both tolerances.
-
-        Args:
-            q: (n,) joint values [rad or m].
-            position_error: distance from q's FK position to the target [m].
-            orientation_error: angle from q's FK orientation to the target's [rad]; None
-                for a position target.
-            within: q is inside every joint range (up to :data:`BOUNDS_SLACK`).
-            iterations: iterations the solver spent.
-            restarts: random restarts the solver used.
-            exact: False for an approximation (a least-squares output): never converged.
+        Converged: ``within`` the limits (up to :data:`BOUNDS_SLACK`), ``exact`` (False for a
+        least-squares output) and within both tolerances.
         """
         orientation_tolerance = self.orientation_tolerance
         if orientation_error is None:
@@ -149,7 +136,7 @@ class Judge(Generic[Orientation]):
 
         Args:
             target: the target.
-            q: (n,) joint values [rad or m] proposed by the solver.
+            q: (n,) joint values [rad or m].
             iterations: iterations the solver spent.
             restarts: random restarts the solver used.
             exact: False for an approximation, never converged.
@@ -164,17 +151,9 @@ class Judge(Generic[Orientation]):
             orientation_error = float(rotation_angle(pose[:3, :3], target.rotation))
         # sqrt(d . d) is np.linalg.norm's own formula, without its call overhead (closed-form
         # solvers spend most of a solve here).
-        position_error = math.sqrt(float(offset @ offset))
+        distance = math.sqrt(float(offset @ offset))
         within = bool(inside_limits(self.arm.spec, q))
-        return self.verdict(
-            q,
-            position_error,
-            orientation_error,
-            within=within,
-            iterations=iterations,
-            restarts=restarts,
-            exact=exact,
-        )
+        return self.verdict(q, distance, orientation_error, within, iterations, restarts, exact)
 
     def evaluate_many(
         self,
@@ -218,9 +197,7 @@ class Judge(Generic[Orientation]):
             strict=True,
         )
         return tuple(
-            self.verdict(
-                row, dp, dr if pose else None, within=inside, iterations=iterations, exact=ok
-            )
+            self.verdict(row, dp, dr if pose else None, inside, iterations, 0, ok)
             for row, dp, dr, pose, inside, ok in rows
         )
 
