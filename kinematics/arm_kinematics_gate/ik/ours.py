@@ -42,28 +42,25 @@ from arm_kinematics_gate.transforms import rotation_angle
 # Damping range of the LM step [m^2]: tiny at the bottom so the last steps are Gauss-Newton.
 _LAMBDA_MIN = 1e-12
 _LAMBDA_MAX = 1e2
-# An attempt has stalled when its accepted steps cut the squared error by less than 1 %
-# over this many steps (a local minimum with residual, or a limit it cannot leave).
+# Stalled: the accepted steps cut the squared error by under 1 % over 5 steps (a local minimum
+# with residual, or a limit it cannot leave).
 _STALL_WINDOW = 5
 _STALL_GAIN = 1e-2
-# Restart candidates drawn per restart, and the length that weighs 1 rad of orientation error
-# against position error when scoring them [m/rad].
+# Restart candidates per restart, and the length that weighs 1 rad of orientation error against
+# position error when scoring them [m/rad].
 _RESTART_BATCH = 64
 _RESTART_METRE_PER_RAD = 0.1
-# Largest joint step of one iteration [rad or m]: keeps steps near singularities local. From
-# the zero seed, on 300 FK-sampled CX4 targets: position targets take 9.0 iterations on
-# average with 1 rad (3 restarts) against 10.5 with 0.5 rad (6 restarts); pose targets take
-# 18.9 with 0.5 rad (53 restarts) against 22.0 with 1 rad (80). Continuity mode keeps 0.5 rad:
-# its steps follow a path.
+# Largest joint step of an iteration [rad or m], keeping steps near singularities local. From
+# the zero seed on 300 FK-sampled CX4 targets: positions take 9.0 iterations on average with
+# 1 rad (3 restarts), 10.5 with 0.5 (6); poses 18.9 with 0.5 (53 restarts), 22.0 with 1 (80).
+# Continuity mode keeps 0.5 rad: its steps follow a path.
 _MAX_STEP = 0.5
 _MAX_STEP_POSITION = 1.0
-# Pose targets adapt that bound as a trust region: it starts at _MAX_STEP, grows by
-# _STEP_GROWTH per accepted step up to _MAX_STEP_POSE and shrinks to _STEP_SHRINK times the
-# rejected step. From the zero seed at the CX4's PICK and PLACE poses (a wrist near its
-# singularity: the Gauss-Newton step is long and clamped) this takes 11 and 14 iterations
-# against 18 and 29 with the fixed 0.5 rad (growing lam tenfold alone leaves a clamped step
-# its length); on 300 FK-sampled poses 18.3 against 21.6 on average. Position targets keep
-# their fixed bound: shrinking it took 26 iterations at PLACE against 14.
+# Pose targets adapt it as a trust region: from _MAX_STEP, times _STEP_GROWTH per accepted step
+# up to _MAX_STEP_POSE, _STEP_SHRINK times a rejected step. At the CX4's PICK and PLACE poses (a
+# wrist near its singularity: the Gauss-Newton step is long and clamped, and growing lam alone
+# leaves it its length) 11 and 14 iterations against 18 and 29 with the fixed 0.5 rad; on 300
+# sampled poses 18.3 against 21.6. Position targets keep the fixed bound (26 at PLACE, not 14).
 _MAX_STEP_POSE = 1.0
 _STEP_GROWTH = 1.5
 _STEP_SHRINK = 0.5
@@ -124,17 +121,16 @@ class OurSolver(JudgedSolver[float]):
         self._tolerance2 = self.tolerance**2
         self._orientation2 = self.orientation_tolerance**2
         self._states = (arm.mujoco.linearisation(), arm.mujoco.linearisation())
-        self._eye = {rows: np.eye(rows).ravel() for rows in (3, 6)}
-        # Per task size: J J^T + lam I (factored in place), its flat view, and the solve's x.
+        # Per task size: J J^T + lam I (factored in place), its flat view, the solve's x, flat I.
         self._buffers = {
-            rows: (damped := np.zeros((rows, rows)), damped.reshape(-1), np.zeros(rows))
+            rows: (d := np.zeros((rows, rows)), d.reshape(-1), np.zeros(rows), np.eye(rows).ravel())
             for rows in (3, 6)
         }
         self._lower_list, self._upper_list = spec.lower.tolist(), spec.upper.tolist()
         self._gradient = np.zeros(spec.n_joints)  # J^T e of a step with joints on limits
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
-        """Solve from the seed; restart from random configurations if that attempt stalls."""
+        """Solve from the seed; restart from random configurations while attempts stall."""
         goal = Target.parse(target)
         start = checked_seed(self.arm.spec, seed)
         wanted = None
@@ -189,13 +185,7 @@ class OurSolver(JudgedSolver[float]):
     def _error(
         self, goal: Target, state: Linearisation, wanted: np.ndarray | None
     ) -> tuple[np.ndarray, float, bool]:
-        """Task error (3,) or (6,) [m, rad] in the world frame, its square, and convergence.
-
-        Args:
-            goal: the target.
-            state: the linearisation at the configuration judged.
-            wanted: the goal orientation as a quaternion (4,), None for position targets.
-        """
+        """World task error (3,) or (6,) [m, rad] at state, its square, converged (wanted: (4,))."""
         if wanted is None:
             dp = goal.position - state.position
             squared = float(dp.dot(dp))
@@ -212,15 +202,11 @@ class OurSolver(JudgedSolver[float]):
         return error, linear + angular, done
 
     def _within(self, q: np.ndarray) -> tuple[np.ndarray, list[int] | None]:
-        """q (n,) clipped into the limits, and which limit each joint sits on (None: none).
+        """q (n,) clipped into the limits, and per joint -1 (on its lower), +1 (upper) or 0.
 
-        The joints on a limit after clipping are exactly those at or beyond it before, so one
-        pass over plain floats decides both (for a handful of joints a Python loop is cheaper
-        than numpy's per-call overhead).
-
-        Returns:
-            The clipped q, and per joint -1 (on its lower limit), +1 (upper) or 0, or None
-            when no joint is on a limit.
+        None instead of the sides when no joint is on a limit. The joints on a limit after
+        clipping are those at or beyond it before: one pass over plain floats decides both (for
+        a handful of joints cheaper than numpy's per-call overhead).
         """
         values = q.tolist()
         lower, upper = self._lower_list, self._upper_list
@@ -235,10 +221,10 @@ class OurSolver(JudgedSolver[float]):
     def _attempt(
         self, goal: Target, q0: np.ndarray, *, anchor: np.ndarray, wanted: np.ndarray | None
     ) -> tuple[np.ndarray, float, int, bool]:
-        """One LM descent from q0. Returns q, its squared error, iterations, converged.
+        """One LM descent from q0 (n,): q, its squared error, iterations, converged.
 
-        Two linearisations take turns: the accepted configuration's and the candidate's, so a
-        rejected step costs no recomputation and an accepted one no copy.
+        Two linearisations take turns (the accepted configuration's and the candidate's): a
+        rejected step costs no recomputation, an accepted one no copy.
         """
         angular = wanted is not None
         rows = 6 if angular else 3
@@ -299,26 +285,24 @@ class OurSolver(JudgedSolver[float]):
         at_limit: list[int] | None,
         max_step: float,
     ) -> np.ndarray:
-        """Damped least-squares step with frozen limit joints.
+        """Damped least-squares step (n,) from q with frozen limit joints, at most max_step.
 
-        Args:
-            q: (n,) the configuration.
-            jac: (rows, n) its task Jacobian (not modified).
-            error: (rows,) its task error.
-            lam: the damping [m^2].
-            anchor: (n,) in continuity mode, the configuration the null space pulls toward.
-            at_limit: per joint, the limit it sits on (-1 lower, +1 upper, 0 none), or None
-                when none does.
-            max_step: the largest joint motion of the step [rad or m].
-
-        With an ``anchor`` (continuity mode) the step also moves in the task's null space,
+        jac (rows, n) is not modified; error (rows,); lam [m^2]; at_limit as ``_within`` gives.
+        With an ``anchor`` (n,) (continuity mode) the step also moves in the task's null space,
         toward the anchor and away from the joint limits.
         """
-        frozen = [] if at_limit is None else self._frozen(jac, error, at_limit)
+        frozen: list[int] = []
+        if at_limit is not None:  # freeze the joints on a limit that J^T e pushes outward
+            mujoco.mju_mulMatTVec(self._gradient, jac, error)  # without numpy's overhead
+            gradient = self._gradient.tolist()
+            frozen = [
+                i
+                for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
+                if (side < 0 and g < 0) or (side > 0 and g >= 0)
+            ]
         if frozen:
-            jac = jac.copy()
-            # A frozen joint's column adds nothing; by column: a list index costs 3 us.
-            for i in frozen:
+            jac = jac.copy()  # a frozen joint's column adds nothing
+            for i in frozen:  # by column: a list index costs 3 us
                 jac[:, i] = 0.0
         secondary = None
         if anchor is not None:
@@ -328,9 +312,9 @@ class OurSolver(JudgedSolver[float]):
         # dq = J^T (J J^T + lam I)^-1 e with MuJoCo's dense routines on preallocated buffers:
         # for 3x3 and 6x6 systems numpy's per-call overhead is most of an iteration.
         rows = jac.shape[0]
-        damped, flat, x = self._buffers[rows]
+        damped, flat, x, eye = self._buffers[rows]
         mujoco.mju_mulMatMatT(damped, jac, jac)
-        mujoco.mju_addToScl(flat, self._eye[rows], lam)  # + lam I
+        mujoco.mju_addToScl(flat, eye, lam)  # + lam I
         mujoco.mju_cholFactor(damped, 0.0)  # the damping keeps it positive definite
         mujoco.mju_cholSolve(x, damped, error)
         dq = np.empty(q.shape[0])
@@ -342,19 +326,6 @@ class OurSolver(JudgedSolver[float]):
         if peak > max_step:
             dq *= max_step / peak
         return dq
-
-    def _frozen(self, jac: np.ndarray, error: np.ndarray, at_limit: list[int]) -> list[int]:
-        """The joints on a limit that the step (J^T e, jac (rows, n), error (rows,)) pushes out.
-
-        On the lower limit with the step pointing down, or on the upper pointing up.
-        """
-        mujoco.mju_mulMatTVec(self._gradient, jac, error)  # without numpy's overhead
-        gradient = self._gradient.tolist()
-        return [
-            i
-            for i, (side, g) in enumerate(zip(at_limit, gradient, strict=True))
-            if (side < 0 and g < 0) or (side > 0 and g >= 0)
-        ]
 
     def repulsion(self, q: np.ndarray) -> np.ndarray:
         """(n,) push from the joint limits: ``-u^3 / half`` with u = (q - centre) / half-range.
@@ -370,11 +341,7 @@ class OurSolver(JudgedSolver[float]):
 def _mode(
     continuity: bool, max_restarts: int | None, seed_gain: float | None, limit_gain: float | None
 ) -> tuple[int, float, float]:
-    """The mode's (max_restarts, seed_gain, limit_gain), validated, defaults filled in.
-
-    Continuity mode never restarts (SolverParameterError for a positive count); outside it
-    the gains are 0 and giving one is a SolverParameterError.
-    """
+    """The mode's (max_restarts, seed_gain, limit_gain), validated, defaults filled in."""
     name = SolverName.OURS
     if not continuity:
         for parameter, value in (("seed_gain", seed_gain), ("limit_gain", limit_gain)):
