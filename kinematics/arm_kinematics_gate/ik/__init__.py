@@ -57,24 +57,20 @@ __all__ = [
 
 # Per name: the solver's class, the arguments the name gives it (a default the user may
 # override, for ikpy-regularized), and the constructor keywords it does not expose.
-_SOLVERS: dict[AnyName, tuple[Callable[..., Solver], dict[str, Any], frozenset[str]]] = {
-    SolverName.IKPY: (IkpySolver, {"mode": IkpyMode.POSITION}, frozenset({"regularization"})),
-    SolverName.IKPY_POSE: (IkpySolver, {"mode": IkpyMode.POSE}, frozenset({"regularization"})),
+_SOLVERS: dict[AnyName, tuple[Callable[..., Solver], dict[str, Any], tuple[str, ...]]] = {
+    SolverName.IKPY: (IkpySolver, {"mode": IkpyMode.POSITION}, ("regularization",)),
+    SolverName.IKPY_POSE: (IkpySolver, {"mode": IkpyMode.POSE}, ("regularization",)),
     SolverName.IKPY_REGULARIZED: (
         IkpySolver,
         {"mode": IkpyMode.POSITION, "regularization": IKPY_REGULARIZATION},
-        frozenset(),
+        (),
     ),
-    SolverName.DLS_NUMERIC: (DLSSolver, {"jacobian": JacobianSource.NUMERIC}, frozenset()),
-    SolverName.DLS_MUJOCO: (
-        DLSSolver,
-        {"jacobian": JacobianSource.MUJOCO},
-        frozenset({"difference_step"}),
-    ),
-    SolverName.OURS: (OurSolver, {}, frozenset()),
-    SolverName.ANALYTIC: (AnalyticSolver, {}, frozenset()),
-    PeerName.PINOCCHIO: (PinocchioSolver, {}, frozenset()),
-    PeerName.MINK: (MinkSolver, {}, frozenset()),
+    SolverName.DLS_NUMERIC: (DLSSolver, {"jacobian": JacobianSource.NUMERIC}, ()),
+    SolverName.DLS_MUJOCO: (DLSSolver, {"jacobian": JacobianSource.MUJOCO}, ("difference_step",)),
+    SolverName.OURS: (OurSolver, {}, ()),
+    SolverName.ANALYTIC: (AnalyticSolver, {}, ()),
+    PeerName.PINOCCHIO: (PinocchioSolver, {}, ()),
+    PeerName.MINK: (MinkSolver, {}, ()),
 }
 
 
@@ -115,13 +111,9 @@ def make_solver(name: AnyName | str, arm: Arm, **params: Any) -> Solver:
     """
     key = solver_name(name)
     valid = solver_parameters(key)
-    for param in params:
+    for param, value in params.items():
         if param not in valid:
-            raise SolverParameterError(
-                key,
-                param,
-                params[param],
-                f"it is not a parameter of this solver (valid: {listed(valid)})",
-            )
+            reason = f"it is not a parameter of this solver (valid: {listed(valid)})"
+            raise SolverParameterError(key, param, value, reason)
     cls, given, _ = _SOLVERS[key]
     return cls(arm, **{**given, **params})

@@ -1,16 +1,11 @@
 """The field's numeric IK peers behind this package's Solver interface (extra ``[peers]``).
 
-- :mod:`~arm_kinematics_gate.ik.peers.pinocchio_clik`: pinocchio's closed-loop IK as its
-  documentation writes it (frame Jacobian, damped least squares, ``pinocchio.integrate``), on
-  pinocchio's own model read from the arm's MJCF, with the joint limits;
-- :mod:`~arm_kinematics_gate.ik.peers.mink_ik`: mink's differential IK (``mink.solve_ik``: a QP with
-  the configuration limits, solved by DAQP, mink's default backend), on the arm's MuJoCo model.
-
-They are solvers like any other (``make_solver("pinocchio", arm)``, ``kinematics ik --solver
-mink``): same targets, seeds and tolerances as ours, every answer judged by MuJoCo FK in
-:class:`~arm_kinematics_gate.ik.result.Judge`. Without the extra they raise
-:class:`~arm_kinematics_gate.errors.SolverUnavailableError`, whose message says what to install; the
-benchmarks skip their rows with that message.
+pinocchio's closed-loop IK (:mod:`~arm_kinematics_gate.ik.peers.pinocchio_clik`) and mink's
+differential IK (:mod:`~arm_kinematics_gate.ik.peers.mink_ik`) are solvers like any other
+(``make_solver("pinocchio", arm)``, ``kinematics ik --solver mink``): same targets, seeds and
+tolerances as ours, every answer judged by MuJoCo FK. Without the extra they raise
+:class:`~arm_kinematics_gate.errors.SolverUnavailableError`, whose message says what to install;
+the benchmarks skip their rows with that message.
 """
 
 from __future__ import annotations
@@ -23,10 +18,10 @@ from arm_kinematics_gate.ik.names import PeerName
 
 EXTRA = "peers"
 
-# Import name -> distribution name, per peer solver.
-_REQUIRES: dict[PeerName, tuple[tuple[str, str], ...]] = {
-    PeerName.PINOCCHIO: (("pinocchio", "pin"),),
-    PeerName.MINK: (("mink", "mink"), ("daqp", "daqp")),
+# Per peer solver: import name -> distribution name.
+_REQUIRES: dict[PeerName, dict[str, str]] = {
+    PeerName.PINOCCHIO: {"pinocchio": "pin"},
+    PeerName.MINK: {"mink": "mink", "daqp": "daqp"},
 }
 
 
@@ -37,17 +32,16 @@ def import_peer(solver: PeerName, module: str) -> ModuleType:
         solver: the peer solver that needs it.
         module: the import name (e.g. ``"pinocchio"``).
     """
-    package = dict(_REQUIRES[solver]).get(module, module)
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise SolverUnavailableError(solver, package, EXTRA) from None
+        raise SolverUnavailableError(solver, _REQUIRES[solver].get(module, module), EXTRA) from None
 
 
 def peer_unavailable(solver: PeerName) -> str | None:
     """Why a peer solver cannot run here (its missing package and how to install it), or None."""
     try:
-        for module, _ in _REQUIRES[solver]:
+        for module in _REQUIRES[solver]:
             import_peer(solver, module)
     except SolverUnavailableError as exc:
         return str(exc)

@@ -63,22 +63,21 @@ class MinkSolver(JudgedSolver[float]):
         require_count(name, 1, max_iterations=max_iterations)
         self.max_iterations = max_iterations
         self.damping = damping
-        mink = import_peer(name, "mink")
+        self._mink = mink = import_peer(name, "mink")
         import_peer(name, "daqp")
-        self._mink = mink
-        model = arm.model
+        model, spec = arm.model, arm.spec
         self._configuration = mink.Configuration(model)
         self._limits = [mink.ConfigurationLimit(model)]
-        is_site = arm.spec.end_effector_kind is FrameKind.SITE
+        is_site = spec.end_effector_kind is FrameKind.SITE
         data = self._configuration.data
-        ee = (model.site if is_site else model.body)(arm.spec.end_effector).id
+        ee = (model.site if is_site else model.body)(spec.end_effector).id
         self._position = (data.site_xpos if is_site else data.xpos)[ee]
-        self._qpos = np.array([model.joint(j).qposadr[0] for j in arm.spec.joint_names])
+        self._qpos = np.array([model.joint(j).qposadr[0] for j in spec.joint_names])
         # Position targets: no orientation cost; pose targets: both, as mink's examples weigh them.
         self._tasks = {
             posed: mink.FrameTask(
-                frame_name=arm.spec.end_effector,
-                frame_type=arm.spec.end_effector_kind.value,
+                frame_name=spec.end_effector,
+                frame_type=spec.end_effector_kind.value,
                 position_cost=1.0,
                 orientation_cost=1.0 if posed else 0.0,
             )
@@ -92,10 +91,7 @@ class MinkSolver(JudgedSolver[float]):
         full = self.arm.model.qpos0.copy()
         full[self._qpos] = checked_seed(self.arm.spec, seed)
         configuration.update(full)
-        mink, task = (
-            self._mink,
-            self._tasks[goal.rotation is not None],
-        )  # aimed per solve
+        mink, task = self._mink, self._tasks[goal.rotation is not None]  # aimed per solve
         rotation = np.eye(3) if goal.rotation is None else goal.rotation
         task.set_target(
             mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), goal.position)
