@@ -90,14 +90,9 @@ class Progress:
     def __init__(
         self, label: str, stream: IO[str], *, live: bool, clock: Any = time.monotonic
     ) -> None:
-        self.label = label
-        self.stream = stream
-        self.clock = clock
-        self.start = clock()
-        self.total = 0
-        self.done = 0
-        self.running = ""
-        self.logged_at = self.start
+        self.stream, self.clock = stream, clock
+        self.start = self.logged_at = clock()
+        self.label, self.total, self.done, self.running = label, 0, 0, ""
         self.bar: Any = None
         if live:
             # tqdm draws and clears the bar itself (no control codes written by hand). The size
@@ -124,7 +119,9 @@ class Progress:
         elif "start" in event:
             starting = str(event["start"])
             # A module done: the log's line for it, before the next module's first test.
-            next_module = bool(self.running) and _module(starting) != _module(self.running)
+            next_module = bool(self.running) and (
+                starting.split("::")[0] != self.running.split("::")[0]
+            )
             self.running = starting
             if self.bar is not None:
                 self.bar.set_postfix_str(_short(self.running), refresh=True)
@@ -134,7 +131,7 @@ class Progress:
             self.done += 1
             if self.bar is not None:
                 self.bar.update(1)
-            elif self.done == self.total or self._quiet_too_long():
+            elif self.done == self.total or self.clock() - self.logged_at >= LOG_EVERY_S:
                 self._log()
 
     def restart(self, label: str) -> None:
@@ -159,16 +156,9 @@ class Progress:
             f"{self.label}: {self.done}/{self.total or '?'} tests in {elapsed:.0f} s{left}{running}"
         )
 
-    def _quiet_too_long(self) -> bool:
-        return self.clock() - self.logged_at >= LOG_EVERY_S
-
     def _log(self) -> None:
         self.logged_at = self.clock()
         print(self.line(), file=self.stream, flush=True)
-
-
-def _module(nodeid: str) -> str:
-    return nodeid.split("::")[0]
 
 
 def _short(nodeid: str) -> str:
@@ -193,29 +183,19 @@ def run_watched(
     if progress is None:
         return subprocess.run(args, env=env, capture_output=capture, text=True, check=False)
     with tempfile.TemporaryDirectory(prefix="kinematics-progress-") as tmp:
-        folder = Path(tmp)
-        events = folder / "events.jsonl"
+        events, *outputs = (Path(tmp, name) for name in ("events.jsonl", "out", "err"))
         events.touch()
         with ExitStack() as files:
             out, err = (
-                (files.enter_context(open(folder / name, "w+", encoding="utf-8")) for name in "oe")
-                if capture
-                else (None, None)
+                files.enter_context(path.open("w", encoding="utf-8")) if capture else None
+                for path in outputs
             )
             child = subprocess.Popen(
                 args, env={**env, PROGRESS_VARIABLE: str(events)}, stdout=out, stderr=err
             )
             _follow(child, events, progress)
-            stdout, stderr = (_read(f) for f in (out, err))
-        return subprocess.CompletedProcess(args, child.returncode, stdout, stderr)
-
-
-def _read(captured: IO[str] | None) -> str:
-    """All a capture file holds (nothing when the output was not captured)."""
-    if captured is None:
-        return ""
-    captured.seek(0)
-    return captured.read()
+        stdout, stderr = (path.read_text(encoding="utf-8") if capture else "" for path in outputs)
+    return subprocess.CompletedProcess(args, child.returncode, stdout, stderr)
 
 
 def _follow(child: subprocess.Popen[bytes], events: Path, progress: Progress) -> None:
