@@ -18,11 +18,10 @@ class SolverName(StrEnum):
 
 
 class PeerName(StrEnum):
-    """The field's numeric IK solvers (the optional extra ``[peers]``).
+    """The field's numeric IK solvers (:mod:`arm_kinematics_gate.ik.peers`, extra ``[peers]``).
 
-    Their adapters are :mod:`arm_kinematics_gate.ik.peers`.
-    A separate enum: the shipped checks vouch for every :class:`SolverName` on the user's
-    arm; the peers are yardsticks the benchmarks time beside ours, present only with the extra.
+    A separate enum: the shipped checks vouch for every :class:`SolverName` on the user's arm;
+    the peers are yardsticks the benchmarks time beside ours, present only with the extra.
     """
 
     PINOCCHIO = "pinocchio"

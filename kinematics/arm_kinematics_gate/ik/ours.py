@@ -157,13 +157,12 @@ class OurSolver(JudgedSolver[float]):
         return self.judge.evaluate(goal, best_q, iterations=iterations, restarts=restarts)
 
     def _restart_point(self, goal: Target, rng: np.random.Generator) -> np.ndarray:
-        """The best of a batch of draws inside the limits, scored by task error.
+        """The best (n,) by task error of a batch of draws inside the limits.
 
-        Half the draws are uniform; in the other half each joint sits on one of its limits
-        with probability 1/4, because poses reached with several joints on their limits have
-        tiny basins that uniform draws almost never land in. Scoring the batch with MuJoCo's
-        FK (a pose per draw, about 3 us each: the hand FK's numpy batch costs 12 us a draw at
-        this size) starts the next attempt near the target instead of anywhere in joint space.
+        In half the draws each joint sits on one of its limits with probability 1/4: poses
+        reached with joints on their limits have tiny basins that uniform draws almost never
+        land in. Scoring by MuJoCo's FK (about 3 us a draw; the hand FK's numpy batch costs 12)
+        starts the next attempt near the target instead of anywhere in joint space.
         """
         shape = (_RESTART_BATCH, self._draw_lower.shape[0])
         candidates = rng.uniform(self._draw_lower, self._draw_upper, size=shape)

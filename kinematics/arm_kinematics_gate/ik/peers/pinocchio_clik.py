@@ -1,19 +1,18 @@
 """pinocchio's closed-loop inverse kinematics (CLIK), as its documentation writes it.
 
 The loop of pinocchio's IK example (``examples/inverse-kinematics.py``): forward kinematics,
-the frame's error, the frame Jacobian, a damped-least-squares velocity
-``v = -J^T (J J^T + damp I)^-1 err`` and ``q = pinocchio.integrate(model, q, v * DT)``; here on
-the end-effector frame (``computeFrameJacobian``), with ``DT = 1`` (the Gauss-Newton step: the
-example's 0.1 only slows the demo down) and the joint limits applied by clipping each
-iterate to ``model.lowerPositionLimit`` / ``upperPositionLimit``.
+the frame's error and Jacobian (``computeFrameJacobian``, at the end effector), the velocity
+``v = -J^T (J J^T + damp I)^-1 err``, ``q = pinocchio.integrate(model, q, v * DT)`` with
+``DT = 1`` (the Gauss-Newton step: the example's 0.1 only slows the demo down), each iterate
+clipped to ``model.lowerPositionLimit`` / ``upperPositionLimit``. Position targets use the
+world-aligned Jacobian's linear rows and the world position error; pose targets the example's
+body-frame ``log6`` error with ``Jlog6``.
 
-Position targets use the world-aligned frame Jacobian's linear rows and the world position
-error; pose targets use the example's body-frame ``log6`` error with ``Jlog6``. The model is
-pinocchio's own, read from the arm's MJCF by ``buildModelFromMJCF`` and reduced to the chain's
-joints (``buildReducedModel``, the others locked at their neutral value). pinocchio 4.1 drops
-the pose of a jointless root body under ``<worldbody>``; that constant world transform is
-measured once against MuJoCo and applied to the targets, and the model is refused
-(:class:`~arm_kinematics_gate.errors.PeerModelError`) when anything else differs.
+The model is pinocchio's own (``buildModelFromMJCF`` of the arm's MJCF), reduced to the chain's
+joints (``buildReducedModel``, the others locked neutral). pinocchio 4.1 drops the pose of a
+jointless root body under ``<worldbody>``: that constant world transform is measured once
+against MuJoCo and applied to the targets; anything else that differs refuses the model
+(:class:`~arm_kinematics_gate.errors.PeerModelError`).
 """
 
 from __future__ import annotations
@@ -79,8 +78,7 @@ class PinocchioSolver(JudgedSolver[float]):
         self.max_iterations = max_iterations
         self.damping = damping
         self.step = step
-        pin = import_peer(name, "pinocchio")
-        self._pin = pin
+        self._pin = pin = import_peer(name, "pinocchio")
         model = _chain_model(pin, arm)
         self._model, self._data = model, model.createData()
         is_site = arm.spec.end_effector_kind is FrameKind.SITE
@@ -129,14 +127,13 @@ class PinocchioSolver(JudgedSolver[float]):
         rng = np.random.default_rng(_AGREEMENT_SEED)
         samples = [np.clip(np.zeros(spec.n_joints), low, high)]
         samples += list(rng.uniform(low, high, size=(_AGREEMENT_SAMPLES, spec.n_joints)))
-        world = None
-        for q in samples:
-            mine = self.arm.mujoco.forward(q)
-            theirs = self._placement(self._to_pinocchio(q)).homogeneous
-            if world is None:
-                world = mine @ np.linalg.inv(theirs)
-            moved = world @ theirs
-            gap = float(np.max(np.abs(moved - mine)))
+        poses = [
+            (self.arm.mujoco.forward(q), self._placement(self._to_pinocchio(q)).homogeneous)
+            for q in samples
+        ]
+        world = poses[0][0] @ np.linalg.inv(poses[0][1])
+        for q, (mine, theirs) in zip(samples, poses, strict=True):
+            gap = float(np.max(np.abs(world @ theirs - mine)))
             if gap > _AGREEMENT:
                 raise PeerModelError(
                     self.name,
@@ -144,7 +141,6 @@ class PinocchioSolver(JudgedSolver[float]):
                     f"pinocchio's end-effector pose differs from MuJoCo's by {gap:.1e} at "
                     f"q={q.tolist()} beyond a constant world transform",
                 )
-        assert world is not None
         return world
 
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
