@@ -1,15 +1,13 @@
 """Progress of a child pytest run (``verify``, ``bench``): what it reports, what the user sees.
 
-In the child, this module is a pytest plugin (``-p arm_kinematics_gate.progress``) that appends
-one JSON line per event to the file :data:`PROGRESS_VARIABLE` names: the number of tests
-collected, each test started and each test finished. It uses pytest's own reporting hooks, so
-it sees the same tests in one process and under pytest-xdist (whose controller receives every
-worker's reports).
+In the child, this module is a pytest plugin (``-p arm_kinematics_gate.progress``) appending a
+JSON line per event (tests collected, each test started and finished) to the file
+:data:`PROGRESS_VARIABLE` names. pytest's own reporting hooks see the same tests in one process
+and under pytest-xdist (whose controller receives every worker's reports).
 
-In the parent, :func:`run_watched` runs the child and feeds those events to a
-:class:`Progress`: on a terminal a live bar (tqdm, redrawn in place), elsewhere (CI logs) one
-line per finished test module and at most one every 10 s, each with the tests done of all, the
-one running, the time spent and an estimate of the time left.
+In the parent, :func:`run_watched` runs the child and feeds those events to a :class:`Progress`:
+on a terminal a live bar (tqdm), elsewhere (CI logs) a line per finished test module and at
+least every 10 s: tests done of all, the one running, the time spent and the time left.
 """
 
 from __future__ import annotations

@@ -1,10 +1,9 @@
 """Inverse kinematics: every solver behind one interface, every result judged by MuJoCo FK.
 
-``make_solver(name, arm, **params).solve(target, seed) -> IKResult``; the names are
-:class:`SolverName`. See :mod:`arm_kinematics_gate.ik.ours` for this project's iterative solver and
-:mod:`arm_kinematics_gate.ik.analytic` for the closed-form one (every branch of a pose); the field's
-solvers, :class:`PeerName`, are in :mod:`arm_kinematics_gate.ik.peers` (pinocchio, mink: the
-optional extra ``[peers]``).
+``make_solver(name, arm, **params).solve(target, seed) -> IKResult`` by :class:`SolverName`:
+this project's iterative solver (:mod:`~arm_kinematics_gate.ik.ours`), the closed-form one
+(:mod:`~arm_kinematics_gate.ik.analytic`: every branch of a pose), or by :class:`PeerName` the
+field's (:mod:`~arm_kinematics_gate.ik.peers`, pinocchio and mink: the extra ``[peers]``).
 """
 
 from __future__ import annotations

@@ -1,20 +1,16 @@
 """This project's IK solver: accurate, inside the limits, honest, and continuous on paths.
 
-Levenberg-Marquardt on MuJoCo's analytic Jacobian (``mj_jacSite``), for position or full-pose
-targets:
+Levenberg-Marquardt on MuJoCo's analytic Jacobian (``mj_jacSite``), for positions or poses:
 
-- step ``dq = J^T (J J^T + lam I)^-1 e`` with ``lam`` adapted per iteration (a step that does
-  not reduce the error is rejected and ``lam`` grows tenfold; an accepted one shrinks it), so it
-  behaves like Gauss-Newton near a solution (quadratic convergence to 1e-9 m) and like damped
-  gradient descent near singularities;
-- joint limits by projection with an active set: a joint sitting on a limit whose gradient
-  pushes outward is frozen for that step, so the other joints take over instead of the step
-  being clipped away;
-- bounded random restarts (from an explicit, per-solve seeded generator, so results are
-  reproducible) when an attempt stalls;
-- a continuity mode for trajectories: the seed is the previous waypoint's solution, restarts
-  are off (a restart would be a jump), and the null space of the task is used to pull toward
-  the seed (minimum joint motion) and away from the limits.
+- step ``dq = J^T (J J^T + lam I)^-1 e``; a step that does not reduce the error is rejected and
+  ``lam`` grows tenfold, an accepted one shrinks it: Gauss-Newton near a solution (quadratic
+  convergence to 1e-9 m), damped gradient descent near singularities;
+- joint limits by projection with an active set: a joint on a limit whose gradient pushes
+  outward is frozen for that step, so the other joints take over instead of the step being
+  clipped away;
+- bounded random restarts when an attempt stalls (a per-solve seeded generator: reproducible);
+- a continuity mode for trajectories: no restarts (a restart would be a jump), and the task's
+  null space pulls toward the seed, the previous waypoint's solution, and away from the limits.
 
 Every result is judged by MuJoCo's FK (:class:`~arm_kinematics_gate.ik.result.Judge`), not by
 the loop's own test.

@@ -1,12 +1,11 @@
 """mink's differential IK, iterated to convergence as mink's examples do.
 
-Each iteration is ``mink.solve_ik`` - a quadratic program over the joint displacement for a
-:class:`mink.FrameTask` on the end effector (orientation cost 0 for position targets), under
-:class:`mink.ConfigurationLimit` (the joint ranges), solved by DAQP, the QP backend mink
-installs - then ``Configuration.integrate_inplace``. The loop stops when the end effector is
-within the tolerances (MuJoCo's own position, and the task error's rotation part) or at the
-iteration cap. mink works on the arm's MuJoCo model itself: joints off the chain keep their
-``qpos0`` (their Jacobian columns are zero, so the damped QP never moves them).
+Each iteration is ``mink.solve_ik`` (a QP over the joint displacement for a
+:class:`mink.FrameTask` on the end effector, orientation cost 0 for position targets, under
+:class:`mink.ConfigurationLimit`, solved by DAQP, the backend mink installs), then
+``Configuration.integrate_inplace``, until the end effector is within the tolerances (MuJoCo's
+position, the task error's rotation part) or the iteration cap. mink works on the arm's MuJoCo
+model: joints off the chain keep their ``qpos0`` (zero Jacobian columns: the QP never moves them).
 """
 
 from __future__ import annotations

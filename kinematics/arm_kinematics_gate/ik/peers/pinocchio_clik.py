@@ -206,6 +206,5 @@ def _chain_model(pin: Any, arm: Arm) -> Any:
     try:
         return pin.buildReducedModel(full, locked, pin.neutral(full))
     except ValueError as exc:  # e.g. a name that is two frames of one type: its filter refuses
-        raise PeerModelError(
-            name, arm.mjcf, f"pinocchio cannot reduce its model to the chain ({exc})"
-        ) from None
+        reason = f"pinocchio cannot reduce its model to the chain ({exc})"
+        raise PeerModelError(name, arm.mjcf, reason) from None
