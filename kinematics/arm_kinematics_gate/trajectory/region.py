@@ -285,18 +285,12 @@ def _inset(spec: KinematicSpec, fraction: float) -> np.ndarray:
 
 
 def _unreached(result: IKResult) -> Rejection | None:
-    """UNREACHED when the solver did not converge."""
     return None if result.converged else Rejection.UNREACHED
 
 
 def _ill_conditioned(sigma: float, floor: float) -> Rejection | None:
     """ILL_CONDITIONED when sigma [m/rad] is not positive or is below the floor."""
     return Rejection.ILL_CONDITIONED if sigma <= 0 or sigma < floor else None
-
-
-def _cramped(room: float, box: _Box) -> Rejection | None:
-    """CRAMPED when the home's room [m] is less than the box's half diagonal."""
-    return Rejection.CRAMPED if room < np.linalg.norm(box[1] - box[0]) / 2 else None
 
 
 def _grid(box: _Box, centre: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
@@ -307,80 +301,50 @@ def _grid(box: _Box, centre: np.ndarray, count: int) -> tuple[np.ndarray, np.nda
     return grid, np.linalg.norm(grid - centre, axis=1)
 
 
-def _draw(arm: Arm, search: RegionSearch) -> np.ndarray:
-    """(draws, n) configurations inside the ranges, clear of each limit by twice the margin."""
-    lower, upper = arm.spec.finite_bounds()
-    inset = _inset(arm.spec, 2 * search.limit_margin)
-    rng = np.random.default_rng(search.seed)
-    return rng.uniform(lower + inset, upper - inset, size=(search.draws, arm.spec.n_joints))
-
-
 def _tried(search: RegionSearch) -> str:
     return f"{search.draws} configurations drawn (seed {search.seed})"
 
 
-@dataclass(frozen=True, eq=False)
-class _Motion:
-    """Where the tool moves: the position Jacobian's rank and the world axes it moves along.
+def _motion(arm: Arm, search: RegionSearch, draws: np.ndarray) -> tuple[int, np.ndarray]:
+    """The position Jacobian's largest rank over the draws (k, n), and the axes it moves along.
 
-    Attributes:
-        rank: the largest rank over the draws: 3, or fewer for a planar tool.
-        moves: (3,) 1 along each world axis the tool moves along, 0 along the fixed ones.
+    Returns the rank (3, or fewer for a planar tool) and (3,) 1 along each world axis the
+    tool moves along, 0 along the fixed ones.
+
+    Raises:
+        NoStraightSegmentsError: the tool does not move, or moves in fewer than three
+            dimensions that are not the same world axes at every draw (a curved surface,
+            or a plane not normal to a world axis).
     """
-
-    rank: int
-    moves: np.ndarray
-
-    @classmethod
-    def of(cls, arm: Arm, search: RegionSearch, draws: np.ndarray) -> _Motion:
-        """The motion over the draws (k, n).
-
-        Raises:
-            NoStraightSegmentsError: the tool does not move, or moves in fewer than three
-                dimensions that are not the same world axes at every draw (a curved surface,
-                or a plane not normal to a world axis).
-        """
-        spans = []
-        for q in draws:
-            left, values, _ = _svd(arm, q)
-            rank = int(np.count_nonzero(values > _RANK_TOLERANCE * values[0]))
-            spans.append((rank, left[:, :rank]))
-        rank = max(r for r, _ in spans)
-        if rank == 3:
-            return cls(3, np.ones(3))
-        projectors = [u @ u.T for r, u in spans if r == rank]
-        moves = np.round(np.diag(projectors[0]))
-        if rank == 0 or not all(
-            np.allclose(p, np.diag(moves), rtol=0, atol=_RANK_TOLERANCE) for p in projectors
-        ):
-            raise NoStraightSegmentsError(
-                arm_label(arm),
-                f"the position Jacobian has rank {rank} at the {_tried(search)}, spanning "
-                "directions that are not the same world axes at each: the tool cannot follow "
-                "straight segments in an axis-aligned box",
-            )
-        return cls(rank, moves)
-
-    @property
-    def flat(self) -> str:
-        """Nothing for a tool that moves in 3-D; else the world axes its boxes span."""
-        if self.rank == 3:
-            return ""
-        axes = ", ".join(axis for axis, moves in zip("xyz", self.moves, strict=True) if moves)
-        return f" in {axes} (the axes the tool moves along)"
+    spans = []
+    for q in draws:
+        left, values, _ = _svd(arm, q)
+        rank = int(np.count_nonzero(values > _RANK_TOLERANCE * values[0]))
+        spans.append((rank, left[:, :rank]))
+    rank = max(r for r, _ in spans)
+    if rank == 3:
+        return 3, np.ones(3)
+    projectors = [u @ u.T for r, u in spans if r == rank]
+    moves = np.round(np.diag(projectors[0]))
+    if rank == 0 or not all(
+        np.allclose(p, np.diag(moves), rtol=0, atol=_RANK_TOLERANCE) for p in projectors
+    ):
+        raise NoStraightSegmentsError(
+            arm_label(arm),
+            f"the position Jacobian has rank {rank} at the {_tried(search)}, spanning "
+            "directions that are not the same world axes at each: the tool cannot follow "
+            "straight segments in an axis-aligned box",
+        )
+    return rank, moves
 
 
 @dataclass(frozen=True)
 class _Base:
     """Where the arm stands: the first joint's axis and the base's mounting face.
 
-    Attributes:
-        anchor: (3,) a point on the first joint's axis [m].
-        axis: (3,) the first joint's unit axis, pointing from the mounting face to the arm.
-        hinge: whether the first joint is a hinge (a slide has no axis singularity).
-        height: how far the first joint's anchor sits above the base body's origin along
-            the axis [m]; the mounting face is the plane through that origin, normal to the
-            axis (0: unknown, no face).
+    ``anchor`` (3,) is a point on the first joint's axis [m], ``axis`` (3,) its unit axis
+    from the mounting face to the arm; the face is the plane through the base body's origin,
+    normal to the axis, ``height`` [m] below the anchor (0: unknown, no face).
     """
 
     anchor: np.ndarray
@@ -426,137 +390,6 @@ class _Miss:
     passed: int = 0
 
 
-class _Surveyor:
-    """Solves boxes from a home and judges every solution by the survey's rules."""
-
-    def __init__(self, arm: Arm, search: RegionSearch, rank: int) -> None:
-        self.arm, self.search, self.label, self.rank = arm, search, arm_label(arm), rank
-        # The check's solver: the push is measured for the gains it uses.
-        self.solver = OurSolver(arm, continuity=True)
-        spec = arm.spec
-        inset = _inset(spec, search.limit_margin)
-        self.lower, self.upper = spec.lower + inset, spec.upper - inset
-        # Unlimited joints have no middle to settle toward.
-        self.limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)
-        self.middle = np.mean(spec.finite_bounds(), axis=0)
-
-    def conditioning(self, q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
-        """Sigma [m/rad], the (rank,) nonzero singular values, their (rank, n) right vectors."""
-        _, values, rows = _svd(self.arm, q)
-        return float(values[self.rank - 1]), values[: self.rank], rows[: self.rank]
-
-    def measure(self, q: np.ndarray) -> tuple[float, float]:
-        """Sigma [m/rad] and the null-space push per waypoint [rad] at q."""
-        sigma, _, rows = self.conditioning(q)
-        solver = self.solver
-        push = solver.limit_gain * solver.repulsion(q)
-        null_push = push - rows.T @ (rows @ push)
-        return sigma, float(np.linalg.norm(null_push)) / solver.seed_gain
-
-    def settle(self, q: np.ndarray) -> np.ndarray:
-        """q (n,) moved along its self-motion toward the ranges' middle, its tool point kept.
-
-        Only while the limit push at q is above half its share of q's own first-order
-        figure: a home so settled starts the push small, and one that needs none stays put.
-        """
-        point, spec = self.arm.mujoco.position(q), self.arm.spec
-        for _ in range(_SETTLE_ROUNDS):
-            sigma, push = self.measure(q)
-            if not self.pushed(push, 2 * sigma):  # twice the floor: half the share
-                break
-            rows = self.conditioning(q)[2]
-            towards = np.where(self.limited, self.middle - q, 0.0)
-            seed = np.clip(q + towards - rows.T @ (rows @ towards), spec.lower, spec.upper)
-            result = self.solver.solve(point, seed)
-            if not result.converged:
-                break
-            q = result.q
-        return q
-
-    def home(self, q: np.ndarray) -> _Home:
-        """A candidate home: q (n,) settled, its tool point, sigma and room."""
-        q = self.settle(q)
-        return _Home(q, self.arm.mujoco.position(q), self.conditioning(q)[0], self.room(q))
-
-    def room(self, q: np.ndarray) -> float:
-        """How far [m] the tool moves from q (n,) before a joint reaches the limit margin.
-
-        To first order: each joint's clearance over the norm of its row of ``J^+`` [rad/m].
-        """
-        sigma, values, rows = self.conditioning(q)
-        if not sigma > 0:
-            return 0.0  # singular: no room in some direction
-        rate = np.linalg.norm(rows.T / values, axis=1)
-        clearance = np.minimum(q - self.lower, self.upper - q)  # inf for unlimited joints
-        return float(
-            np.divide(clearance, rate, out=np.full_like(rate, np.inf), where=rate > 0).min()
-        )
-
-    def near_limit(self, q: np.ndarray) -> Rejection | None:
-        """NEAR_LIMIT when a joint of q (n,) is within the limit margin of a limit."""
-        return None if np.all((q >= self.lower) & (q <= self.upper)) else Rejection.NEAR_LIMIT
-
-    def pushed(self, push: float, floor: float) -> Rejection | None:
-        """PUSHED when a push [rad] is above its share of ``spacing / floor`` (0: not judged)."""
-        too_far = floor > 0 and push > self.search.push_share * self.search.spacing / floor
-        return Rejection.PUSHED if too_far else None
-
-    def off_branch(self, region: JumpRegion, qs: np.ndarray, far: np.ndarray) -> Rejection | None:
-        """OTHER_BRANCH when a grid solution is farther from home than the bound allows.
-
-        ``qs``: (k, n) the grid's solutions; ``far``: (k,) its points' distances from home's
-        tool point [m].
-        """
-        moved = np.linalg.norm(qs - region.home, axis=1)
-        allowed = (1 + self.search.margin) * far / region.sigma_min
-        return Rejection.OTHER_BRANCH if np.any(moved > allowed) else None
-
-    def judge(self, result: IKResult, floor: float) -> Rejection | tuple[float, float]:
-        """One solution by the rules in turn: why it fails, or its sigma and push."""
-        if rejection := _unreached(result) or self.near_limit(result.q):
-            return rejection
-        sigma, push = self.measure(result.q)
-        return _ill_conditioned(sigma, floor) or self.pushed(push, floor) or (sigma, push)
-
-    def solutions(self, home: np.ndarray, box: _Box, grid: np.ndarray) -> Iterator[IKResult]:
-        """The grid's points solved from home, then random segments walked from home."""
-        search, lower, upper = self.search, *box
-        for point in grid:
-            yield self.solver.solve(point, home)
-        # The same unit-cube segments for every box: a survey depends on the box alone.
-        rng = np.random.default_rng(search.seed)
-        for ends in rng.random((search.segments, 2, 3)):
-            start, end = lower + ends * (upper - lower)
-            yield from solve_path(self.solver, straight_line(start, end, search.spacing), home)
-
-    def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | _Miss:
-        """Solve the box's grid from home and walk random segments: the region, or why not.
-
-        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
-        """
-        grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
-        accepted: list[tuple[np.ndarray, float, float]] = []
-        for result in self.solutions(home, box, grid):
-            if isinstance(judged := self.judge(result, floor), Rejection):
-                return _Miss(judged, len(accepted))
-            accepted.append((result.q, *judged))
-        solutions, sigmas, pushes = zip(*accepted, strict=True)
-        region = JumpRegion(
-            arm=self.label,
-            lower=box[0],
-            upper=box[1],
-            home=home,
-            sigma_min=min(sigmas),
-            push=max(pushes),
-            spacing=self.search.spacing,
-            margin=self.search.margin,
-            samples=len(solutions),
-        )
-        pushed = self.pushed(region.push, region.sigma_min)  # at the survey's own floor
-        why = pushed or self.off_branch(region, np.array(solutions[: len(grid)]), distance)
-        return region if why is None else _Miss(why, len(accepted))
-
-
 @dataclass(frozen=True, eq=False)
 class _Home:
     """A candidate home: a draw settled, its tool point, sigma [m/rad] and room [m]."""
@@ -583,9 +416,8 @@ def measure_region(
             move along).
         home: (n,) configuration the box is solved from [rad or m], its tool point inside
             the box (so the straight line from it to any point of the box stays inside).
-        search: spacing, margins, push share, grid, segments and seed of the survey, and the
-            draws that find the tool's rank (the fields that rank homes and size cubes are
-            not used).
+        search: the survey's parameters, and the draws that find the tool's rank (the fields
+            that rank homes and size cubes are not used).
 
     Raises:
         ParameterError: not a box, or home's tool point outside it.
@@ -594,7 +426,6 @@ def measure_region(
             pushed beyond its share or on another branch.
         NoStraightSegmentsError: the tool cannot follow straight segments (a subclass).
     """
-    search = search or RegionSearch()
     box = _box(lower, upper)
     q = arm.spec.check_q(home, within_limits=True).reshape(arm.spec.n_joints)
     tool = arm.mujoco.position(q)
@@ -602,8 +433,7 @@ def measure_region(
         raise ParameterError(
             "home", q.tolist(), f"its tool point {tool.tolist()} is not in the box"
         )
-    rank = _Motion.of(arm, search, _draw(arm, search)).rank
-    found = _Surveyor(arm, search, rank).survey(q, box, 0.0)
+    found = _Finder(arm, search or RegionSearch()).survey(q, box, 0.0)
     if isinstance(found, _Miss):
         raise RegionNotFoundError(arm_label(arm), f"the given box has {found.why.value}")
     return found
@@ -651,7 +481,7 @@ _Candidate = tuple[_Home, _Box] | Rejection
 
 
 class _Finder:
-    """One search: its base, surveyor, draws and edges, and the rejections counted so far.
+    """One search: the draws, the rules that judge homes, boxes and solutions, the rejections.
 
     Attributes:
         ranked: (k, n) the draws [rad or m], best-conditioned first.
@@ -660,11 +490,21 @@ class _Finder:
     """
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
-        self.search, self.base = search, _Base.of(arm)
-        draws = _draw(arm, search)
-        self.motion = _Motion.of(arm, search, draws)
-        self.surveyor = _Surveyor(arm, search, self.motion.rank)
-        sigmas = np.array([self.surveyor.conditioning(q)[0] for q in draws])
+        self.arm, self.search, self.label, self.base = arm, search, arm_label(arm), _Base.of(arm)
+        # The check's solver: the push is measured for the gains it uses.
+        self.solver = OurSolver(arm, continuity=True)
+        spec = arm.spec
+        inset = _inset(spec, search.limit_margin)
+        self.lower, self.upper = spec.lower + inset, spec.upper - inset
+        # Unlimited joints have no middle to settle toward.
+        self.limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)
+        self.middle = np.mean(spec.finite_bounds(), axis=0)
+        # Drawn clear of each limit by twice the margin.
+        lower, upper = spec.finite_bounds()
+        rng = np.random.default_rng(search.seed)
+        draws = rng.uniform(lower + 2 * inset, upper - 2 * inset, (search.draws, spec.n_joints))
+        self.rank, self.moves = _motion(arm, search, draws)
+        sigmas = np.array([self.conditioning(q)[0] for q in draws])
         self.ranked, self.best = draws[np.argsort(-sigmas, kind="stable")], float(sigmas.max())
         points = np.array([arm.mujoco.position(q) for q in draws])
         self.reach = float(np.max(np.linalg.norm(points - self.base.anchor, axis=1)))
@@ -678,17 +518,115 @@ class _Finder:
             self.edges.append(edge)
             edge *= _EDGE_SHRINK
 
+    def conditioning(self, q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        """Sigma [m/rad], the (rank,) nonzero singular values, their (rank, n) right vectors."""
+        _, values, rows = _svd(self.arm, q)
+        return float(values[self.rank - 1]), values[: self.rank], rows[: self.rank]
+
+    def measure(self, q: np.ndarray) -> tuple[float, float]:
+        """Sigma [m/rad] and the null-space push per waypoint [rad] at q."""
+        sigma, _, rows = self.conditioning(q)
+        solver = self.solver
+        push = solver.limit_gain * solver.repulsion(q)
+        null_push = push - rows.T @ (rows @ push)
+        return sigma, float(np.linalg.norm(null_push)) / solver.seed_gain
+
+    def pushed(self, push: float, floor: float) -> Rejection | None:
+        """PUSHED when a push [rad] is above its share of ``spacing / floor`` (0: not judged)."""
+        too_far = floor > 0 and push > self.search.push_share * self.search.spacing / floor
+        return Rejection.PUSHED if too_far else None
+
+    def home(self, q: np.ndarray) -> _Home:
+        """A candidate home: q (n,) settled, its tool point, sigma and room.
+
+        Settling moves q along its self-motion toward the ranges' middle, its tool point kept,
+        only while the limit push at q is above half its share of q's own first-order
+        figure: a home so settled starts the push small, and one that needs none stays put.
+        The room is how far [m] the tool moves before a joint reaches the limit margin, to
+        first order: each joint's clearance over the norm of its row of ``J^+`` [rad/m].
+        """
+        point, spec = self.arm.mujoco.position(q), self.arm.spec
+        for _ in range(_SETTLE_ROUNDS):
+            sigma, push = self.measure(q)
+            if not self.pushed(push, 2 * sigma):  # twice the floor: half the share
+                break
+            rows = self.conditioning(q)[2]
+            towards = np.where(self.limited, self.middle - q, 0.0)
+            seed = np.clip(q + towards - rows.T @ (rows @ towards), spec.lower, spec.upper)
+            result = self.solver.solve(point, seed)
+            if not result.converged:
+                break
+            q = result.q
+        sigma, values, rows = self.conditioning(q)
+        room = 0.0  # singular: no room in some direction
+        if sigma > 0:
+            rate = np.linalg.norm(rows.T / values, axis=1)
+            clearance = np.minimum(q - self.lower, self.upper - q)  # inf for unlimited joints
+            no_rate = np.full_like(rate, np.inf)
+            room = float(np.divide(clearance, rate, out=no_rate, where=rate > 0).min())
+        return _Home(q, self.arm.mujoco.position(q), sigma, room)
+
+    def judge_solution(self, result: IKResult, floor: float) -> Rejection | tuple[float, float]:
+        """One solution by the rules in turn: why it fails, or its sigma and push."""
+        if rejection := _unreached(result):
+            return rejection
+        if not np.all((result.q >= self.lower) & (result.q <= self.upper)):
+            return Rejection.NEAR_LIMIT
+        sigma, push = self.measure(result.q)
+        return _ill_conditioned(sigma, floor) or self.pushed(push, floor) or (sigma, push)
+
+    def solutions(self, home: np.ndarray, box: _Box, grid: np.ndarray) -> Iterator[IKResult]:
+        """The grid's points solved from home, then random segments walked from home."""
+        search, lower, upper = self.search, *box
+        for point in grid:
+            yield self.solver.solve(point, home)
+        # The same unit-cube segments for every box: a survey depends on the box alone.
+        rng = np.random.default_rng(search.seed)
+        for ends in rng.random((search.segments, 2, 3)):
+            start, end = lower + ends * (upper - lower)
+            yield from solve_path(self.solver, straight_line(start, end, search.spacing), home)
+
+    def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | _Miss:
+        """Solve the box's grid from home and walk random segments: the region, or why not.
+
+        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
+        """
+        grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
+        accepted: list[tuple[np.ndarray, float, float]] = []
+        for result in self.solutions(home, box, grid):
+            if isinstance(judged := self.judge_solution(result, floor), Rejection):
+                return _Miss(judged, len(accepted))
+            accepted.append((result.q, *judged))
+        solutions, sigmas, pushes = zip(*accepted, strict=True)
+        region = JumpRegion(
+            arm=self.label,
+            lower=box[0],
+            upper=box[1],
+            home=home,
+            sigma_min=min(sigmas),
+            push=max(pushes),
+            spacing=self.search.spacing,
+            margin=self.search.margin,
+            samples=len(solutions),
+        )
+        why = self.pushed(region.push, region.sigma_min)  # at the survey's own floor
+        if why is None:  # a grid solution farther from home than the bound allows
+            moved = np.linalg.norm(np.array(solutions[: len(grid)]) - region.home, axis=1)
+            allowed = (1 + self.search.margin) * distance / region.sigma_min
+            why = Rejection.OTHER_BRANCH if np.any(moved > allowed) else None
+        return region if why is None else _Miss(why, len(accepted))
+
     def cubes(self, edge: float) -> Iterator[_Candidate]:
         """The best-conditioned homes with room for a cube of this edge, and their cubes.
 
         Homes without room fill the ``homes`` tried when too few have it.
         """
-        half = edge / 2 * self.motion.moves
+        half = edge / 2 * self.moves
         roomy: list[_Home] = []
         cramped: list[_Home] = []
         for index, q in enumerate(self.ranked):
             if index not in self._homes:  # settled once, for every edge
-                self._homes[index] = self.surveyor.home(q)
+                self._homes[index] = self.home(q)
             home = self._homes[index]
             (roomy if home.room >= np.linalg.norm(half) else cramped).append(home)
             if len(roomy) == self.search.homes:
@@ -701,10 +639,10 @@ class _Finder:
 
         The box is the arm's own: its homes are not judged by their first-order room.
         """
-        solver = OurSolver(self.surveyor.arm)
+        solver = OurSolver(self.arm)
         for seed in self.ranked[: self.search.homes]:
             result = solver.solve((box[0] + box[1]) / 2, seed)
-            home = _unreached(result) or replace(self.surveyor.home(result.q), room=math.inf)
+            home = _unreached(result) or replace(self.home(result.q), room=math.inf)
             yield home if isinstance(home, Rejection) else (home, box)
 
     def judge(self, candidate: _Candidate, floor: float) -> JumpRegion | _Miss:
@@ -712,14 +650,13 @@ class _Finder:
         if isinstance(candidate, Rejection):
             return _Miss(candidate)
         home, box = candidate
-        base, clearance = self.base, self.search.axis_clearance * self.reach
         rejection = (
-            _cramped(home.room, box)
+            (Rejection.CRAMPED if home.room < np.linalg.norm(box[1] - box[0]) / 2 else None)
             or _ill_conditioned(home.sigma, floor)  # the home is below the floor to beat
-            or base.below_face(*box)
-            or base.near_axis(*box, clearance)
+            or self.base.below_face(*box)
+            or self.base.near_axis(*box, self.search.axis_clearance * self.reach)
         )
-        return _Miss(rejection) if rejection else self.surveyor.survey(home.q, box, floor)
+        return _Miss(rejection) if rejection else self.survey(home.q, box, floor)
 
     def choose(self, candidates: Iterator[_Candidate], needed: float) -> JumpRegion | None:
         """The region with the highest floor among the candidates, or None.
@@ -747,9 +684,11 @@ class _Finder:
         homes = f"the {search.homes} best-conditioned of {_tried(search)}"
         if box is None:
             edges = ", ".join(f"{e:.3f}" for e in self.edges)
+            axes = ", ".join(axis for axis, moves in zip("xyz", self.moves, strict=True) if moves)
+            flat = "" if self.rank == 3 else f" in {axes} (the axes the tool moves along)"
             tried = (
                 f"tried as homes {homes}, settled, those with room for the cube first, for "
-                f"cubes of edge {edges} m{self.motion.flat} (reach {self.reach:.3f} m), needing "
+                f"cubes of edge {edges} m{flat} (reach {self.reach:.3f} m), needing "
                 f"sigma >= {self.needed:.4f} m/rad ({search.keep:g} x the best, {self.best:.4f})"
             )
         else:
@@ -766,4 +705,4 @@ class _Finder:
                 f"; nearest miss: box {_box_text(lower, upper)} m on home q = [{degrees}] deg, "
                 f"{miss.passed} survey solutions passed, then {miss.why.value}"
             )
-        return RegionNotFoundError(self.surveyor.label, text)
+        return RegionNotFoundError(self.label, text)
