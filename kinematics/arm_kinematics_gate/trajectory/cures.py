@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +37,7 @@ SPACING = 0.005
 SUCCESS_TOLERANCE = 1e-6
 SEGMENT_LENGTH = (0.05, 0.30)  # [m]
 CONTINUITY = "ours, continuity mode"
+ANALYTIC = "analytic, full pose (orientation held), branch held"
 
 
 @dataclass(frozen=True)
@@ -97,61 +99,48 @@ class Row:
 def _seeded(
     name: SolverName, **params: float | bool
 ) -> Callable[[Arm, np.ndarray], tuple[IKResult, ...]]:
-    def solve(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, ...]:
-        return solve_path(make_solver(name, arm, **params), waypoints)
-
-    return solve
+    return lambda arm, waypoints: solve_path(make_solver(name, arm, **params), waypoints)
 
 
-def _held_orientation(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, list[Target]]:
-    """The full-pose path: the first point solved by position, its orientation held on all."""
+def _holding_orientation(arm: Arm, waypoints: np.ndarray, analytic: bool) -> tuple[IKResult, ...]:
+    """The full-pose path, the first point solved by position and its orientation held on all.
+
+    Solved by ikpy's full-pose IK (the orientation constraint cure) or, from the same first
+    configuration, on one analytic branch as long as it stays inside the limits (then
+    NoDecompositionError on an arm without a decomposition).
+    """
     first = make_solver(SolverName.IKPY, arm).solve(waypoints[0])
     held = arm.mujoco.forward(first.q)[:3, :3]
-    return first, [Target(p, held) for p in waypoints]
-
-
-def _ikpy_holding_orientation(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, ...]:
-    # The orientation constraint cure: ikpy's full-pose IK along the held-orientation path.
-    first, targets = _held_orientation(arm, waypoints)
+    targets = [Target(p, held) for p in waypoints]
+    if analytic:
+        return hold_branch(AnalyticSolver(arm), targets, first.q)
     return (first, *solve_path(make_solver(SolverName.IKPY_POSE, arm), targets[1:], first.q))
-
-
-def _analytic_holding_branch(arm: Arm, waypoints: np.ndarray) -> tuple[IKResult, ...]:
-    # The same path from the same first configuration, on one analytic branch as long as it
-    # stays inside the limits (NoDecompositionError on an arm without a decomposition).
-    first, targets = _held_orientation(arm, waypoints)
-    return hold_branch(AnalyticSolver(arm), targets, first.q)
 
 
 def methods() -> tuple[Method, ...]:
     """The cures compared, in report order."""
-    regularized = [
-        Method(
-            f"ikpy regularised ({weight:g})",
-            _seeded(SolverName.IKPY_REGULARIZED, regularization=weight),
-        )
-        for weight in (IKPY_REGULARIZATION, 1e-4, 1e-3, 1e-2)
-    ]
     return (
         Method("ikpy position-only", _seeded(SolverName.IKPY)),
-        Method("ikpy full pose (orientation held)", _ikpy_holding_orientation),
-        *regularized,
+        Method("ikpy full pose (orientation held)", partial(_holding_orientation, analytic=False)),
+        *(
+            Method(
+                f"ikpy regularised ({weight:g})",
+                _seeded(SolverName.IKPY_REGULARIZED, regularization=weight),
+            )
+            for weight in (IKPY_REGULARIZATION, 1e-4, 1e-3, 1e-2)
+        ),
         Method(
             "DLS mj_jacSite, seeded (tol 1e-6)",
             _seeded(SolverName.DLS_MUJOCO, tolerance=SUCCESS_TOLERANCE),
         ),
         Method("ours, default mode, seeded", _seeded(SolverName.OURS)),
         Method(CONTINUITY, _seeded(SolverName.OURS, continuity=True)),
-        Method("analytic, full pose (orientation held), branch held", _analytic_holding_branch),
+        Method(ANALYTIC, partial(_holding_orientation, analytic=True)),
     )
 
 
 # The methods drawn side by side on one path: the chapter's jump, our cure, the analytic one.
-COMPARED = (
-    "ikpy position-only",
-    CONTINUITY,
-    "analytic, full pose (orientation held), branch held",
-)
+COMPARED = ("ikpy position-only", CONTINUITY, ANALYTIC)
 
 
 def compared_paths(
@@ -170,18 +159,16 @@ def compared_paths(
         only where the arm has a known decomposition.
     """
     points = np.asarray(waypoints, dtype=float)
+    solve = {m.label: m.solve for m in methods()}
     series = []
-    for method in methods():
-        if method.label not in COMPARED:
-            continue
-        if ours is not None and method.label == CONTINUITY:
-            series.append((method.label, np.asarray(ours, dtype=float)))
+    for label in COMPARED:
+        if ours is not None and label == CONTINUITY:
+            series.append((label, np.asarray(ours, dtype=float)))
             continue
         try:
-            results = method.solve(arm, points)
+            series.append((label, np.array([r.q for r in solve[label](arm, points)])))
         except NoDecompositionError:
             continue
-        series.append((method.label, np.array([r.q for r in results])))
     return series
 
 
@@ -264,43 +251,36 @@ def measure(arm: Arm, method: Method, paths: PathSet) -> Row:
     without one; the branch switches of the others are then None.
     """
     try:
-        analytic: AnalyticSolver | None = AnalyticSolver(arm)
+        solved = [method.solve(arm, waypoints) for waypoints in paths.paths]
+    except NoDecompositionError as exc:
+        nan = float("nan")
+        return Row(method.label, paths.label, nan, nan, nan, nan, nan, unavailable=str(exc))
+    path_qs = [[r.q for r in results] for results in solved]
+    jumps = [joint_jumps(arm.spec, path_q) for path_q in path_qs]
+    norms = [norm for j in jumps for norm in j.norm_deg]
+    errors = [
+        float(np.linalg.norm(arm.mujoco.position(result.q) - point))
+        for results, waypoints in zip(solved, paths.paths, strict=True)
+        for result, point in zip(results, waypoints, strict=True)
+    ]
+    every = [result for results in solved for result in results]
+    ok = [e <= SUCCESS_TOLERANCE and r.within_bounds for e, r in zip(errors, every, strict=True)]
+    try:
+        analytic = AnalyticSolver(arm)
     except NoDecompositionError:
-        analytic = None
-    joint: list[float] = []
-    norms: list[float] = []
-    errors: list[float] = []
-    ok: list[bool] = []
-    switches: list[tuple[int, ...]] = []
-    unlabelled = 0
-    for waypoints in paths.paths:
-        try:
-            results = method.solve(arm, waypoints)
-        except NoDecompositionError as exc:
-            nan = float("nan")
-            return Row(method.label, paths.label, nan, nan, nan, nan, nan, unavailable=str(exc))
-        path_q = [r.q for r in results]
-        jumps = joint_jumps(arm.spec, path_q)
-        joint.append(jumps.max_joint_deg)
-        norms.extend(jumps.norm_deg)
-        if analytic is not None:
-            branches = label_branches(analytic, path_q)
-            switches.append(branches.switches)
-            unlabelled += branches.steps.count(StepKind.UNLABELLED)
-        for result, point in zip(results, waypoints, strict=True):
-            error = float(np.linalg.norm(arm.mujoco.position(result.q) - point))
-            errors.append(error)
-            ok.append(error <= SUCCESS_TOLERANCE and result.within_bounds)
+        branches = None
+    else:
+        branches = [label_branches(analytic, path_q) for path_q in path_qs]
     return Row(
         method=method.label,
         paths=paths.label,
-        max_joint_deg=max(joint),
+        max_joint_deg=max(j.max_joint_deg for j in jumps),
         max_norm_deg=float(np.max(norms)),
         mean_norm_deg=float(np.mean(norms)),
         worst_error_m=max(errors),
         success=float(np.mean(ok)),
-        switches=None if analytic is None else tuple(switches),
-        unlabelled=unlabelled,
+        switches=None if branches is None else tuple(b.switches for b in branches),
+        unlabelled=sum(b.steps.count(StepKind.UNLABELLED) for b in branches or ()),
     )
 
 
