@@ -306,15 +306,11 @@ def _tried(search: RegionSearch) -> str:
 
 
 def _motion(arm: Arm, search: RegionSearch, draws: np.ndarray) -> tuple[int, np.ndarray]:
-    """The position Jacobian's largest rank over the draws (k, n), and the axes it moves along.
+    """The Jacobian's largest rank over the draws (k, n), (3,) 1 on each axis the tool moves on.
 
-    Returns the rank (3, or fewer for a planar tool) and (3,) 1 along each world axis the
-    tool moves along, 0 along the fixed ones.
-
-    Raises:
-        NoStraightSegmentsError: the tool does not move, or moves in fewer than three
-            dimensions that are not the same world axes at every draw (a curved surface,
-            or a plane not normal to a world axis).
+    Raises NoStraightSegmentsError when the tool does not move, or moves in fewer than three
+    dimensions that are not the same world axes at every draw (a curved surface, or a plane
+    not normal to a world axis).
     """
     spans = []
     for q in draws:
@@ -483,10 +479,8 @@ _Candidate = tuple[_Home, _Box] | Rejection
 class _Finder:
     """One search: the draws, the rules that judge homes, boxes and solutions, the rejections.
 
-    Attributes:
-        ranked: (k, n) the draws [rad or m], best-conditioned first.
-        best: the best sigma of the draws [m/rad].
-        reach: the arm's scale: the draws' farthest tool point from the base anchor [m].
+    ``ranked`` (k, n): the draws, best-conditioned first; ``best``: their best sigma [m/rad];
+    ``reach``: their farthest tool point from the base anchor [m].
     """
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
@@ -587,10 +581,7 @@ class _Finder:
             yield from solve_path(self.solver, straight_line(start, end, search.spacing), home)
 
     def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | _Miss:
-        """Solve the box's grid from home and walk random segments: the region, or why not.
-
-        ``floor`` [m/rad]: reject as soon as a solution's sigma falls below it.
-        """
+        """The box surveyed from home, rejected once a sigma is below ``floor`` [m/rad]."""
         grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
         accepted: list[tuple[np.ndarray, float, float]] = []
         for result in self.solutions(home, box, grid):
@@ -617,10 +608,7 @@ class _Finder:
         return region if why is None else _Miss(why, len(accepted))
 
     def cubes(self, edge: float) -> Iterator[_Candidate]:
-        """The best-conditioned homes with room for a cube of this edge, and their cubes.
-
-        Homes without room fill the ``homes`` tried when too few have it.
-        """
+        """The best homes with room for a cube of this edge (then without), and their cubes."""
         half = edge / 2 * self.moves
         roomy: list[_Home] = []
         cramped: list[_Home] = []
@@ -635,10 +623,7 @@ class _Finder:
             yield home, (home.point - half, home.point + half)
 
     def centred(self, box: _Box) -> Iterator[_Candidate]:
-        """The box's centre solved from the best-conditioned draws (restarts allowed), settled.
-
-        The box is the arm's own: its homes are not judged by their first-order room.
-        """
+        """The box's centre solved from the best draws, settled, its room not judged."""
         solver = OurSolver(self.arm)
         for seed in self.ranked[: self.search.homes]:
             result = solver.solve((box[0] + box[1]) / 2, seed)
@@ -659,11 +644,7 @@ class _Finder:
         return _Miss(rejection) if rejection else self.survey(home.q, box, floor)
 
     def choose(self, candidates: Iterator[_Candidate], needed: float) -> JumpRegion | None:
-        """The region with the highest floor among the candidates, or None.
-
-        Rejections are counted and the nearest miss kept. Each home must beat ``needed``
-        [m/rad] and the floor of the last one passed.
-        """
+        """The region with the highest floor, each beating ``needed`` [m/rad], or None."""
         best: JumpRegion | None = None
         for candidate in candidates:
             floor = needed if best is None else max(needed, best.sigma_min)
