@@ -34,8 +34,7 @@ class IkpyArm:
     """
 
     def __init__(self, spec: KinematicSpec, *, tool_link: bool = True) -> None:
-        self.spec = spec
-        self.tool_link = tool_link
+        self.spec, self.tool_link = spec, tool_link
         self._reference = np.array([j.reference for j in spec.joints])
         # Imported here, through the guard, not at module import: importing this module has no
         # side effect, and commands that never build a chain never import ikpy.
@@ -52,10 +51,10 @@ class IkpyArm:
                 bounds = (lo - joint.reference, hi - joint.reference)
                 if joint.type is JointType.HINGE:
                     origin = pending @ homogeneous(np.eye(3), joint.anchor)
-                    links.append(_link(joint.name, origin, bounds, rotation=joint.axis))
+                    links.append(_link(joint.name, origin, bounds, "revolute", joint.axis))
                     pending = homogeneous(np.eye(3), -np.asarray(joint.anchor))
                 else:
-                    links.append(_link(joint.name, pending, bounds, translation=joint.axis))
+                    links.append(_link(joint.name, pending, bounds, "prismatic", joint.axis))
                     pending = np.eye(4)
         if tool_link:
             links.append(_link(TOOL_LINK, pending, None))
@@ -86,20 +85,19 @@ def _link(
     name: str,
     origin: np.ndarray,
     bounds: tuple[float, float] | None,
-    *,
-    rotation: npt.ArrayLike | None = None,
-    translation: npt.ArrayLike | None = None,
+    joint_type: str = "fixed",
+    axis: npt.ArrayLike | None = None,
 ) -> Any:
-    moves = rotation is not None or translation is not None
-    joint_type = ("revolute" if rotation is not None else "prismatic") if moves else "fixed"
+    """A URDF link at ``origin`` (4, 4), turning (revolute) or sliding (prismatic) along axis."""
     from ikpy.link import URDFLink  # imported by IkpyArm through the guard already
 
+    vector = None if axis is None else np.asarray(axis, float)
     return URDFLink(
         name=name,
         origin_translation=origin[:3, 3],
         origin_orientation=xyz_rpy(origin)[3:],
-        rotation=None if rotation is None else np.asarray(rotation, float),
-        translation=None if translation is None else np.asarray(translation, float),
+        rotation=vector if joint_type == "revolute" else None,
+        translation=vector if joint_type == "prismatic" else None,
         bounds=bounds,
         joint_type=joint_type,
     )

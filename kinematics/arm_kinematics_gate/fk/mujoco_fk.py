@@ -40,8 +40,7 @@ class MujocoArm:
     """
 
     def __init__(self, model: mujoco.MjModel, spec: KinematicSpec) -> None:
-        self.model = model
-        self.spec = spec
+        self.model, self.spec = model, spec
         ids = [_joint_id(model, spec, joint) for joint in spec.joints]
         self._joint_ids = np.array(ids)
         self._qpos: np.ndarray | slice = _as_slice([int(model.jnt_qposadr[j]) for j in ids])
@@ -112,8 +111,7 @@ class MujocoArm:
             (n, 3) anchor points [m] and (n, 3) unit axes.
         """
         self._at(q)
-        ids = self._joint_ids
-        data = self._lin.data
+        data, ids = self._lin.data, self._joint_ids
         return data.xanchor[ids].copy(), data.xaxis[ids].copy()
 
 
@@ -142,11 +140,8 @@ class Linearisation:
         ee: int,
         is_site: bool,
     ) -> None:
-        self._model = model
-        self.data = mujoco.MjData(model)
-        self._qpos = qpos
-        self._ee = ee
-        data = self.data
+        self._model, self._qpos, self._ee = model, qpos, ee
+        self.data = data = mujoco.MjData(model)
         self.position = (data.site_xpos if is_site else data.xpos)[ee]
         self.rotation = (data.site_xmat if is_site else data.xmat)[ee]
         self._jac = mujoco.mj_jacSite if is_site else mujoco.mj_jacBody

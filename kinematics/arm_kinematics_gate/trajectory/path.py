@@ -60,17 +60,12 @@ class Jumps:
     """Joint motion between neighbouring waypoints, over the chain's hinges.
 
     Attributes:
-        largest_joint_deg: (m-1,) largest single-joint change of each step [deg].
+        max_joint_deg: largest single-joint change of any step [deg] (0 without steps).
         norm_deg: (m-1,) Euclidean norm of each step's change (the chapter's measure) [deg].
     """
 
-    largest_joint_deg: np.ndarray
+    max_joint_deg: float
     norm_deg: np.ndarray
-
-    @property
-    def max_joint_deg(self) -> float:
-        """Largest single-joint change over the whole path [deg]."""
-        return float(self.largest_joint_deg.max(initial=0.0))
 
     @property
     def max_norm_deg(self) -> float:
@@ -88,4 +83,4 @@ def joint_jumps(spec: KinematicSpec, q: npt.ArrayLike) -> Jumps:
     arr = np.atleast_2d(spec.check_q(q))
     hinges = [i for i, j in enumerate(spec.joints) if j.type is JointType.HINGE]
     steps = np.degrees(np.diff(arr[:, hinges], axis=0))
-    return Jumps(np.abs(steps).max(axis=1, initial=0.0), np.linalg.norm(steps, axis=1))
+    return Jumps(float(np.abs(steps).max(initial=0.0)), np.linalg.norm(steps, axis=1))
