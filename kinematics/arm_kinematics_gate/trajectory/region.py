@@ -3,23 +3,21 @@
 Why the bound is a bound. Position-only IK on a straight segment, waypoints ``spacing``
 apart; ``J`` is the (3, n) position Jacobian, of rank k (3 for a spatial arm, 2 for a planar
 one, whose tool moves in a plane), and ``sigma`` its smallest nonzero singular value. The
-minimum-norm joint motion that moves the tool by ``dx`` (in the directions it can move in) is
-``dq = J^+ dx``, and ``|J^+ dx| <= |dx| / sigma``. Integrated between two waypoints the joint
-path is at most ``spacing / sigma`` long, ``sigma`` the smallest met on the way, and the step
-(a chord of that path) no longer; with ``sigma >= sigma_min`` on every configuration the path
-visits, a step is at most ``spacing / sigma_min`` [rad]: the first-order figure. Our solver's
-continuity mode takes that minimum-norm step from the previous waypoint's solution plus two
-things:
+minimum-norm joint motion that moves the tool by ``dx`` is ``dq = J^+ dx``, and ``|J^+ dx| <=
+|dx| / sigma``. Integrated between two waypoints the joint path is at most ``spacing / sigma``
+long (``sigma`` the smallest met on the way) and the step, a chord of it, no longer: with
+``sigma >= sigma_min`` on every configuration visited, a step is at most ``spacing /
+sigma_min`` [rad], the first-order figure. Our solver's continuity mode takes that step from
+the previous waypoint's solution plus:
 
-- second-order effects: ``J`` changes within the step; with the limit push off, no step on
-  the seven arms of this project's tests exceeded its first-order figure (at the step's
-  start) by more than 0.2 %;
+- second-order effects (``J`` changes within the step): with the limit push off, no step on
+  the seven arms of this project's tests exceeded its first-order figure by more than 0.2 %;
 - a null-space motion away from the joint limits: each iteration adds ``seed_gain (seed - q)
   + limit_gain repulsion(q)`` projected on the null space, which from ``q = seed`` sums to at
-  most ``(limit_gain / seed_gain) |N repulsion(q)|`` per waypoint, ``N`` the projector on
-  the null space of ``J`` (measured: within 5 %). It is orthogonal to the minimum-norm step,
-  so it adds in quadrature; the region is chosen so that it stays under ``push_share``
-  (30 %) of the first-order figure, which adds at most ``sqrt(1 + 0.3^2) - 1 = 4.4 %``.
+  most ``(limit_gain / seed_gain) |N repulsion(q)|`` per waypoint (``N`` the null-space
+  projector; measured: within 5 %). Orthogonal to the minimum-norm step, it adds in
+  quadrature; kept under ``push_share`` (30 %) of the first-order figure, it adds at most
+  ``sqrt(1 + 0.3^2) - 1 = 4.4 %``.
 
 :attr:`JumpRegion.bound_deg` is the first-order figure plus ``margin`` (10 %): the push's
 4.4 %, the second-order effects, and configurations between the surveyed ones whose
@@ -30,23 +28,21 @@ How :func:`find_jump_region` chooses the region, every draw from a seeded genera
 
 1. Draw configurations inside the joint ranges (clear of each limit by twice the limit
    margin). The rank of ``J`` over the draws says where the tool moves: in 3-D, or (planar
-   arms) in the same world axes at every draw, the others fixed; a tool that moves on a
-   curved surface cannot follow straight segments, and the search says so. Each draw is
-   settled: moved along its self-motion toward the middle of the ranges, its tool point kept,
-   so that the limit push starts small. The arm's scale ("reach") is the farthest tool point
-   from the first joint's anchor among the draws.
-2. A candidate region is a cube (a square or an edge in the axes a planar tool moves in)
-   centred on a draw's tool point, the draw its home configuration. The cube keeps to the
-   arm's side of the base's mounting face and clear of the base axis (the first joint's,
-   when it is a hinge), where a short tool motion can swing the base half a turn; its home
-   has room for it, to first order: no joint reaches the limit margin before the tool does
-   the cube's corner (``|J^+| row i`` times the half diagonal within joint i's clearance).
+   arms) in the same world axes at every draw; a tool that moves on a curved surface cannot
+   follow straight segments, and the search says so. Each draw is settled: moved along its
+   self-motion toward the middle of the ranges, its tool point kept, so that the limit push
+   starts small. The arm's "reach" is the draws' farthest tool point from the first joint.
+2. A candidate is a cube (a square or an edge in the axes a planar tool moves in) centred on
+   a draw's tool point, the draw its home. The cube keeps to the arm's side of the base's
+   mounting face and clear of the base axis (the first joint's, when it is a hinge), where a
+   short tool motion can swing the base half a turn; its home has room for it, to first
+   order: no joint reaches the limit margin before the tool does the cube's corner.
 3. Survey the cube: a grid of points, each solved from home in continuity mode (as the check
    solves a segment's first waypoint), and random segments walked waypoint by waypoint from
-   home (as the check does). Every solution must converge, keep the limit margin, have
-   ``sigma`` at least ``keep`` times the draws' best and a push within its share; every grid
-   solution must lie within the bound's reach of home, ``|q - home| <= (1 + margin)
-   |p - p_home| / sigma_min``, or it is on another IK branch.
+   home. Every solution must converge, keep the limit margin, have ``sigma`` at least
+   ``keep`` times the draws' best and a push within its share; every grid solution must lie
+   within the bound's reach of home, ``|q - home| <= (1 + margin) |p - p_home| / sigma_min``,
+   or it is on another IK branch.
 4. The region is the candidate with the highest floor at the largest edge any candidate
    passes, edges shrinking from ``edge`` to ``min_edge`` of the reach, among the ``homes``
    best-conditioned draws with room for each.

@@ -26,7 +26,7 @@ from arm_kinematics_gate.model.spec_file import save_spec, spec_header
 from arm_kinematics_gate.model.task import describe_task
 from arm_kinematics_gate.progress import Progress
 from arm_kinematics_gate.trajectory.cures import compared_paths
-from arm_kinematics_gate.verify.junit import REGION_PATH_PROPERTY, Check
+from arm_kinematics_gate.verify.junit import JUMP_PATH_PROPERTY, REGION_PATH_PROPERTY, Check
 from arm_kinematics_gate.verify.plots import (
     chain_figure,
     jump_comparison_figure,
@@ -172,18 +172,14 @@ def _plots(arm: Arm, checks: Sequence[Check], stem: str) -> list[tuple[Plot, byt
     """
     chain = Plot(f"{stem}-chain.png", "ikpy chain at the middle of every joint range")
     plots = [(chain, png_bytes(chain_figure(arm, sample_pose(arm.spec))))]
-    n = arm.spec.n_joints
-    recorded = (
-        (recorded_path(checks, n), "a task path"),
-        (recorded_path(checks, n, REGION_PATH_PROPERTY), "the jump region's worst segment"),
-    )
-    path, title = next(((p, t) for p, t in recorded if p is not None), (None, ""))
-    if path is not None:
-        waypoints = arm.hand.forward(path)[:, :3, 3]
-        series = compared_paths(arm, waypoints, ours=path)
-        what = f"{title}: position-only ikpy, ours and the analytic branch held"
-        figure = jump_comparison_figure(arm.spec, series, title)
-        plots.append(
-            (Plot(f"{stem}-jump-path.png", f"joint values along {what}"), png_bytes(figure))
-        )
+    for name, title in (
+        (JUMP_PATH_PROPERTY, "a task path"),
+        (REGION_PATH_PROPERTY, "the jump region's worst segment"),
+    ):
+        if (path := recorded_path(checks, arm.spec.n_joints, name)) is not None:
+            series = compared_paths(arm, arm.hand.forward(path)[:, :3, 3], ours=path)
+            what = f"{title}: position-only ikpy, ours and the analytic branch held"
+            figure = jump_comparison_figure(arm.spec, series, title)
+            plot = Plot(f"{stem}-jump-path.png", f"joint values along {what}")
+            return [*plots, (plot, png_bytes(figure))]
     return plots
