@@ -71,7 +71,7 @@ from arm_kinematics_gate.errors import (
 )
 from arm_kinematics_gate.ik import OurSolver, default_seed
 from arm_kinematics_gate.ik.result import IKResult
-from arm_kinematics_gate.model.types import JointType, KinematicSpec
+from arm_kinematics_gate.model.types import JointType
 from arm_kinematics_gate.trajectory.path import solve_path, straight_line
 
 # Each smaller cube edge tried is this fraction of the previous one.
@@ -272,12 +272,6 @@ def _svd(arm: Arm, q: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray
 def arm_label(arm: Arm) -> str:
     """The arm's MJCF file and end effector, as messages name it."""
     return f"{arm.mjcf.name} ({arm.spec.end_effector_kind.value} {arm.spec.end_effector!r})"
-
-
-def _inset(spec: KinematicSpec, fraction: float) -> np.ndarray:
-    """(n,) that fraction of each limited joint's range [rad or m]; 0 for unlimited joints."""
-    span = spec.upper - spec.lower  # inf for unlimited joints: they stay unbounded
-    return np.where(np.isfinite(span), fraction * np.nan_to_num(span), 0.0)
 
 
 def _unreached(result: IKResult) -> Rejection | None:
@@ -484,7 +478,8 @@ class _Finder:
         # The check's solver: the push is measured for the gains it uses.
         self.solver = OurSolver(arm, continuity=True)
         spec = arm.spec
-        inset = _inset(spec, search.limit_margin)
+        span = spec.upper - spec.lower  # inf for unlimited joints: they stay unbounded
+        inset = np.where(np.isfinite(span), search.limit_margin * np.nan_to_num(span), 0.0)
         self.lower, self.upper = spec.lower + inset, spec.upper - inset
         # Unlimited joints have no middle to settle toward.
         self.limited = np.isfinite(spec.lower) & np.isfinite(spec.upper)

@@ -56,7 +56,14 @@ def chain_figure(arm: Arm, q: npt.ArrayLike) -> Figure:
     ax.scatter([tcp[0]], [tcp[1]], [tcp[2]], marker="*", s=200, color="red", label="MuJoCo TCP")
     nodes = arm.ikpy.chain.forward_kinematics(arm.ikpy.to_full(q), full_kinematics=True)
     points = np.vstack([[0.0, 0.0, 0.0], np.array(nodes)[:, :3, 3], tcp])
-    _equal_axes(ax, points)
+    # The same scale on x, y and z, so link lengths and angles look true.
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre = (low + high) / 2
+    # 10 % margin; 1 mm floor so a degenerate (single-point) drawing still has axes.
+    half = 1.1 * max(float(np.max(high - low)) / 2, 1e-3)
+    for set_limits, middle in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
+        set_limits(middle - half, middle + half)
+    ax.set_box_aspect((1, 1, 1))
     degrees = ", ".join(
         f"{np.degrees(v):.0f}" if j.type is JointType.HINGE else f"{v:.3g} m"
         for v, j in zip(q, arm.spec.joints, strict=True)
@@ -177,15 +184,3 @@ def png_bytes(fig: Figure) -> bytes:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
     return buffer.getvalue()
-
-
-def _equal_axes(ax: Axes3D, points: np.ndarray) -> None:
-    """Same scale on x, y and z, so link lengths and angles look true."""
-    low, high = points.min(axis=0), points.max(axis=0)
-    centre = (low + high) / 2
-    # 10 % margin; 1 mm floor so a degenerate (single-point) drawing still has axes.
-    half = 1.1 * max(float(np.max(high - low)) / 2, 1e-3)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1))
