@@ -199,14 +199,12 @@ def path_sets(
     if box is None and segments:
         raise ParameterError("segments", segments, "random segments need a box")
     pairs = random_segments(box, segments, rng) if box is not None else []
-    randoms = [straight_line(p, q, SPACING) for p, q in pairs]
-    sets = [
+    randoms = tuple(straight_line(p, q, SPACING) for p, q in pairs)
+    return (
         PathSet(f"reference path, {points} points", (coarse,)),
         PathSet("reference path, every 5 mm", (straight_line(a, b, SPACING),)),
-    ]
-    if randoms:
-        sets.append(PathSet(f"{segments} random segments, every 5 mm", tuple(randoms)))
-    return tuple(sets)
+        *([PathSet(f"{segments} random segments, every 5 mm", randoms)] if randoms else []),
+    )
 
 
 def random_segments(

@@ -283,14 +283,6 @@ def _ill_conditioned(sigma: float, floor: float) -> Rejection | None:
     return Rejection.ILL_CONDITIONED if sigma <= 0 or sigma < floor else None
 
 
-def _grid(box: _Box, centre: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
-    """(k, 3) grid points of the box [m] and (k,) distances from centre [m], farthest first."""
-    axes = [np.linspace(lo, hi, count if hi > lo else 1) for lo, hi in zip(*box, strict=True)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
-    return grid, np.linalg.norm(grid - centre, axis=1)
-
-
 def _tried(search: RegionSearch) -> str:
     return f"{search.draws} configurations drawn (seed {search.seed})"
 
@@ -573,7 +565,12 @@ class _Finder:
 
     def survey(self, home: np.ndarray, box: _Box, floor: float) -> JumpRegion | _Miss:
         """The box surveyed from home, rejected once a sigma is below ``floor`` [m/rad]."""
-        grid, distance = _grid(box, self.arm.mujoco.position(home), self.search.grid)
+        # The grid's points [m], farthest from home's tool point first, and their distances.
+        count, centre = self.search.grid, self.arm.mujoco.position(home)
+        axes = [np.linspace(lo, hi, count if hi > lo else 1) for lo, hi in zip(*box, strict=True)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        grid = grid[np.argsort(-np.linalg.norm(grid - centre, axis=1), kind="stable")]
+        distance = np.linalg.norm(grid - centre, axis=1)
         accepted: list[tuple[np.ndarray, float, float]] = []
         for result in self.solutions(home, box, grid):
             if isinstance(judged := self.judge_solution(result, floor), Rejection):
