@@ -59,8 +59,7 @@ class MujocoArm:
     def _pose(self, out: np.ndarray | None = None) -> np.ndarray:
         """The end-effector pose of the last configuration set, into ``out`` (4, 4) if given."""
         if out is None:
-            out = np.zeros((4, 4))
-            out[3, 3] = 1.0
+            out = np.eye(4)  # its last row stays (0, 0, 0, 1)
         out[:3, :3] = self._lin.rotation.reshape(3, 3)
         out[:3, 3] = self._lin.position
         return out
@@ -71,8 +70,7 @@ class MujocoArm:
         if arr.ndim == 1:  # one configuration: no batch to allocate and loop over
             self._lin.kinematics(arr)
             return self._pose()
-        poses = np.zeros((arr.shape[0], 4, 4))
-        poses[:, 3, 3] = 1.0
+        poses = np.tile(np.eye(4), (arr.shape[0], 1, 1))
         for i, row in enumerate(arr):
             self._lin.kinematics(row)
             self._pose(poses[i])
