@@ -40,8 +40,7 @@ class MujocoArm:
     """
 
     def __init__(self, model: mujoco.MjModel, spec: KinematicSpec) -> None:
-        self.model = model
-        self.spec = spec
+        self.model, self.spec = model, spec
         ids = [_joint_id(model, spec, joint) for joint in spec.joints]
         self._joint_ids = np.array(ids)
         self._qpos: np.ndarray | slice = _as_slice([int(model.jnt_qposadr[j]) for j in ids])
@@ -60,8 +59,7 @@ class MujocoArm:
     def _pose(self, out: np.ndarray | None = None) -> np.ndarray:
         """The end-effector pose of the last configuration set, into ``out`` (4, 4) if given."""
         if out is None:
-            out = np.zeros((4, 4))
-            out[3, 3] = 1.0
+            out = np.eye(4)  # its last row stays (0, 0, 0, 1)
         out[:3, :3] = self._lin.rotation.reshape(3, 3)
         out[:3, 3] = self._lin.position
         return out
@@ -72,8 +70,7 @@ class MujocoArm:
         if arr.ndim == 1:  # one configuration: no batch to allocate and loop over
             self._lin.kinematics(arr)
             return self._pose()
-        poses = np.zeros((arr.shape[0], 4, 4))
-        poses[:, 3, 3] = 1.0
+        poses = np.tile(np.eye(4), (arr.shape[0], 1, 1))
         for i, row in enumerate(arr):
             self._lin.kinematics(row)
             self._pose(poses[i])
@@ -112,8 +109,7 @@ class MujocoArm:
             (n, 3) anchor points [m] and (n, 3) unit axes.
         """
         self._at(q)
-        ids = self._joint_ids
-        data = self._lin.data
+        data, ids = self._lin.data, self._joint_ids
         return data.xanchor[ids].copy(), data.xaxis[ids].copy()
 
 
@@ -142,11 +138,8 @@ class Linearisation:
         ee: int,
         is_site: bool,
     ) -> None:
-        self._model = model
-        self.data = mujoco.MjData(model)
-        self._qpos = qpos
-        self._ee = ee
-        data = self.data
+        self._model, self._qpos, self._ee = model, qpos, ee
+        self.data = data = mujoco.MjData(model)
         self.position = (data.site_xpos if is_site else data.xpos)[ee]
         self.rotation = (data.site_xmat if is_site else data.xmat)[ee]
         self._jac = mujoco.mj_jacSite if is_site else mujoco.mj_jacBody
