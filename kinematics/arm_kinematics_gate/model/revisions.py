@@ -52,26 +52,6 @@ class Commit:
         return self.hash[:10]
 
 
-def _git(
-    cwd: Path, *args: str, env: dict[str, str] | None = None
-) -> subprocess.CompletedProcess[str]:
-    """Run ``git -C cwd ARGS``, never raising for git's own failures.
-
-    Raises:
-        RevisionError: git is not installed.
-    """
-    try:
-        return subprocess.run(
-            ["git", "-C", str(cwd), *args],
-            capture_output=True,
-            text=True,
-            check=False,
-            env=None if env is None else {**os.environ, **env},
-        )
-    except FileNotFoundError:
-        raise RevisionError("git", "not installed: comparing revisions needs it") from None
-
-
 def _first_line(text: str) -> str:
     return next((line for line in text.splitlines() if line.strip()), "").removeprefix("fatal: ")
 
@@ -93,7 +73,7 @@ class Repository:
         Raises:
             RevisionError: it is in none.
         """
-        done = _git(Path(folder), "rev-parse", "--show-toplevel")
+        done = cls(Path(folder)).git("rev-parse", "--show-toplevel")
         if done.returncode != 0:
             raise RevisionError(
                 str(Path(folder).resolve()),
@@ -105,8 +85,21 @@ class Repository:
     def git(
         self, *args: str, env: dict[str, str] | None = None
     ) -> subprocess.CompletedProcess[str]:
-        """Run a git command in the repository (its failures are the caller's to judge)."""
-        return _git(self.root, *args, env=env)
+        """Run ``git -C root ARGS``: git's own failures are the caller's to judge.
+
+        Raises:
+            RevisionError: git is not installed.
+        """
+        try:
+            return subprocess.run(
+                ["git", "-C", str(self.root), *args],
+                capture_output=True,
+                text=True,
+                check=False,
+                env=None if env is None else {**os.environ, **env},
+            )
+        except FileNotFoundError:
+            raise RevisionError("git", "not installed: comparing revisions needs it") from None
 
     def commit(self, rev: str) -> str:
         """The full hash of the commit ``rev`` names (a hash, branch, tag, ``HEAD~2``, ...).
@@ -132,12 +125,8 @@ class Repository:
         )
         if rev_range.startswith("-") or done.returncode != 0:
             raise self._unknown(rev_range, _first_line(done.stderr) or "unknown revision range")
-        commits = []
-        for record in filter(None, done.stdout.split("\0")):
-            commit, parents, date, subject = record.split(_FIELD, 3)
-            parent = parents.split()[0] if parents else None
-            commits.append(Commit(commit, parent, date, subject))
-        return tuple(commits)
+        records = (record.split(_FIELD, 3) for record in filter(None, done.stdout.split("\0")))
+        return tuple(Commit(h, p.split()[0] if p else None, d, s) for h, p, d, s in records)
 
     def relative(self, path: str | Path) -> str:
         """A path of the work tree relative to the top folder, ``/``-separated.
@@ -160,12 +149,8 @@ class Repository:
     def _unknown(self, rev: str, problem: str) -> RevisionError:
         """The error for a revision git does not know, listing the branches and tags."""
         refs = self.git(
-            "for-each-ref",
-            f"--count={_REFS_LISTED}",
-            "--sort=-committerdate",
-            "--format=%(refname:short)",
-            "refs/heads",
-            "refs/tags",
+            *("for-each-ref", f"--count={_REFS_LISTED}", "--sort=-committerdate"),
+            *("--format=%(refname:short)", "refs/heads", "refs/tags"),
         ).stdout.split()
         count = self.git("rev-list", "--count", "--first-parent", "HEAD")
         if count.returncode != 0:
@@ -187,28 +172,25 @@ class Snapshot:
 
     def __init__(self, repo: Repository) -> None:
         self.repo = repo
-        self._stack = contextlib.ExitStack()
-        self._folder: Path | None = None
+        self._temp: tempfile.TemporaryDirectory[str] | None = None
         self._commit: str | None = None
         self.label = ""
 
     def __enter__(self) -> Snapshot:
-        temp = Path(
-            self._stack.enter_context(tempfile.TemporaryDirectory(prefix="kinematics-rev-"))
-        )
-        self._folder = temp.resolve() / "tree"
-        self._folder.mkdir()
+        self._temp = tempfile.TemporaryDirectory(prefix="kinematics-rev-")
+        self.folder.mkdir()
         return self
 
     def __exit__(self, *exc_info: object) -> None:
-        self._stack.close()
+        if self._temp is not None:
+            self._temp.cleanup()
 
     @property
     def folder(self) -> Path:
         """The folder holding the tree."""
-        if self._folder is None:
+        if self._temp is None:
             raise RuntimeError("a Snapshot is used inside its `with` block")
-        return self._folder
+        return Path(self._temp.name).resolve() / "tree"
 
     def checkout(self, commit: str, label: str) -> Path:
         """Make the folder hold ``commit``'s tree; returns the folder.
