@@ -70,11 +70,10 @@ class TrackedArm:
         if config is None:
             return None
         arm = Arm.configured(config)
-        reviewed = arm.reviewed
         model = _fingerprint(arm.model)
-        if reviewed is None:
+        if arm.reviewed is None:
             return Side(label(arm.mjcf), arm.spec, model=model)
-        return Side(label(arm.mjcf), arm.spec, reviewed.spec, label(reviewed.path), model)
+        return Side(label(arm.mjcf), arm.spec, arm.reviewed.spec, label(arm.reviewed.path), model)
 
     def _config_in(self, tree: Path) -> ArmConfig | None:
         c = self.config
@@ -100,11 +99,6 @@ def _moved(config: ArmConfig, move: Callable[[Path], Path]) -> ArmConfig:
     spec = None if config.spec is None else move(config.spec)
     mjcf = None if config.mjcf is None else move(config.mjcf)
     return replace(config, spec=spec, mjcf=mjcf)
-
-
-def work_tree_label(path: Path) -> str:
-    """A work-tree file as text names it: relative to the current folder."""
-    return os.path.relpath(path)
 
 
 @dataclass(frozen=True)
@@ -155,7 +149,7 @@ def diff_revision(
                 compare_arm(
                     arm.config.name,
                     arm.side(tree, lambda p: snapshot.name(os.path.normpath(p))),
-                    arm.side(repo.root, work_tree_label),
+                    arm.side(repo.root, os.path.relpath),  # today's files: as the user names them
                 )
                 for arm in arms
             )
@@ -220,7 +214,6 @@ def kinematic_log(
         RevisionError: the range names no commits git knows.
     """
     commits = repo.commits(rev_range)
-    walks = [_Walk(arm.config.name) for arm in arms]
     with Snapshot(repo) as snapshot:
 
         @functools.cache  # each commit's arms compiled once
@@ -232,49 +225,43 @@ def kinematic_log(
             tree = snapshot.checkout(commit, "")
             return tuple(_side(snapshot, arm, tree) for arm in arms)
 
-        for commit in commits:
-            before, after = sides(commit.parent), sides(commit.hash)
-            for walk, old, new in zip(walks, before, after, strict=True):
-                walk.step(commit, old, new)
-    return tuple(walk.history(rev_range, len(commits)) for walk in walks)
+        steps = [(commit, sides(commit.parent), sides(commit.hash)) for commit in commits]
+    return tuple(
+        _walk(arm.config.name, [(c, old[k], new[k]) for c, old, new in steps], rev_range)
+        for k, arm in enumerate(arms)
+    )
 
 
-class _Walk:
-    """One arm's way through a history: its entries so far, and the arm as it last loaded."""
-
-    def __init__(self, name: str) -> None:
-        self.name = name
-        self.entries: list[LogEntry] = []
-        self.quiet: list[tuple[Commit, Side, Side]] = []  # no kinematic change
-        self.loaded: dict[str | None, Side | None] = {}  # by commit
-
-    def step(self, commit: Commit, before: Side | str | None, after: Side | str | None) -> None:
-        """Take ``commit``, given the arm at its parent and after it (a text: why it fails)."""
-        base = self.loaded.setdefault(commit.parent, None if isinstance(before, str) else before)
+def _walk(
+    name: str, steps: Sequence[tuple[Commit, Side | str | None, Side | str | None]], rev_range: str
+) -> ArmHistory:
+    """One arm through the commits: each with the arm at its parent and after it (see sides)."""
+    entries: list[LogEntry] = []
+    quiet: list[tuple[Commit, Side, Side]] = []  # no kinematic change
+    loaded: dict[str | None, Side | None] = {}  # the arm as it last loaded, by commit
+    for commit, before, after in steps:
+        base = loaded.setdefault(commit.parent, None if isinstance(before, str) else before)
         if isinstance(after, str):
-            self.loaded[commit.hash] = base
+            loaded[commit.hash] = base
             if after != before:
-                self.entries.append(LogEntry(commit, None, after))
-            return
-        self.loaded[commit.hash] = after
+                entries.append(LogEntry(commit, None, after))
+            continue
+        loaded[commit.hash] = after
         if base is None and after is None:
-            return
-        diff = compare_arm(self.name, base, after)
+            continue
+        diff = compare_arm(name, base, after)
         if diff.changed:
-            self.entries.append(LogEntry(commit, diff))
+            entries.append(LogEntry(commit, diff))
         elif base is not None and after is not None:  # unchanged: on both sides
-            self.quiet.append((commit, base, after))
-
-    def history(self, rev_range: str, commits: int) -> ArmHistory:
-        """The walk's result."""
-        return ArmHistory(
-            self.name,
-            rev_range,
-            commits,
-            tuple(self.entries),
-            tuple(c for c, a, b in self.quiet if a.model != b.model or regenerated(a, b)),
-            tuple(c for c, old, new in self.quiet if regenerated(old, new)),
-        )
+            quiet.append((commit, base, after))
+    return ArmHistory(
+        name,
+        rev_range,
+        len(steps),
+        tuple(entries),
+        tuple(c for c, a, b in quiet if a.model != b.model or regenerated(a, b)),
+        tuple(c for c, old, new in quiet if regenerated(old, new)),
+    )
 
 
 def _side(snapshot: Snapshot, arm: TrackedArm, tree: Path) -> Side | str | None:
