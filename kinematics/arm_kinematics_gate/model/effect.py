@@ -9,7 +9,6 @@ sample, and where it happens; the ranges that shrank or grew are listed bound by
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -96,16 +95,8 @@ class TcpEffect:
         """The effect in a sentence (without the ranges that moved)."""
         if not self.comparable:
             return "not computed, the two chains have different joints"
-        moves = (
-            f"moves up to {self.position:.3g} m (at q = {_fmt(self.position_q)})"
-            if self.position > GATE.translation
-            else "does not move"
-        )
-        turns = (
-            f"turns up to {self.rotation:.3g} rad (at q = {_fmt(self.rotation_q)})"
-            if self.rotation > GATE.rotation
-            else "does not turn"
-        )
+        moves = _upto("move", self.position, "m", self.position_q, GATE.translation)
+        turns = _upto("turn", self.rotation, "rad", self.rotation_q, GATE.rotation)
         return (
             f"the TCP {moves} and {turns} over {self.samples} joint configurations inside "
             "both ranges"
@@ -194,38 +185,27 @@ def tcp_effect(
     if old.joint_names != new.joint_names:
         return TcpEffect(0.0, zero, 0.0, zero, 0, ranges, comparable=False)
     sample = tcp_sample(old, new, samples=samples, rng=rng)
-    lower, upper = _common_bounds(old, new)
-    before, after = HandFK(old), HandFK(new)
+    bounds = list(zip(*_common_bounds(old, new), strict=True))
+    before, after = HandFK(old).forward, HandFK(new).forward
 
-    def gaps(qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return pose_differences(before.forward(qs), after.forward(qs))
+    def largest(k: int, values: np.ndarray) -> tuple[float, np.ndarray]:
+        """The largest gap ``k`` (0: moved [m], 1: turned [rad]), refined from its worst sample."""
+        start = sample.q[int(np.argmax(values))]
+        result = minimize(
+            lambda x: -float(pose_differences(before(x[None]), after(x[None]))[k][0]),
+            start,
+            method="L-BFGS-B",
+            bounds=bounds,
+            # A refinement of the sample's worst, not a global search: a few dozen steps suffice.
+            options={"maxiter": REFINE_STEPS, "maxfun": 10 * REFINE_STEPS},
+        )
+        best = float(-result.fun)
+        if best > float(values.max()):
+            return best, np.asarray(result.x)
+        return float(values.max()), start
 
-    position, position_q = _largest(lambda x: gaps(x)[0], sample.q, sample.moved, lower, upper)
-    rotation, rotation_q = _largest(lambda x: gaps(x)[1], sample.q, sample.turned, lower, upper)
-    return TcpEffect(position, position_q, rotation, rotation_q, samples, ranges)
-
-
-def _largest(
-    measure: Callable[[np.ndarray], np.ndarray],
-    q: np.ndarray,
-    values: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
-) -> tuple[float, np.ndarray]:
-    """The largest ``measure`` (``values`` at q), refined by a bounded search from its worst."""
-    start = q[int(np.argmax(values))]
-    result = minimize(
-        lambda x: -float(measure(x[None, :])[0]),
-        start,
-        method="L-BFGS-B",
-        bounds=list(zip(lower, upper, strict=True)),
-        # A refinement of the sample's worst, not a global search: a few dozen steps suffice.
-        options={"maxiter": REFINE_STEPS, "maxfun": 10 * REFINE_STEPS},
-    )
-    best = float(-result.fun)
-    if best > float(values.max()):
-        return best, np.asarray(result.x)
-    return float(values.max()), start
+    position, rotation = largest(0, sample.moved), largest(1, sample.turned)
+    return TcpEffect(*position, *rotation, samples, ranges)
 
 
 def _common_bounds(old: KinematicSpec, new: KinematicSpec) -> tuple[np.ndarray, np.ndarray]:
@@ -238,10 +218,9 @@ def _common_bounds(old: KinematicSpec, new: KinematicSpec) -> tuple[np.ndarray, 
 
 
 def _range_changes(old: KinematicSpec, new: KinematicSpec) -> tuple[RangeChange, ...]:
-    joints = {j.name: j for j in new.joints}
     out = []
     for k, joint in enumerate(old.joints):
-        if joint.name not in joints:
+        if joint.name not in new.joint_names:
             continue
         m = new.joint_names.index(joint.name)
         before = (float(old.lower[k]), float(old.upper[k]))
@@ -254,8 +233,11 @@ def _range_changes(old: KinematicSpec, new: KinematicSpec) -> tuple[RangeChange,
     return tuple(out)
 
 
-def _fmt(values: np.ndarray) -> str:
-    return "[" + ", ".join(f"{v:.4g}" for v in values) + "]"
+def _upto(verb: str, value: float, unit: str, q: np.ndarray, tolerance: float) -> str:
+    """``moves up to 0.1 m (at q = [...])``, or ``does not move`` within the gate's tolerance."""
+    if value > tolerance:
+        return f"{verb}s up to {value:.3g} {unit} (at q = [{', '.join(f'{v:.4g}' for v in q)}])"
+    return f"does not {verb}"
 
 
 def _finite(value: float) -> float | None:
