@@ -113,27 +113,18 @@ def diff_specs(
     changes: list[Change] = []
     if reviewed.model != actual.model:
         changes.append(Change("model", "name", repr(reviewed.model), repr(actual.model)))
-    if (reviewed.end_effector, reviewed.end_effector_kind) != (
-        actual.end_effector,
-        actual.end_effector_kind,
-    ):
-        changes.append(
-            Change(
-                "end effector",
-                "name",
-                f"{reviewed.end_effector_kind} {reviewed.end_effector!r}",
-                f"{actual.end_effector_kind} {actual.end_effector!r}",
-            )
-        )
+    old_ee, new_ee = (f"{s.end_effector_kind} {s.end_effector!r}" for s in (reviewed, actual))
+    if old_ee != new_ee:
+        changes.append(Change("end effector", "name", old_ee, new_ee))
     old_names = [f.name for f in reviewed.frames]
     new_names = [f.name for f in actual.frames]
     matcher = difflib.SequenceMatcher(a=old_names, b=new_names, autojunk=False)
     for op, i1, i2, j1, j2 in matcher.get_opcodes():
+        old_frames, new_frames = reviewed.frames[i1:i2], actual.frames[j1:j2]
         if op == "equal":
-            for old, new in zip(reviewed.frames[i1:i2], actual.frames[j1:j2], strict=True):
+            for old, new in zip(old_frames, new_frames, strict=True):
                 changes += _frame_changes(old, new, tol)
         else:
-            old_frames, new_frames = reviewed.frames[i1:i2], actual.frames[j1:j2]
             changes.append(Change("chain", "frames", _names(old_frames), _names(new_frames)))
     return tuple(changes)
 
