@@ -29,6 +29,7 @@ _JOINT_TYPES = {
     mujoco.mjtJoint.mjJNT_HINGE: JointType.HINGE,
     mujoco.mjtJoint.mjJNT_SLIDE: JointType.SLIDE,
 }
+_OBJECTS = {FrameKind.BODY: mujoco.mjtObj.mjOBJ_BODY, FrameKind.SITE: mujoco.mjtObj.mjOBJ_SITE}
 
 
 def load_model(path: str | Path) -> mujoco.MjModel:
@@ -75,19 +76,15 @@ def resolve_end_effector(
         kinds, name = [FrameKind(prefix)], rest
     else:
         kinds, name = list(FrameKind), end_effector
-    found = []
-    for kind in kinds:
-        obj = mujoco.mjtObj.mjOBJ_SITE if kind is FrameKind.SITE else mujoco.mjtObj.mjOBJ_BODY
-        obj_id = element_id(model, obj, name)
-        if obj_id >= 0 and not (kind is FrameKind.BODY and obj_id == 0):
-            found.append((kind, obj_id))
+    ids = {kind: element_id(model, _OBJECTS[kind], name) for kind in kinds}
+    # Body 0 is the world, never an end effector.
+    found = [(k, i) for k, i in ids.items() if i >= 0 and not (k is FrameKind.BODY and i == 0)]
     if not found:
+        site, body = mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY
         raise UnknownEndEffectorError(
             end_effector,
-            sites=[element_name(model, mujoco.mjtObj.mjOBJ_SITE, i) for i in range(model.nsite)],
-            bodies=[
-                element_name(model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(1, model.nbody)
-            ],
+            sites=[element_name(model, site, i) for i in range(model.nsite)],
+            bodies=[element_name(model, body, i) for i in range(1, model.nbody)],
             source=source,
         )
     if len(found) > 1:
