@@ -9,10 +9,10 @@ reviewed change) or the gate now fails. An arm present on one side only is added
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
-from arm_kinematics_gate.model.diff import Change, angle_unit_hint, diff_specs
+from arm_kinematics_gate.model.diff import Change, angle_unit_hint, diff_specs, format_diff
 from arm_kinematics_gate.model.effect import TcpEffect, tcp_effect
 from arm_kinematics_gate.model.types import KinematicSpec
 
@@ -41,13 +41,12 @@ class Review:
     @property
     def detail(self) -> str:
         """What became of the spec, after its name."""
-        if self.gate_passes:
-            if self.regenerated:
-                return "was regenerated with the change (the gate passes)"
-            return "has these kinematics already (the gate passes)"
-        if self.regenerated:
-            return "was regenerated but does not match the MJCF (the gate fails)"
-        return "was not regenerated with the change (the gate fails)"
+        return {
+            (True, True): "was regenerated with the change (the gate passes)",
+            (True, False): "has these kinematics already (the gate passes)",
+            (False, True): "was regenerated but does not match the MJCF (the gate fails)",
+            (False, False): "was not regenerated with the change (the gate fails)",
+        }[self.gate_passes, self.regenerated]
 
     def __str__(self) -> str:
         return f"{self.verdict}: {self.spec} {self.detail}"
@@ -90,6 +89,14 @@ class ArmDiff:
         """Whether anything kinematic changed: a change, or the arm appearing or going."""
         return bool(self.changes) or self.presence != "kept"
 
+    def details(self, indent: str = "") -> str:
+        """The changes, the hint, the TCP effect, the plot and the review, a line each."""
+        plot = self.plot and f"TCP effect plot: {self.plot}"
+        lines = [format_diff(self.changes), self.hint, str(self.effect), plot]
+        if self.review is not None:
+            lines.append(str(self.review))
+        return "".join(f"{indent}{line}\n" for text in lines if text for line in text.splitlines())
+
 
 @dataclass(frozen=True)
 class Side:
@@ -119,18 +126,12 @@ def compare_arm(name: str, old: Side | None, new: Side | None) -> ArmDiff:
     if new.reviewed is not None:
         passes = not diff_specs(new.reviewed, new.spec)
         review = Review(new.reviewed_label, regenerated(old, new), passes)
+    diff = ArmDiff(name, old.label, new.label, review=review)
     if not changes:
-        return ArmDiff(name, old.label, new.label, review=review)
-    return ArmDiff(
-        name,
-        old.label,
-        new.label,
-        changes,
-        tcp_effect(old.spec, new.spec),
-        angle_unit_hint(old.spec, new.spec),
-        review,
-        (old.spec, new.spec),
-    )
+        return diff
+    kinematics = (old.spec, new.spec)
+    effect, hint = tcp_effect(*kinematics), angle_unit_hint(*kinematics)
+    return replace(diff, changes=changes, effect=effect, hint=hint, kinematics=kinematics)
 
 
 def regenerated(old: Side, new: Side) -> bool:

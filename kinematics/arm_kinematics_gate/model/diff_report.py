@@ -13,7 +13,6 @@ from collections.abc import Sequence
 from dataclasses import asdict
 
 from arm_kinematics_gate.model.arm_diff import ArmDiff
-from arm_kinematics_gate.model.diff import format_diff
 from arm_kinematics_gate.model.history import ArmHistory, LogEntry
 
 
@@ -30,16 +29,7 @@ def diff_text(diff: ArmDiff, *, named: bool = False) -> str:
     sides = f"{diff.old} -> {diff.new}"
     if not diff.changes:
         return f"{head}no kinematic change: {sides} (looks and dynamics only, if any)\n"
-    return f"{head}{len(diff.changes)} kinematic change(s) {sides}:\n" + _details(diff)
-
-
-def _details(diff: ArmDiff, indent: str = "") -> str:
-    """The changes, the hint, the TCP effect and the review, one per line."""
-    plot = diff.plot and f"TCP effect plot: {diff.plot}"
-    lines = [format_diff(diff.changes), diff.hint, str(diff.effect), plot]
-    if diff.review is not None:
-        lines.append(str(diff.review))
-    return "".join(f"{indent}{line}\n" for text in lines if text for line in text.splitlines())
+    return f"{head}{len(diff.changes)} kinematic change(s) {sides}:\n" + diff.details()
 
 
 def diff_fields(diff: ArmDiff) -> dict[str, object]:
@@ -141,4 +131,4 @@ def _entry_text(entry: LogEntry) -> str:
         return f"{head}  does not load: {entry.problem}\n"
     if entry.diff.presence != "kept":
         return f"{head}  arm {entry.diff.presence}: {entry.diff.new or entry.diff.old}\n"
-    return head + _details(entry.diff, indent="  ")
+    return head + entry.diff.details("  ")
