@@ -6,6 +6,7 @@ import math
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from arm_kinematics_gate.errors import FileFormatError, listed
@@ -31,6 +32,15 @@ class FieldReader:
     def fail(self, where: str, problem: str) -> FileFormatError:
         """The error for ``problem`` at field ``where`` (raise it)."""
         return self.error(self.source, where, problem)
+
+    def read(self, path: Path) -> str:
+        """The text of the UTF-8 file ``path``."""
+        try:
+            return path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise self.fail("file", "no such file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise self.fail("file", f"cannot read ({exc})") from None
 
     def toml(self, text: str) -> dict[str, Any]:
         """The document ``text`` parsed."""

@@ -3,10 +3,9 @@
 A spec file names the MJCF it was extracted from (``mjcf``, a path relative to the spec file) and
 the end effector, so a spec file alone names an arm: ``[tool.kinematics] specs`` lists spec files
 and nothing else. Values are written in the canonical form of
-:mod:`arm_kinematics_gate.model.canonical` (rounded to 1e-12, unit quaternions with a fixed sign,
-unit axes, no negative zero, the shortest text that reads back to the same float), so the same
-kinematics always give the same text: a reviewer sees ``0.176``, an edit shows as a one-line diff,
-and an equivalent rewrite of the MJCF shows as none. Unknown or misspelt fields are refused, never
+:mod:`arm_kinematics_gate.model.canonical`, so the same kinematics always give the same text: a
+reviewer sees ``0.176``, an edit shows as a one-line diff, and an equivalent rewrite of the MJCF
+shows as none. Unknown or misspelt fields are refused, never
 dropped. The non-kinematic fields a user adds (the URDF twin's,
 :mod:`arm_kinematics_gate.model.twin`) are written after ``end_effector`` in their own canonical
 form, and a spec regenerated over an existing file keeps them (:func:`kept_twin`).
@@ -17,7 +16,7 @@ from __future__ import annotations
 import math
 import os
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -33,6 +32,7 @@ from arm_kinematics_gate.model.twin import (
     UrdfTwin,
     read_twin,
     read_twin_fields,
+    toml_floats,
     toml_str,
 )
 from arm_kinematics_gate.model.types import (
@@ -76,9 +76,8 @@ def spec_to_toml(
 ) -> str:
     """Serialise a spec as canonical TOML text that round-trips exactly.
 
-    The values written are those of :func:`~arm_kinematics_gate.model.canonical.canonical_spec`
-    (``spec_from_toml(spec_to_toml(s)) == canonical_spec(s)`` bit for bit), each with
-    ``repr`` (shortest exact form), so the same kinematics always give the same text.
+    The values written are those of :func:`~arm_kinematics_gate.model.canonical.canonical_spec`:
+    ``spec_from_toml(spec_to_toml(s)) == canonical_spec(s)``, bit for bit.
 
     Args:
         spec: the spec to write.
@@ -101,8 +100,8 @@ def spec_to_toml(
             "[[frame]]",
             f"name = {toml_str(frame.name)}",
             f"kind = {toml_str(frame.kind.value)}",
-            f"translation = {_toml_floats(frame.translation)}",
-            f"rotation = {_toml_floats(frame.rotation)}",
+            f"translation = {toml_floats(frame.translation)}",
+            f"rotation = {toml_floats(frame.rotation)}",
         ]
         for joint in frame.joints:
             lines += [
@@ -110,11 +109,11 @@ def spec_to_toml(
                 "[[frame.joint]]",
                 f"name = {toml_str(joint.name)}",
                 f"type = {toml_str(joint.type.value)}",
-                f"axis = {_toml_floats(joint.axis)}",
-                f"anchor = {_toml_floats(joint.anchor)}",
+                f"axis = {toml_floats(joint.axis)}",
+                f"anchor = {toml_floats(joint.anchor)}",
             ]
             if joint.range is not None:
-                lines.append(f"range = {_toml_floats(joint.range)}")
+                lines.append(f"range = {toml_floats(joint.range)}")
             lines.append(f"reference = {float(joint.reference)!r}")
     return "\n".join(lines) + "\n"
 
@@ -198,15 +197,10 @@ def read_spec_file(path: str | Path) -> SpecFile:
         SpecFormatError: the file is missing, not UTF-8 TOML, or its fields are wrong.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SpecFormatError(p, "file", "no such file") from None
-    except IsADirectoryError:
-        raise SpecFormatError(p, "file", "is a directory, not a spec file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecFormatError(p, "file", f"cannot read ({exc})") from None
-    spec, mjcf, doc = _parse(text, str(p))
+    r = _Reader(str(p), SpecFormatError)
+    if p.is_dir():
+        raise r.fail("file", "is a directory, not a spec file")
+    spec, mjcf, doc = _parse(r.read(p), str(p))
     twin = read_twin(doc, str(p), p.parent)
     return SpecFile(path=p, spec=spec, mjcf=None if mjcf is None else p.parent / mjcf, urdf=twin)
 
@@ -340,8 +334,3 @@ class _Reader(FieldReader):
             range=limits,
             reference=self.number(raw, "reference", where),
         )
-
-
-def _toml_floats(values: Sequence[float]) -> str:
-    # Shortest exact text; canonical_spec has refused non-finite values already.
-    return "[" + ", ".join(repr(float(v)) for v in values) + "]"

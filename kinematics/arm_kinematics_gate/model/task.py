@@ -51,6 +51,7 @@ import numpy as np
 from arm_kinematics_gate.config import spec_stem
 from arm_kinematics_gate.errors import TaskFormatError, listed
 from arm_kinematics_gate.model.fields import FieldReader
+from arm_kinematics_gate.readers.text import is_rotation
 
 FORMAT_VERSION = 1
 TASK_SUFFIX = ".task.toml"
@@ -196,13 +197,7 @@ def load_task(path: str | Path) -> TaskTable:
         TaskFormatError: the file is missing, not UTF-8 TOML, or a field is wrong (named).
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TaskFormatError(p, "file", "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TaskFormatError(p, "file", f"cannot read ({exc})") from None
-    return task_from_toml(text, source=str(p))
+    return task_from_toml(_Reader(str(p), TaskFormatError).read(p), source=str(p))
 
 
 def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
@@ -285,8 +280,7 @@ class _Reader(FieldReader):
         if not (rows and len(rows) == 3 and all(isinstance(r, list) and len(r) == 3 for r in rows)):
             raise self.fail(where, f"expected 3 rows of 3 numbers, got {value!r}")
         matrix = np.array([[self.number(v, where) for v in row] for row in rows])
-        # The same test as an IK target's (R R^T = I to 1e-9, det R = +1).
-        if not (np.allclose(matrix @ matrix.T, np.eye(3), atol=1e-9) and np.linalg.det(matrix) > 0):
+        if not is_rotation(matrix):  # the same test as an IK target's
             raise self.fail(where, "not a proper rotation matrix (R R^T = I, det R = 1)")
         return tuple((float(a), float(b), float(c)) for a, b, c in matrix)
 

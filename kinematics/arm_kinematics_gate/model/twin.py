@@ -27,10 +27,10 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
-from typing import Any
+from typing import Any, cast
 
 from arm_kinematics_gate.errors import SpecFormatError
-from arm_kinematics_gate.model.fields import is_number
+from arm_kinematics_gate.model.fields import FieldReader, is_number
 
 TWIN_KEYS = frozenset(
     {"urdf", "urdf_tip", "urdf_joints", "urdf_base", "urdf_tool", "urdf_tolerance"}
@@ -109,8 +109,7 @@ class TwinFields:
         ):
             if values is not None:
                 lines += [f"# {notes[key]}"] if key in notes else []
-                # + 0.0: no negative zero; repr: the shortest text of the same float.
-                lines.append(f"{key} = [{', '.join(repr(float(v) + 0.0) for v in values)}]")
+                lines.append(f"{key} = {toml_floats(values)}")
         return lines
 
 
@@ -119,6 +118,11 @@ def toml_str(text: str) -> str:
     escaped = text.replace("\\", "\\\\").replace('"', '\\"')
     escaped = "".join(c if c.isprintable() else _toml_escape(c) for c in escaped)
     return f'"{escaped}"'
+
+
+def toml_floats(values: Sequence[float]) -> str:
+    """A TOML array of floats: each the shortest text of the same float, never ``-0.0``."""
+    return "[" + ", ".join(repr(float(v) + 0.0) for v in values) + "]"
 
 
 def toml_key(key: str) -> str:
@@ -152,59 +156,47 @@ def read_twin(doc: Mapping[str, Any], source: str, folder: Path) -> UrdfTwin | N
     Raises:
         SpecFormatError: a field is malformed, or ``urdf`` and ``urdf_tip`` come apart.
     """
-    present = TWIN_KEYS & set(doc)
-    if not present:
+    if not TWIN_KEYS & set(doc):
         return None
+    r = FieldReader(source, SpecFormatError)
     for key in ("urdf", "urdf_tip"):
         value = doc.get(key)
         if not (isinstance(value, str) and value.strip()):
-            raise SpecFormatError(
-                source,
-                key,
-                f"the URDF twin needs urdf and urdf_tip as non-empty strings, got {value!r}",
-            )
+            problem = "the URDF twin needs urdf and urdf_tip as non-empty strings"
+            raise r.fail(key, f"{problem}, got {value!r}")
     joints = doc.get("urdf_joints", {})
     if not (isinstance(joints, Mapping) and all(isinstance(v, str) and v for v in joints.values())):
-        raise SpecFormatError(
-            source, "urdf_joints", f'expected a table of MJCF joint = "URDF joint", got {joints!r}'
+        raise r.fail(
+            "urdf_joints", f'expected a table of MJCF joint = "URDF joint", got {joints!r}'
         )
+    origin = "six finite numbers x y z roll pitch yaw"
+    tolerance = "two positive numbers [metres, radians]"
     return UrdfTwin(
         urdf=folder / doc["urdf"],
         tip=doc["urdf_tip"],
         joints=tuple((str(k), str(v)) for k, v in joints.items()),
-        base=_origin(doc, "urdf_base", source),
-        tool=_origin(doc, "urdf_tool", source),
-        tolerance=_tolerance(doc, source),
+        base=cast("Origin | None", _floats(r, doc, "urdf_base", 6, origin)),
+        tool=cast("Origin | None", _floats(r, doc, "urdf_tool", 6, origin)),
+        tolerance=cast(
+            "tuple[float, float] | None",
+            _floats(r, doc, "urdf_tolerance", 2, tolerance, positive=True),
+        ),
     )
 
 
-def _numbers(doc: Mapping[str, Any], key: str, size: int) -> list[float] | None:
-    """The field's ``size`` finite numbers, or None when it is not that."""
-    values = doc[key]
-    numbers = isinstance(values, list) and len(values) == size and all(map(is_number, values))
-    return [float(v) for v in values] if numbers else None
-
-
-def _origin(doc: Mapping[str, Any], key: str, source: str) -> Origin | None:
+def _floats(
+    r: FieldReader,
+    doc: Mapping[str, Any],
+    key: str,
+    size: int,
+    expected: str,
+    positive: bool = False,
+) -> tuple[float, ...] | None:
+    """The field's ``size`` finite (and if asked, positive) numbers, or None when it is absent."""
     if key not in doc:
         return None
-    values = _numbers(doc, key, 6)
-    if values is None:
-        raise SpecFormatError(
-            source, key, f"expected six finite numbers x y z roll pitch yaw, got {doc[key]!r}"
-        )
-    x, y, z, roll, pitch, yaw = values
-    return (x, y, z, roll, pitch, yaw)
-
-
-def _tolerance(doc: Mapping[str, Any], source: str) -> tuple[float, float] | None:
-    if "urdf_tolerance" not in doc:
-        return None
-    values = _numbers(doc, "urdf_tolerance", 2)
-    if values is None or min(values) <= 0:
-        raise SpecFormatError(
-            source,
-            "urdf_tolerance",
-            f"expected two positive numbers [metres, radians], got {doc['urdf_tolerance']!r}",
-        )
-    return (values[0], values[1])
+    values = doc[key]
+    numbers = isinstance(values, list) and len(values) == size and all(map(is_number, values))
+    if not numbers or (positive and min(values) <= 0):
+        raise r.fail(key, f"expected {expected}, got {values!r}")
+    return tuple(float(v) for v in values)
