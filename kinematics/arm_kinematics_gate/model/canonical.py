@@ -36,7 +36,7 @@ import dataclasses
 import math
 from collections.abc import Iterable
 
-from arm_kinematics_gate.model.types import Frame, Joint, KinematicSpec, Quat, Vec3, quat, vec3
+from arm_kinematics_gate.model.types import Frame, KinematicSpec, Quat, Vec3, quat, vec3
 
 # Decimal places every spec value is rounded to: a 1e-12 grid (see the module docstring).
 DECIMALS = 12
@@ -108,24 +108,22 @@ def canonical_vec3(values: Iterable[float]) -> Vec3:
     return vec3(rounded(v) for v in values)
 
 
-def canonical_joint(joint: Joint) -> Joint:
-    """A joint with its axis, anchor, range and reference in canonical form."""
-    return dataclasses.replace(
-        joint,
-        axis=canonical_axis(joint.axis),
-        anchor=canonical_vec3(joint.anchor),
-        range=None if joint.range is None else (rounded(joint.range[0]), rounded(joint.range[1])),
-        reference=rounded(joint.reference),
-    )
-
-
 def canonical_frame(frame: Frame) -> Frame:
-    """A frame with its pose and joints in canonical form."""
+    """A frame with its pose and its joints' axes, anchors, ranges and references canonical."""
     return dataclasses.replace(
         frame,
         translation=canonical_vec3(frame.translation),
         rotation=canonical_quat(frame.rotation),
-        joints=tuple(canonical_joint(j) for j in frame.joints),
+        joints=tuple(
+            dataclasses.replace(
+                j,
+                axis=canonical_axis(j.axis),
+                anchor=canonical_vec3(j.anchor),
+                range=None if j.range is None else (rounded(j.range[0]), rounded(j.range[1])),
+                reference=rounded(j.reference),
+            )
+            for j in frame.joints
+        ),
     )
 
 
