@@ -45,19 +45,15 @@ class Tolerances:
 
 
 # The smallest kinematic edits the gate is proven to catch (tests/test_gate_metamorphic.py
-# generates edits from these up on seven arms and checks that every one fails the gate, naming
-# its element and quantity, while equivalent rewrites pass). Derivation, with the default
-# Tolerances (1e-9 m and rad):
-# - Equivalent rewrites of an MJCF (another rotation form, degrees, a scaled axis) move the
-#   compiled values by round-off only (9.2e-16 at most, measured on seven arms): a millionth of
-#   the tolerance, so no false alarm.
-# - MuJoCo's XML writer, as it saves a model by default (savecompiled="true"), keeps 6
-#   significant digits: a value below 1 in magnitude (offsets in metres, quaternion and axis
-#   components, most ranges in radians) is saved to a step of 1e-6, so 1e-6 is the smallest
-#   edit such a file holds, and a smaller one can be lost (or made) by saving it again.
-# - 1e-6 is 1000 times the tolerance: a 1e-6 edit stays above it after any round-off.
-# Edits between the tolerance and 1e-6 written at full precision are caught as well; an edit
-# at or below the tolerance is, by design, no change.
+# generates edits from these up on seven arms: each fails the gate, naming its element and
+# quantity, while equivalent rewrites pass). With the default Tolerances (1e-9 m and rad):
+# equivalent rewrites of an MJCF (another rotation form, degrees, a scaled axis) move compiled
+# values by round-off only (9.2e-16 at most on seven arms), a millionth of the tolerance; MuJoCo's
+# XML writer (savecompiled="true" by default) keeps 6 significant digits, so a value below 1 in
+# magnitude (offsets, quaternion and axis components, most ranges) is saved to a step of 1e-6,
+# the smallest edit such a file holds (a smaller one can be lost or made by saving again); and
+# 1e-6 is 1000 times the tolerance, above it after any round-off. Edits between the tolerance
+# and 1e-6 written at full precision are caught as well; one at or below it is no change.
 EDIT_THRESHOLD_M = 1e-6
 EDIT_THRESHOLD_RAD = 1e-6
 
