@@ -3,38 +3,10 @@
 The table sits beside the reviewed spec, ``<arm>.task.toml`` next to ``<arm>.kinematics.toml``,
 and is written by hand (the spec is generated; regenerating it never touches the task). Every
 arm gets the task checks for its own table; an arm without one still gets the jump-limit
-property in a region chosen from its own conditioning. Example::
-
-    format = 1
-
-    [tolerance]            # optional; these are the defaults
-    position = 1e-6        # [m] every solver must reach every target to this
-    orientation = 1e-6     # [rad] pose targets
-
-    [[target]]
-    name = "pick"
-    position = [-0.18, -0.30, 0.02]                                  # [m], world frame
-    rotation = [[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]  # optional: pose target
-
-    [[grid]]               # a named set of position targets: every x, y, z combination
-    name = "accuracy"
-    x = [-0.35, -0.25, -0.15]
-    y = [-0.2, 0.0, 0.2]
-    z = [0.08, 0.18]
-    tolerance = 1e-3       # optional; default [tolerance] position
-
-    [[path]]               # a straight path the wrist must follow without jumping
-    name = "chapter"
-    start = [-0.18, 0.30, 0.04]
-    end = [-0.18, 0.12, 0.04]
-    spacing = 0.005        # optional [m]; default 0.005
-    max_step_deg = 2.0     # optional; largest joint-motion norm per step [deg], default 2.0
-
-    [[region]]             # a box for random straight segments, same bound
-    name = "table"
-    lower = [-0.45, -0.20, 0.02]
-    upper = [-0.30, 0.20, 0.20]
-
+property in a region chosen from its own conditioning. The file form, with an example, is in
+``docs/task-table.md``: ``format = 1``, an optional ``[tolerance]`` table (``position`` [m],
+``orientation`` [rad]), then ``[[target]]``, ``[[grid]]``, ``[[path]]`` and ``[[region]]``
+tables, each holding the fields of its dataclass here (optional ones have the defaults below).
 Unknown or misspelt fields are refused, never dropped.
 """
 
@@ -141,7 +113,7 @@ class TaskRegion:
 
 @dataclass(frozen=True)
 class TaskTable:
-    """An arm's task table (see the module docstring for the file form).
+    """An arm's task table (``docs/task-table.md`` has the file form).
 
     Attributes:
         source: the file it was read from.
