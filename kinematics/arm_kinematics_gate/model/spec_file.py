@@ -200,7 +200,7 @@ def read_spec_file(path: str | Path) -> SpecFile:
     r = _Reader(str(p), SpecFormatError)
     if p.is_dir():
         raise r.fail("file", "is a directory, not a spec file")
-    spec, mjcf, doc = _parse(r.read(p), str(p))
+    spec, mjcf, doc = _parse(r, r.read(p))
     twin = read_twin(doc, str(p), p.parent)
     return SpecFile(path=p, spec=spec, mjcf=None if mjcf is None else p.parent / mjcf, urdf=twin)
 
@@ -220,26 +220,23 @@ def spec_from_toml(text: str, *, source: str = "<string>") -> KinematicSpec:
     Raises:
         SpecFormatError: naming the field at fault.
     """
-    return _parse(text, source)[0]
+    return _parse(_Reader(source, SpecFormatError), text)[0]
 
 
-def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None, dict[str, Any]]:
+def _parse(r: _Reader, text: str) -> tuple[KinematicSpec, str | None, dict[str, Any]]:
     """The spec in ``text``, the MJCF path it names (relative to the file) if any, the document."""
-    r = _Reader(source, SpecFormatError)
     doc = r.toml(text)
     r.known(doc, _TOP_KEYS, "top level")
     version = r.get(doc, "format", int, "top level")
     if version != FORMAT_VERSION:
-        raise SpecFormatError(
-            source, "format", f"version {version} unknown; this program reads {FORMAT_VERSION}"
-        )
+        raise r.fail("format", f"version {version} unknown; this program reads {FORMAT_VERSION}")
     mjcf = r.get(doc, "mjcf", str, "top level") if "mjcf" in doc else None
     if mjcf is not None and not mjcf.strip():
-        raise SpecFormatError(source, "mjcf", "empty path")
+        raise r.fail("mjcf", "empty path")
     raw_frames = r.get(doc, "frame", list, "top level")
     frames = tuple(r.frame(raw, i) for i, raw in enumerate(raw_frames))
     if not frames:
-        raise SpecFormatError(source, "frame", "no frames")
+        raise r.fail("frame", "no frames")
     try:
         spec = KinematicSpec(
             model=r.get(doc, "model", str, "top level"),
@@ -247,7 +244,7 @@ def _parse(text: str, source: str) -> tuple[KinematicSpec, str | None, dict[str,
             frames=frames,
         )
     except SpecFormatError as exc:
-        raise SpecFormatError(source, exc.where, exc.problem) from None
+        raise r.fail(exc.where, exc.problem) from None
     return spec, mjcf, doc
 
 

@@ -183,9 +183,7 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
     r.known(doc, {"format", "tolerance", "target", "grid", "path", "region"}, "top level")
     version = doc.get("format")
     if version != FORMAT_VERSION or isinstance(version, bool):
-        raise TaskFormatError(
-            source, "format", f"expected format = {FORMAT_VERSION}, got {version!r}"
-        )
+        raise r.fail("format", f"expected format = {FORMAT_VERSION}, got {version!r}")
     tol = doc.get("tolerance", {})
     r.known(tol, {"position", "orientation"}, "tolerance")
     position_tol = r.positive(tol, "position", "tolerance", DEFAULT_POSITION_TOLERANCE)
@@ -198,7 +196,7 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
         names = [item.name for item in items]
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
-            raise TaskFormatError(source, kind, f"name {twice[0]!r} is used twice")
+            raise r.fail(kind, f"name {twice[0]!r} is used twice")
     return TaskTable(source, position_tol, orientation_tol, targets, grids, paths, regions)
 
 
