@@ -235,7 +235,7 @@ def kinematic_log(
 def _walk(
     name: str, steps: Sequence[tuple[Commit, Side | str | None, Side | str | None]], rev_range: str
 ) -> ArmHistory:
-    """One arm through the commits: each with the arm at its parent and after it (see sides)."""
+    """One arm's history: each step a commit, the arm at its parent and after it (as ``sides``)."""
     entries: list[LogEntry] = []
     quiet: list[tuple[Commit, Side, Side]] = []  # no kinematic change
     loaded: dict[str | None, Side | None] = {}  # the arm as it last loaded, by commit
