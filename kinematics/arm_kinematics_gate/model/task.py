@@ -209,12 +209,6 @@ class _Reader(FieldReader):
             raise self.fail(key, f"expected [[{key}]] tables")
         return raw
 
-    def name(self, raw: Any, where: str) -> str:
-        value = raw.get("name") if isinstance(raw, Mapping) else None
-        if not (isinstance(value, str) and value.strip()):
-            raise self.fail(where, "missing or empty 'name'")
-        return value
-
     def number(self, value: Any, where: str) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(where, f"expected a number, got {value!r}")
@@ -256,7 +250,9 @@ class _Reader(FieldReader):
 
     def entry(self, raw: Any, kind: str, index: int, keys: set[str]) -> tuple[str, str]:
         """An entry's name and where it is (``kind[index] 'name'``), its fields checked."""
-        name = self.name(raw, f"{kind}[{index}]")
+        name = raw.get("name") if isinstance(raw, Mapping) else None
+        if not (isinstance(name, str) and name.strip()):
+            raise self.fail(f"{kind}[{index}]", "missing or empty 'name'")
         where = f"{kind}[{index}] {name!r}"
         self.known(raw, {"name", *keys}, where)
         return name, where
