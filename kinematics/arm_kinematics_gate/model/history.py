@@ -143,8 +143,11 @@ def diff_revision(
     with Snapshot(repo) as snapshot:
         tree = snapshot.checkout(commit, rev)
         with snapshot.naming():
-            if pyproject is not None:
-                arms += _removed_arms(arms, tree / repo.relative(pyproject), tree)
+            if pyproject is not None:  # the arms only the revision lists: removed since
+                specs = {arm.config.spec for arm in arms}
+                listed = read_pyproject(tree / repo.relative(pyproject))
+                moved = (_moved(c, lambda p: p.relative_to(tree)) for c in listed)
+                arms += [TrackedArm(c) for c in moved if c.spec not in specs]
             diffs = tuple(
                 compare_arm(
                     arm.config.name,
@@ -154,13 +157,6 @@ def diff_revision(
                 for arm in arms
             )
     return RevisionDiff(rev, commit, diffs)
-
-
-def _removed_arms(kept: list[TrackedArm], pyproject: Path, tree: Path) -> list[TrackedArm]:
-    """The arms the tree's ``pyproject.toml`` lists that are not among ``kept``."""
-    specs = {arm.config.spec for arm in kept}
-    listed = (_moved(c, lambda p: p.relative_to(tree)) for c in read_pyproject(pyproject))
-    return [TrackedArm(c) for c in listed if c.spec not in specs]
 
 
 @dataclass(frozen=True)
