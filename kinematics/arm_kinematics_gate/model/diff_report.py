@@ -88,9 +88,9 @@ def _arm_markdown(diff: ArmDiff) -> list[str]:
     ]
     for c in diff.changes:
         size = "" if c.size is None else f"{c.size:.3g} {c.unit}"
-        lines.append(
-            "| " + " | ".join(map(_cell, (c.where, c.quantity, f"{c.old} -> {c.new}", size))) + " |"
-        )
+        cells = (c.where, c.quantity, f"{c.old} -> {c.new}", size)
+        # A | in a cell would end it.
+        lines.append("| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |")
     if diff.hint:
         lines += ["", diff.hint]
     if diff.effect is not None:
@@ -103,11 +103,6 @@ def _arm_markdown(diff: ArmDiff) -> list[str]:
     if review is not None:
         lines += ["", f"**{review.verdict.capitalize()}**: `{review.spec}` {review.detail}."]
     return lines
-
-
-def _cell(text: str) -> str:
-    """A table cell's text: a ``|`` in it would end the cell."""
-    return text.replace("|", "\\|")
 
 
 def history_text(history: ArmHistory) -> str:
