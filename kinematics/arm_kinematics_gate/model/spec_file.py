@@ -31,7 +31,6 @@ from arm_kinematics_gate.model.twin import (
     TwinFields,
     UrdfTwin,
     read_twin,
-    read_twin_fields,
     toml_floats,
     toml_str,
 )
@@ -186,8 +185,8 @@ def kept_twin(existing: str | Path) -> TwinFields | None:
             "file",
             f"cannot read the fields to keep from it ({exc}); fix it, or delete it to start anew",
         ) from None
-    fields = read_twin_fields(doc, str(old), old.parent)
-    return None if fields is None else fields.normalised()
+    twin = read_twin(doc, str(old), old.parent)
+    return None if twin is None else TwinFields(str(doc["urdf"]), twin).normalised()
 
 
 def read_spec_file(path: str | Path) -> SpecFile:

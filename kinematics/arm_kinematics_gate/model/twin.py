@@ -135,16 +135,6 @@ def _toml_escape(char: str) -> str:
     return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
 
 
-def read_twin_fields(doc: Mapping[str, Any], source: str, folder: Path) -> TwinFields | None:
-    """The twin fields of a spec document with the ``urdf`` text as written, or None.
-
-    Raises:
-        SpecFormatError: see :func:`read_twin`.
-    """
-    twin = read_twin(doc, source, folder)
-    return None if twin is None else TwinFields(str(doc["urdf"]), twin)
-
-
 def read_twin(doc: Mapping[str, Any], source: str, folder: Path) -> UrdfTwin | None:
     """The twin named by a spec document's top-level fields, or None when it names none.
 
