@@ -3,38 +3,10 @@
 The table sits beside the reviewed spec, ``<arm>.task.toml`` next to ``<arm>.kinematics.toml``,
 and is written by hand (the spec is generated; regenerating it never touches the task). Every
 arm gets the task checks for its own table; an arm without one still gets the jump-limit
-property in a region chosen from its own conditioning. Example::
-
-    format = 1
-
-    [tolerance]            # optional; these are the defaults
-    position = 1e-6        # [m] every solver must reach every target to this
-    orientation = 1e-6     # [rad] pose targets
-
-    [[target]]
-    name = "pick"
-    position = [-0.18, -0.30, 0.02]                                  # [m], world frame
-    rotation = [[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]  # optional: pose target
-
-    [[grid]]               # a named set of position targets: every x, y, z combination
-    name = "accuracy"
-    x = [-0.35, -0.25, -0.15]
-    y = [-0.2, 0.0, 0.2]
-    z = [0.08, 0.18]
-    tolerance = 1e-3       # optional; default [tolerance] position
-
-    [[path]]               # a straight path the wrist must follow without jumping
-    name = "chapter"
-    start = [-0.18, 0.30, 0.04]
-    end = [-0.18, 0.12, 0.04]
-    spacing = 0.005        # optional [m]; default 0.005
-    max_step_deg = 2.0     # optional; largest joint-motion norm per step [deg], default 2.0
-
-    [[region]]             # a box for random straight segments, same bound
-    name = "table"
-    lower = [-0.45, -0.20, 0.02]
-    upper = [-0.30, 0.20, 0.20]
-
+property in a region chosen from its own conditioning. The file form, with an example, is in
+``docs/task-table.md``: ``format = 1``, an optional ``[tolerance]`` table (``position`` [m],
+``orientation`` [rad]), then ``[[target]]``, ``[[grid]]``, ``[[path]]`` and ``[[region]]``
+tables, each holding the fields of its dataclass here (optional ones have the defaults below).
 Unknown or misspelt fields are refused, never dropped.
 """
 
@@ -51,6 +23,7 @@ import numpy as np
 from arm_kinematics_gate.config import spec_stem
 from arm_kinematics_gate.errors import TaskFormatError, listed
 from arm_kinematics_gate.model.fields import FieldReader
+from arm_kinematics_gate.readers.text import is_rotation
 
 FORMAT_VERSION = 1
 TASK_SUFFIX = ".task.toml"
@@ -140,7 +113,7 @@ class TaskRegion:
 
 @dataclass(frozen=True)
 class TaskTable:
-    """An arm's task table (see the module docstring for the file form).
+    """An arm's task table (``docs/task-table.md`` has the file form).
 
     Attributes:
         source: the file it was read from.
@@ -196,13 +169,7 @@ def load_task(path: str | Path) -> TaskTable:
         TaskFormatError: the file is missing, not UTF-8 TOML, or a field is wrong (named).
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TaskFormatError(p, "file", "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TaskFormatError(p, "file", f"cannot read ({exc})") from None
-    return task_from_toml(text, source=str(p))
+    return task_from_toml(_Reader(str(p), TaskFormatError).read(p), source=str(p))
 
 
 def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
@@ -216,9 +183,7 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
     r.known(doc, {"format", "tolerance", "target", "grid", "path", "region"}, "top level")
     version = doc.get("format")
     if version != FORMAT_VERSION or isinstance(version, bool):
-        raise TaskFormatError(
-            source, "format", f"expected format = {FORMAT_VERSION}, got {version!r}"
-        )
+        raise r.fail("format", f"expected format = {FORMAT_VERSION}, got {version!r}")
     tol = doc.get("tolerance", {})
     r.known(tol, {"position", "orientation"}, "tolerance")
     position_tol = r.positive(tol, "position", "tolerance", DEFAULT_POSITION_TOLERANCE)
@@ -231,7 +196,7 @@ def task_from_toml(text: str, *, source: str = "<string>") -> TaskTable:
         names = [item.name for item in items]
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
-            raise TaskFormatError(source, kind, f"name {twice[0]!r} is used twice")
+            raise r.fail(kind, f"name {twice[0]!r} is used twice")
     return TaskTable(source, position_tol, orientation_tol, targets, grids, paths, regions)
 
 
@@ -243,12 +208,6 @@ class _Reader(FieldReader):
         if not isinstance(raw, list):
             raise self.fail(key, f"expected [[{key}]] tables")
         return raw
-
-    def name(self, raw: Any, where: str) -> str:
-        value = raw.get("name") if isinstance(raw, Mapping) else None
-        if not (isinstance(value, str) and value.strip()):
-            raise self.fail(where, "missing or empty 'name'")
-        return value
 
     def number(self, value: Any, where: str) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
@@ -285,14 +244,15 @@ class _Reader(FieldReader):
         if not (rows and len(rows) == 3 and all(isinstance(r, list) and len(r) == 3 for r in rows)):
             raise self.fail(where, f"expected 3 rows of 3 numbers, got {value!r}")
         matrix = np.array([[self.number(v, where) for v in row] for row in rows])
-        # The same test as an IK target's (R R^T = I to 1e-9, det R = +1).
-        if not (np.allclose(matrix @ matrix.T, np.eye(3), atol=1e-9) and np.linalg.det(matrix) > 0):
+        if not is_rotation(matrix):  # the same test as an IK target's
             raise self.fail(where, "not a proper rotation matrix (R R^T = I, det R = 1)")
         return tuple((float(a), float(b), float(c)) for a, b, c in matrix)
 
     def entry(self, raw: Any, kind: str, index: int, keys: set[str]) -> tuple[str, str]:
         """An entry's name and where it is (``kind[index] 'name'``), its fields checked."""
-        name = self.name(raw, f"{kind}[{index}]")
+        name = raw.get("name") if isinstance(raw, Mapping) else None
+        if not (isinstance(name, str) and name.strip()):
+            raise self.fail(f"{kind}[{index}]", "missing or empty 'name'")
         where = f"{kind}[{index}] {name!r}"
         self.known(raw, {"name", *keys}, where)
         return name, where
