@@ -49,7 +49,6 @@ from arm_kinematics_gate.readers.limits import (
     authored_spec,
     eulerseq,
     explain_by_rewriting,
-    framed,
     moving_axes_euler,
     quat_matrix,
 )
@@ -169,7 +168,7 @@ def ikpy_limitations(arm: Arm) -> list[Limitation]:
             continue
         names = [j.name for j in frame.joints] or [frame.name]
         if any(name not in links for name in names):
-            if framed(spec, "body", frame.name):
+            if spec.body(frame.name).frame is not None:
                 out.append(_frame_limitation(arm, frame))
             break  # ikpy reads nothing past a body it lost
         out += _rotation(arm, spec, frame, links[names[0]])

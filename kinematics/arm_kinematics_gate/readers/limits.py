@@ -4,16 +4,13 @@ A reader that misreads (or cannot read) a valid MJCF is the reader's fault, not 
 gate says so (an xfail with the explanation), never errors and never passes in silence. Each
 :class:`Limitation` names the element, the MJCF rule the reader breaks, and what it reads
 instead. It is proven, not assumed (:func:`explain_by_rewriting`): the elements are rewritten
-through MuJoCo's ``MjSpec`` into a form the reader reads right (an equivalent MJCF, checked by
-extracting its chain: equal to the original's to round-off), the reader reads that file, and
-the disagreement counts as explained only if the reader then agrees with MuJoCo. Whatever the
-rewrite does not cure stays a disagreement, and the check fails on it.
+(:class:`Fix`) into an equivalent MJCF (its chain equal to the original's to round-off) that the
+reader reads right, and the disagreement counts as explained only if the reader then agrees with
+MuJoCo; whatever the rewrite does not cure stays a disagreement, and the check fails on it.
 
-The rewrites (:class:`Fix`) are MjSpec edits saved by MuJoCo's own XML writer at full precision
-(``savecompiled="false"``), except taking an element out of a ``<frame>``, which MjSpec cannot
-express: its pose is composed with the frame's through MjSpec, the writer saves it, and only
-then is the element moved out of the ``<frame>`` element in the written text; MuJoCo compiles
-the result, and the chain comparison refuses it unless it is the same arm.
+The rewrites are MjSpec edits saved by MuJoCo's own XML writer at full precision
+(``savecompiled="false"``). MjSpec cannot take an element out of a ``<frame>``: its pose is
+composed with the frame's through MjSpec, and the element is moved in the written text.
 """
 
 from __future__ import annotations
@@ -329,11 +326,9 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
         compile, or its chain differs from the original's by more than round-off).
     """
     spec = authored_spec(arm.mjcf)
-    unframe: list[tuple[str, str]] = []
     for item in found:
         if item.fix is Fix.UNFRAME:
             _compose_frames(spec, element(spec, item.kind, item.name))
-            unframe.append((item.kind, item.name))
         elif item.fix is Fix.EXPLICIT_JOINT:
             _explicit_joint(spec, arm, item.name)
         elif item.fix is Fix.UNIT_AXIS:
@@ -350,11 +345,10 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
         elif item.fix is Fix.CLASS_REF:
             spec.find_default(item.name).joint.ref = 0.0
     text = spec.to_xml()
-    if unframe:
-        text = _out_of_frames(text, unframe)
-    for item in found:
-        if item.fix is Fix.FIRST_BODY:
-            text = _first_in_world(text, item.name)
+    unframe = [(f.kind, f.name) for f in found if f.fix is Fix.UNFRAME]
+    first = [f.name for f in found if f.fix is Fix.FIRST_BODY]
+    if unframe or first:
+        text = _moved(text, unframe, first)
     path = folder / f"rewritten-{len(list(folder.iterdir()))}-{Path(arm.mjcf).name}"
     path.write_text(text, encoding="utf-8")
     try:
@@ -402,35 +396,30 @@ def _compose_frames(spec: mujoco.MjSpec, item: Any) -> None:
     item.alt.type = _QUAT
 
 
-def _out_of_frames(text: str, moved: Sequence[tuple[str, str]]) -> str:
-    """MuJoCo's written text with each element moved out of its ``<frame>`` elements.
+def _moved(text: str, unframe: Sequence[tuple[str, str]], first: Sequence[str]) -> str:
+    """MuJoCo's written text with elements out of their ``<frame>``s and bodies first in the world.
 
-    The element goes to its enclosing body, just before its outermost frame; siblings stay
-    in the frame. Its pose was composed beforehand (:func:`_compose_frames`).
+    An element of ``unframe`` goes to its enclosing body, just before its outermost frame
+    (siblings stay in the frame; its pose was composed beforehand, :func:`_compose_frames`); a
+    body of ``first`` goes before every other body of ``<worldbody>``.
     """
     root = ET.fromstring(text)
     parents = {child: parent for parent in root.iter() for child in parent}
-    for tag, name in moved:
+    for tag, name in unframe:
         node = next(e for e in root.iter(tag) if e.get("name") == name)
-        frame = parents[node]
-        outer = frame
+        frame = outer = parents[node]
         while parents[outer].tag == "frame":
             outer = parents[outer]
         body = parents[outer]
         frame.remove(node)
         body.insert(list(body).index(outer), node)
         parents[node] = body
-    return ET.tostring(root, encoding="unicode")
-
-
-def _first_in_world(text: str, name: str) -> str:
-    """MuJoCo's written text with body ``name`` moved before every other body of <worldbody>."""
-    root = ET.fromstring(text)
-    world = root.find("worldbody")
-    assert world is not None  # MuJoCo's writer always writes one
-    body = next(b for b in world.findall("body") if b.get("name") == name)
-    world.remove(body)
-    world.insert(next(i for i, e in enumerate(world) if e.tag == "body"), body)
+    for name in first:
+        world = root.find("worldbody")
+        assert world is not None  # MuJoCo's writer always writes one
+        body = next(b for b in world.findall("body") if b.get("name") == name)
+        world.remove(body)
+        world.insert(next(i for i, e in enumerate(world) if e.tag == "body"), body)
     return ET.tostring(root, encoding="unicode")
 
 
@@ -441,31 +430,17 @@ def _explicit_joint(spec: mujoco.MjSpec, arm: Arm, name: str) -> None:
     joint's own, so nothing else it inherits changes) holding other values makes it write
     them all. ``limited="auto"`` on a joint MuJoCo limits becomes ``limited="true"``.
     """
+    limited = (mujoco.mjtLimited.mjLIMITED_FALSE, mujoco.mjtLimited.mjLIMITED_TRUE)
     joint = spec.joint(name)
-    model_joint = arm.model.joint(name)
     if joint.limited == mujoco.mjtLimited.mjLIMITED_AUTO:
-        limited = bool(model_joint.limited[0])
-        joint.limited = (
-            mujoco.mjtLimited.mjLIMITED_TRUE if limited else mujoco.mjtLimited.mjLIMITED_FALSE
-        )
+        joint.limited = limited[bool(arm.model.joint(name).limited[0])]
     count = 0
     while spec.find_default(cls_name := f"explicit{count}_{name}") is not None:
         count += 1
     cls = spec.add_default(cls_name, joint.classname)
-    axis = np.asarray(joint.axis, dtype=float)
-    cls.joint.axis = -axis
+    cls.joint.axis = -np.asarray(joint.axis, dtype=float)
     cls.joint.range = np.asarray(joint.range, dtype=float) + 1.0
-    cls.joint.limited = (
-        mujoco.mjtLimited.mjLIMITED_FALSE
-        if joint.limited == mujoco.mjtLimited.mjLIMITED_TRUE
-        else mujoco.mjtLimited.mjLIMITED_TRUE
-    )
+    cls.joint.limited = limited[joint.limited != limited[1]]
     cls.joint.type = _SLIDE if joint.type == _HINGE else _HINGE
     cls.joint.pos = np.asarray(joint.pos, dtype=float) + 1.0
     joint.classname = cls
-
-
-def framed(spec: mujoco.MjSpec, kind: str, name: str) -> bool:
-    """Whether the body or site sits inside a ``<frame>``."""
-    item = element(spec, kind, name)
-    return item is not None and item.frame is not None

@@ -2,31 +2,27 @@
 
 pinocchio (``buildModelFromMJCF`` / ``buildModelFromUrdf``) is the control community's
 rigid-body library; its parsers are independent of MuJoCo's compiler and of ikpy. Joints are
-matched by name; each joint's axis comes from its motion subspace (the joint's own column of
-its local Jacobian), its anchor is the joint frame's origin, and body, site and link frames are
-pinocchio's frames of those names.
+matched by name; a joint's axis is its motion subspace (its column of its local Jacobian), its
+anchor the joint frame's origin; body, site and link frames are pinocchio's of those names.
 
-Known gaps this oracle exposes (pinocchio 4.1; found by :func:`pinocchio_limitations` and
-proven by :mod:`arm_kinematics_gate.readers.limits`):
+Known gaps this oracle exposes (pinocchio 4.1; found by :func:`pinocchio_limitations`, where a
+class is declared and which body comes first from the file's element structure, never a value
+of it, and proven by :mod:`arm_kinematics_gate.readers.limits`):
 
-- a jointless body directly under ``<worldbody>`` is placed at the universe origin, its
-  ``pos`` and ``quat`` dropped, so an arm whose root body is offset or turned (Menagerie's
-  UR5e: ``quat="0 0 0 -1"``, pi about z) is read shifted or turned as a whole;
+- a jointless body directly under ``<worldbody>`` is placed at the origin, its ``pos`` and
+  ``quat`` dropped: an arm whose root body is offset or turned (Menagerie's UR5e:
+  ``quat="0 0 0 -1"``) is read shifted or turned as a whole;
 - the children of a ``<frame>`` are dropped (the parse then fails, or lacks those bodies);
 - every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
 - an ``axisangle`` axis is used as written, not normalised: the matrix is no rotation;
-- a ``zaxis`` near -z (a half turn) is converted with a loss of precision: its matrix is no
-  rotation (det 0.99999 for an axis 7.3e-6 rad from -z);
-- a joint's range is shifted by its default class's ``ref`` (MJCF: a range bounds qpos
-  itself, and the joint's own ``ref`` overrides its class's), converted from degrees by the
-  class's joint type, not the joint's;
+- a ``zaxis`` near -z loses precision: its matrix is no rotation (det 0.99999 for an axis
+  7.3e-6 rad from -z);
+- a joint's range is shifted by its default class's ``ref`` (MJCF: a range bounds qpos itself),
+  converted from degrees by the class's joint type, not the joint's;
 - only the first top-level ``<default>`` is read: a class of another (onshape-to-robot writes
-  two) is unknown, and the parse fails where it is used (``IndexError: unordered_map::at``);
-- only the first ``<body>`` of ``<worldbody>`` is read, with its subtree: an arm after another
-  body (a table, the other arm of a bimanual scene) is not in the model.
-
-Where a class is declared (which top-level ``<default>``) and which body comes first are read
-from the file's element structure, never a value of it.
+  two) fails the parse where it is used (``IndexError: unordered_map::at``);
+- only the first ``<body>`` of ``<worldbody>`` is read: an arm after another body (a table, the
+  other arm of a bimanual scene) is not in the model.
 """
 
 from __future__ import annotations
@@ -62,10 +58,9 @@ from arm_kinematics_gate.readers.measure import ReaderReport
 from arm_kinematics_gate.readers.urdf import declared, match_joints, twin_tolerance, urdf_path
 from arm_kinematics_gate.transforms import rotation_angle
 
-EXTRA = "readers"
 MISSING = (
     "pinocchio is not installed: install the optional readers with "
-    f"pip install 'arm-kinematics-gate[{EXTRA}]'"
+    "pip install 'arm-kinematics-gate[readers]'"
 )
 MJCF_TOLERANCE = Tolerance(
     position=FK_POSITION_M,
@@ -99,51 +94,66 @@ def _pinocchio() -> ModuleType:
 class PinocchioReading:
     """An arm as one of pinocchio's parsers reads it, matched to MuJoCo's chain by joint name.
 
-    Build it with :meth:`from_mjcf` or :meth:`from_urdf`. ``reader``, ``source``,
-    ``reader_joint_names``, ``tip_name``, ``declared`` and ``tolerance`` are those of
-    :class:`~arm_kinematics_gate.readers.chain.Reading`.
+    Build it with :meth:`from_mjcf` or :meth:`from_urdf`; its attributes are those of
+    :class:`~arm_kinematics_gate.readers.chain.Reading`, and ``model``, pinocchio's model.
 
     Args:
-        model: the pinocchio model ``reader`` built.
         arm: the MuJoCo arm whose joints are matched.
-        frame_ids: MuJoCo frame name -> pinocchio frame id, for the frames both have.
-        tip_id: pinocchio's id of the tip frame.
+        source: the MJCF's name in reports (default: its path).
+        twin: the URDF twin to read instead of the MJCF.
 
     Raises:
-        ReaderMismatchError: a joint is missing from the model or of another type.
+        UrdfError, ReaderMismatchError: pinocchio cannot read the file, it has no chain to the
+            tip, or a joint is missing from the model or of another type.
     """
 
-    def __init__(
-        self,
-        reader: ReaderName,
-        model: Any,
-        source: str,
-        arm: Arm,
-        reader_joint_names: tuple[str, ...],
-        tip_name: str,
-        frame_ids: dict[str, int],
-        tip_id: int,
-        declared: Declared,
-        tolerance: Tolerance,
-    ) -> None:
+    def __init__(self, arm: Arm, source: str | None = None, twin: UrdfTwin | None = None) -> None:
         pin = _pinocchio()
-        self.reader = reader
-        self.model = model
-        self.data = model.createData()
-        self.source = source
+        self.arm = arm
         self.joint_names = arm.spec.joint_names
-        self.reader_joint_names = reader_joint_names
-        self.tip_name = tip_name
         self.tip_frame = arm.spec.end_effector
-        self.frame_names = tuple(frame_ids)
-        self._tip_id = tip_id
-        self.declared = declared
-        self.tolerance = tolerance
+        if twin is None:
+            self.reader = ReaderName.PINOCCHIO_MJCF
+            self.source = str(arm.mjcf) if source is None else source
+            self.model = build_from_mjcf(arm)
+            self.reader_joint_names = self.joint_names
+            self.tip_name = self.tip_frame
+            self.declared = Declared()
+            self.tolerance = MJCF_TOLERANCE
+            kinds = {FrameKind.BODY: pin.FrameType.BODY, FrameKind.SITE: pin.FrameType.OP_FRAME}
+            self._frame_ids = {
+                f.name: self.model.getFrameId(f.name, kinds[f.kind])
+                for f in arm.spec.frames
+                if self.model.existFrame(f.name, kinds[f.kind])
+            }
+            if self.tip_frame not in self._frame_ids:
+                problem = f"no frame for the end effector {self.tip_frame!r}"
+                frames = [f.name for f in self.model.frames]
+                raise ReaderMismatchError(self.reader, arm.mjcf, problem, frames)
+            self._tip_id = self._frame_ids[self.tip_frame]
+        else:
+            self.reader = ReaderName.PINOCCHIO_URDF
+            self.source = str(twin.urdf)
+            chain = urdf_path(twin.urdf, twin.tip)
+            self.reader_joint_names = match_joints(arm, twin, chain, self.reader)
+            self.model = pin.buildModelFromUrdf(str(twin.urdf))
+            self.tip_name = twin.tip
+            self.declared = declared(twin)
+            self.tolerance = twin_tolerance(twin)
+            self._frame_ids = {}
+            self._tip_id = self.model.getFrameId(twin.tip, pin.FrameType.BODY)
+        self.frame_names = tuple(self._frame_ids)
+        self.data = self.model.createData()
+        self._match_joints(pin)
+
+    def _match_joints(self, pin: ModuleType) -> None:
+        """Each arm joint's pinocchio joint, its local unit axis (motion subspace) and range."""
+        model, reader, source = self.model, self.reader, self.source
         valid = [str(n) for n in model.names][1:]
         neutral = pin.neutral(model)
         self._joints: list[tuple[int, int, int]] = []
         axes, lower, upper = [], [], []
-        for joint, name in zip(arm.spec.joints, reader_joint_names, strict=True):
+        for joint, name in zip(self.arm.spec.joints, self.reader_joint_names, strict=True):
             jid = model.getJointId(name)
             if jid >= model.njoints:
                 raise ReaderMismatchError(reader, source, f"no joint {name!r}", valid)
@@ -151,9 +161,8 @@ class PinocchioReading:
             local = pin.computeJointJacobian(model, self.data, neutral, jid)[:, jm.idx_v]
             part = local[3:] if joint.type is JointType.HINGE else local[:3]
             if jm.nv != 1 or np.linalg.norm(part) < 0.5:
-                raise ReaderMismatchError(
-                    reader, source, f"joint {name!r} is not a {joint.type.value} joint", valid
-                )
+                problem = f"joint {name!r} is not a {joint.type.value} joint"
+                raise ReaderMismatchError(reader, source, problem, valid)
             axes.append(part / np.linalg.norm(part))
             self._joints.append((jid, int(jm.idx_q), int(jm.nq)))
             # A two-coordinate revolute joint (cos, sin) is pinocchio's unbounded joint.
@@ -164,74 +173,23 @@ class PinocchioReading:
         self._local_axes = np.array(axes)
         self.lower = np.array(lower)
         self.upper = np.array(upper)
-        self._frame_ids = frame_ids
-        self._root = arm.spec.frames[0] if reader is ReaderName.PINOCCHIO_MJCF else None
-        self.arm = arm
 
     @classmethod
     def from_mjcf(cls, arm: Arm, source: str | None = None) -> PinocchioReading:
-        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name.
-
-        ``source`` names the file in reports (default: its path).
-        """
-        pin = _pinocchio()
-        model = build_from_mjcf(arm)
-        kinds = {FrameKind.BODY: pin.FrameType.BODY, FrameKind.SITE: pin.FrameType.OP_FRAME}
-        shared = {
-            f.name: model.getFrameId(f.name, kinds[f.kind])
-            for f in arm.spec.frames
-            if model.existFrame(f.name, kinds[f.kind])
-        }
-        if arm.spec.end_effector not in shared:
-            raise ReaderMismatchError(
-                ReaderName.PINOCCHIO_MJCF,
-                arm.mjcf,
-                f"no frame for the end effector {arm.spec.end_effector!r}",
-                [f.name for f in model.frames],
-            )
-        return cls(
-            ReaderName.PINOCCHIO_MJCF,
-            model,
-            str(arm.mjcf) if source is None else source,
-            arm,
-            arm.spec.joint_names,
-            arm.spec.end_effector,
-            shared,
-            shared[arm.spec.end_effector],
-            Declared(),
-            MJCF_TOLERANCE,
-        )
+        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name."""
+        return cls(arm, source)
 
     @classmethod
     def from_urdf(cls, arm: Arm, twin: UrdfTwin) -> PinocchioReading:
-        """The URDF twin read by ``pinocchio.buildModelFromUrdf``; tip is the twin's tip link.
-
-        Raises:
-            UrdfError, ReaderMismatchError: no chain to the tip, or joints that do not match.
-        """
-        chain = urdf_path(twin.urdf, twin.tip)
-        names = match_joints(arm, twin, chain, ReaderName.PINOCCHIO_URDF)
-        pin = _pinocchio()
-        model = pin.buildModelFromUrdf(str(twin.urdf))
-        return cls(
-            ReaderName.PINOCCHIO_URDF,
-            model,
-            str(twin.urdf),
-            arm,
-            names,
-            twin.tip,
-            {},
-            model.getFrameId(twin.tip, pin.FrameType.BODY),
-            declared(twin),
-            twin_tolerance(twin),
-        )
+        """The URDF twin read by ``pinocchio.buildModelFromUrdf``; tip is the twin's tip link."""
+        return cls(arm, twin=twin)
 
     def root_note(self, report: ReaderReport) -> str | None:
         """Why pinocchio's MJCF reading is off as a whole: the root body's pose it dropped."""
-        root, first, fit = self._root, report.first, report.fit
-        if root is None or first is None or root.joints or report.ranges:
+        root, first, fit = self.arm.spec.frames[0], report.first, report.fit
+        if self.reader is not ReaderName.PINOCCHIO_MJCF or root.joints or report.ranges:
             return None
-        if first.where != f"body {root.name!r}" or fit is None or not fit.fits:
+        if first is None or first.where != f"body {root.name!r}" or fit is None or not fit.fits:
             return None
         return (
             f"pinocchio's buildModelFromMJCF places a jointless body directly under <worldbody> "
