@@ -3,29 +3,26 @@
 ikpy 4 parses the MJCF text itself: it follows the bodies named in ``base_elements``, makes one
 link per joint (named after the joint) or one fixed link per jointless body (named after the
 body), and takes joint axes and ranges from the joint, its ``class`` or its own body's
-``childclass``. This module reads the arm with it along the path MuJoCo's extractor found, and
-evaluates its forward kinematics at MuJoCo joint values: each joint's axis line and each body
-frame, so a disagreement names the first joint or body that differs.
+``childclass``. It reads the arm here along the path MuJoCo's extractor found, evaluated at
+MuJoCo joint values: each joint's axis line and each body frame. Sites are not read: the tip is
+the end effector's body.
 
 Known gaps of that reader, which this oracle exists to expose (ikpy 4.2; each found by
 :func:`ikpy_limitations` from ikpy's own parse, and proven by
 :mod:`arm_kinematics_gate.readers.limits`):
 
-- a joint gets its defaults only from its own ``class`` attribute or its own body's
-  ``childclass`` (not a ``childclass`` inherited from an ancestor body), and only from that
-  class's own ``<joint>`` element (not from its parent classes); otherwise its axis is
-  ikpy's fallback ``0 1 0`` (MJCF's is ``0 0 1``) and it is unlimited. It keeps a range only
-  when the joint writes ``limited="true"`` or no ``limited`` (MJCF's ``limited="auto"``
-  limits a joint that has a range), converts only a range written on the joint from degrees,
-  and reads ``type`` only from the joint;
+- a joint gets its defaults only from its own ``class`` or its own body's ``childclass`` (not
+  an ancestor's), and only from that class's own ``<joint>`` (not its parents'); otherwise its
+  axis is ikpy's fallback ``0 1 0`` (MJCF's is ``0 0 1``) and it is unlimited. It keeps a range
+  only with ``limited="true"`` or no ``limited`` (MJCF's ``limited="auto"`` limits a joint that
+  has a range), converts only a range written on the joint from degrees, and reads ``type``
+  only from the joint;
 - a joint axis is used as written, not normalised: its rotations are not rotations;
 - every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
 - a ``zaxis`` within 1e-10 of -z (in the dot product) is read as exactly 180 degrees about x,
-  and one within 1e-10 of +z as no rotation (MJCF: the minimal rotation onto it, exactly); the
-  angle between is ``arccos`` of the dot product, which loses precision near either;
+  and one within 1e-10 of +z as no rotation (MJCF: the minimal rotation onto it); between, the
+  angle is ``arccos`` of the dot product, which loses precision near either;
 - a body inside a ``<frame>`` is not followed: the chain ends at the frame's body.
-
-Sites are not read: the tip is the end effector's body.
 """
 
 from __future__ import annotations
@@ -39,7 +36,7 @@ import numpy as np
 from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.errors import ReaderMismatchError
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
-from arm_kinematics_gate.model.types import Frame, FrameKind, JointType
+from arm_kinematics_gate.model.types import Frame, FrameKind, Joint, JointType
 from arm_kinematics_gate.readers.chain import Declared, ReaderName, Tolerance
 from arm_kinematics_gate.readers.ikpy_links import LinkPoses, ikpy_chain
 from arm_kinematics_gate.readers.limits import (
@@ -169,23 +166,19 @@ def ikpy_limitations(arm: Arm) -> list[Limitation]:
         names = [j.name for j in frame.joints] or [frame.name]
         if any(name not in links for name in names):
             if spec.body(frame.name).frame is not None:
-                out.append(_frame_limitation(arm, frame))
+                joints = arm.spec.joint_names
+                lost = list(joints[joints.index(frame.joints[0].name) :]) if frame.joints else []
+                reads = (
+                    "ikpy follows only <body> children of a <body>, so its chain ends before "
+                    f"body {frame.name!r}"
+                    + (f" and has no link for joint(s) {lost}" if lost else "")
+                )
+                out.append(Limitation.in_frame("body", frame.name, reads))
             break  # ikpy reads nothing past a body it lost
         out += _rotation(arm, spec, frame, links[names[0]])
         for joint in frame.joints:
-            out += _joint(arm, spec, joint.name, links[joint.name])
+            out += _joint(arm, spec, joint, links[joint.name])
     return out
-
-
-def _frame_limitation(arm: Arm, frame: Frame) -> Limitation:
-    joints = arm.spec.joint_names
-    lost = list(joints[joints.index(frame.joints[0].name) :]) if frame.joints else []
-    return Limitation.in_frame(
-        "body",
-        frame.name,
-        f"ikpy follows only <body> children of a <body>, so its chain ends before body "
-        f"{frame.name!r}" + (f" and has no link for joint(s) {lost}" if lost else ""),
-    )
 
 
 # ikpy's rotation_matrix_to_rpy takes |R[2, 0]| >= 1 - 1e-10 for gimbal lock (ikpy 4.2).
@@ -210,10 +203,7 @@ def _rotation(arm: Arm, spec: mujoco.MjSpec, frame: Frame, link: Any) -> list[Li
 def _meant_rotation(
     spec: mujoco.MjSpec, name: str, mj: np.ndarray
 ) -> tuple[np.ndarray, list[Limitation]]:
-    """The (3, 3) rotation ikpy means to store for a body, and the gap that makes it not ``mj``.
-
-    ikpy converts a written ``euler`` or ``zaxis`` itself, before it stores it as roll-pitch-yaw.
-    """
+    """The (3, 3) rotation ikpy converts a body's ``euler`` or ``zaxis`` to, and its gap, if any."""
     body = spec.body(name)
     if body.alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not eulerseq(spec).islower():
         meant = moving_axes_euler(spec, body)
@@ -259,9 +249,10 @@ def _gimbal_snap(name: str, meant: np.ndarray, ikpy: np.ndarray) -> Limitation |
     )
 
 
-def _joint(arm: Arm, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitation]:
+def _joint(arm: Arm, spec: mujoco.MjSpec, joint: Joint, link: Any) -> list[Limitation]:
+    """ikpy's known gaps that account for its reading of a joint, where it is not MuJoCo's."""
+    name = joint.name
     mj = arm.model.joint(name)
-    joint = next(j for j in arm.spec.joints if j.name == name)
     cls = spec.joint(name).classname.name or "main"
     written = np.asarray(link.rotation if link.rotation is not None else link.translation)
     # What differs at this joint, and ikpy's behaviour behind it (the same for every joint).
@@ -276,7 +267,7 @@ def _joint(arm: Arm, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitati
         if not np.array_equal(written, _FALLBACK_AXIS):
             return []
         found.append((f"axis: MuJoCo {fmt_vec(mj.axis)} (class {cls!r}), ikpy [0, 1, 0]", _AXIS))
-    ranges = _range(spec, joint.range, (float(link.bounds[0]), float(link.bounds[1])), cls, mj)
+    ranges = _range(spec, joint, (float(link.bounds[0]), float(link.bounds[1])), cls)
     if ranges is None:
         return []
     found += ranges
@@ -300,19 +291,16 @@ def _joint(arm: Arm, spec: mujoco.MjSpec, name: str, link: Any) -> list[Limitati
 
 
 def _range(
-    spec: mujoco.MjSpec,
-    limits: tuple[float, float] | None,
-    bounds: tuple[float, float],
-    cls: str,
-    mj: Any,
+    spec: mujoco.MjSpec, joint: Joint, bounds: tuple[float, float], cls: str
 ) -> list[tuple[str, str | None]] | None:
     """The range difference ikpy's gaps account for, and the gap: [] none, None unexplained."""
     unlimited = all(math.isinf(b) for b in bounds)
+    limits = joint.range
     if limits is None:
         return [] if unlimited else None
     if np.allclose(bounds, limits, rtol=0, atol=TOLERANCE.range):
         return []
-    limited = ("false", "true", "auto")[int(spec.joint(mj.name).limited)]
+    limited = ("false", "true", "auto")[int(spec.joint(joint.name).limited)]
     if unlimited:
         what = f"range: MuJoCo {fmt_vec(limits)} (limited {limited!r}, class {cls!r}), ikpy"
         return [(f"{what} unlimited", _UNLIMITED)]

@@ -1,25 +1,22 @@
 """A reader measured against MuJoCo frame by frame: where the readings part, what and how far.
 
-The comparison walks MuJoCo's chain from the base to the tip. At each body it compares first
-the body's joints, as lines in space (direction, and distance of the reader's anchor from
-MuJoCo's axis line: independent of how either names its link frames), then the body's own frame
-where the reader has one of that name, and last the tip. The first element beyond the reader's
-tolerance is where the two readings part; what differs there is named (axis sign, axis
-direction, axis position, translation, rotation) with its size and its place in the chain.
-Joint ranges are compared bound by bound. When the poses differ, two explanations are tried: a
-zero offset of the joint just before the divergence (the reader's q equals MuJoCo's shifted by
-a constant), and a constant base and tool transform (``base @ reader(q) == mujoco(q) @ tool``,
-fitted to the joint lines and the tip), reported as the transforms that fit and what they leave
-unexplained. The reader's own known limitations are not asked here: that is the next step of
-:func:`~arm_kinematics_gate.readers.compare.compare`, which gives the report its note. The
-report's text is the failure message and the ``kinematics readers`` output, its JSON that
-command's ``--json``.
+The comparison walks MuJoCo's chain from the base to the tip: at each body the body's joints, as
+lines in space (direction, and distance of the reader's anchor from MuJoCo's axis line: whatever
+either names its link frames), then the body's frame where the reader has one of that name, and
+last the tip. The first element beyond the reader's tolerance is where the readings part; what
+differs there is named (axis sign, direction or position, translation, rotation) with its size
+and its place in the chain. Joint ranges are compared bound by bound. When the poses differ, two
+explanations are tried: a zero offset of the joint just before the divergence, and a constant
+base and tool transform (``base @ reader(q) == mujoco(q) @ tool``, fitted to the joint lines and
+the tip) with what it leaves unexplained. The reader's own known limitations are the next step
+of :func:`~arm_kinematics_gate.readers.compare.compare`. The report's text is the failure
+message and the ``kinematics readers`` output, its JSON that command's ``--json``.
 """
 
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from enum import StrEnum
 from typing import Any
 
@@ -36,7 +33,7 @@ from arm_kinematics_gate.readers.text import (
     fmt_vec,
     is_rotation,
 )
-from arm_kinematics_gate.transforms import homogeneous, rotation_angle
+from arm_kinematics_gate.transforms import homogeneous, pose_differences, vector_angle
 
 # Differences listed in the text form (the JSON form has them all): the first is where the
 # readings part, the rest mostly follow from it.
@@ -89,16 +86,10 @@ class Difference:
         return f"{self.where} {self.quantity}: MuJoCo {self.mujoco}, reader {self.reader} ({size})"
 
     def to_json(self) -> dict[str, Any]:
-        """The difference as JSON-ready fields."""
-        return {
-            "where": self.where,
-            "quantity": self.quantity.value,
-            "mujoco": self.mujoco,
-            "reader": self.reader,
-            "size": _finite(self.size),
-            "unit": self.unit,
-            "joint": self.joint,
-        }
+        """The difference as JSON-ready fields (all but ``joints_before``; inf size: None)."""
+        out = {k: v for k, v in asdict(self).items() if k != "joints_before"}
+        size = self.size if np.isfinite(self.size) else None
+        return {**out, "quantity": self.quantity.value, "size": size}
 
 
 @dataclass(frozen=True)
@@ -251,7 +242,7 @@ def measure(reading: Reading, reference: MujocoReference, q: np.ndarray) -> Read
     raw = reading.raw_poses(batch)
     seen = reading.declared.apply(raw)
     mj = reference.poses(batch, reading.frame_names, reading.tip_frame)
-    dp, dr = _pose_gaps(seen.tip, mj.tip)
+    dp, dr = pose_differences(seen.tip, mj.tip)
     differences = _walk(reading, reference, seen, mj)
     return ReaderReport(
         reader=str(reading.reader),
@@ -295,20 +286,10 @@ def _walk(
 def _line_gaps(
     u: np.ndarray, u_r: np.ndarray, anchor: np.ndarray, anchor_r: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Angles [rad] and distances [m] (...,) of the reader's joint lines from MuJoCo's.
-
-    MuJoCo's unit axes ``u`` and anchors, the reader's ``u_r`` and ``anchor_r``: (..., 3).
-    """
-    angle = np.arctan2(np.linalg.norm(np.cross(u, u_r), axis=-1), np.sum(u * u_r, axis=-1))
+    """Angles [rad] and distances [m] (...,) of the reader's joint lines (..., 3) from MuJoCo's."""
     offset = anchor_r - anchor
     across = offset - np.sum(offset * u, axis=-1)[..., None] * u
-    return angle, np.linalg.norm(across, axis=-1)
-
-
-def _pose_gaps(seen: np.ndarray, mj: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Position [m] and rotation [rad] differences of (N, 4, 4) poses: (N,) each."""
-    distance = np.linalg.norm(seen[:, :3, 3] - mj[:, :3, 3], axis=-1)
-    return distance, rotation_angle(seen[:, :3, :3], mj[:, :3, :3])
+    return vector_angle(u, u_r), np.linalg.norm(across, axis=-1)
 
 
 def _axis(
@@ -333,7 +314,7 @@ def _axis(
 
 def _pose(where: str, k: int, seen: np.ndarray, mj: np.ndarray, tol: Tolerance) -> list[Difference]:
     """A frame's translation and rotation (k joints before it), where beyond tolerance."""
-    distance, angle = _pose_gaps(seen, mj)
+    distance, angle = pose_differences(seen, mj)
     out = []
     if (i := _worst(distance, tol.position)) is not None:
         mujoco, reader, size = fmt_vec(mj[i, :3, 3]), fmt_vec(seen[i, :3, 3]), float(distance[i])
@@ -378,11 +359,7 @@ def _zero_offset(
     mj: Poses,
     first: Difference,
 ) -> Difference | None:
-    """A constant shift of the joint before the ``first`` difference that makes every pose agree.
-
-    ``seen`` and ``mj`` are the reader's poses (declared transforms applied) and MuJoCo's at the
-    configurations q (N, n) [rad or m].
-    """
+    """A constant shift of the joint before the ``first`` difference that makes every pose agree."""
     if first.joints_before == 0:
         return None
     k = first.joints_before - 1
@@ -423,7 +400,7 @@ def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
     tool = np.linalg.inv(mj.tip[0]) @ base @ raw.tip[0]
     seen = Declared(base=base, tool=tool).apply(raw)
     angle, distance = _line_gaps(mj.axes, seen.axes, mj.anchors, seen.anchors)
-    tip_distance, tip_angle = _pose_gaps(seen.tip, mj.tip)
+    tip_distance, tip_angle = pose_differences(seen.tip, mj.tip)
     position = max(float(np.max(distance)), float(np.max(tip_distance)))
     rotation = max(float(np.max(angle)), float(np.max(tip_angle)))
     return Fit(
@@ -433,7 +410,3 @@ def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
         rotation=rotation,
         fits=position <= tol.position and rotation <= tol.rotation,
     )
-
-
-def _finite(value: float) -> float | None:
-    return value if np.isfinite(value) else None

@@ -2,16 +2,26 @@
 
 ikpy's MJCF reader always runs; pinocchio's readers run when pinocchio is installed (the
 ``[readers]`` extra), and the URDF readers when the arm has a URDF twin. A reader that cannot
-run is reported as :class:`NotRun` with the reason, never silently left out. An MJCF reader
-that cannot read a file with an ``<include>`` reads MuJoCo's writing of it instead, includes
-resolved (:mod:`arm_kinematics_gate.readers.writing`); one that cannot read a valid file (or
-that writing) because of a known limitation of its own is :class:`Unreadable`, with the
+run is reported as :class:`NotRun` with the reason, never silently left out. One that cannot
+read a valid file because of a known limitation of its own is :class:`Unreadable`, with the
 limitation explained and proven (:mod:`arm_kinematics_gate.readers.limits`).
+
+Neither ikpy's nor pinocchio's MJCF reader follows ``<include>`` (how a scene brings in its
+arm): one that cannot read a file that has one reads MuJoCo's writing of it instead
+(:func:`~arm_kinematics_gate.readers.limits.rewritten` with no edit: the authored form at full
+precision, every body, joint, default class and orientation form as written, includes spliced
+in). Resolving an include composes files and reads no kinematics, so the reader's reading of
+that text is still an independent reading of the chain; reports name the text it read.
 """
 
 from __future__ import annotations
 
+import shutil
+import tempfile
+import weakref
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,7 +33,7 @@ from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.readers.chain import ReaderName, Reading
 from arm_kinematics_gate.readers.compare import compare
 from arm_kinematics_gate.readers.ikpy_mjcf import IkpyMjcfReading, explain_ikpy
-from arm_kinematics_gate.readers.limits import Explanation
+from arm_kinematics_gate.readers.limits import Explanation, rewritten
 from arm_kinematics_gate.readers.measure import ReaderReport
 from arm_kinematics_gate.readers.pinocchio_reader import (
     MISSING,
@@ -33,7 +43,6 @@ from arm_kinematics_gate.readers.pinocchio_reader import (
 )
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.urdf import IkpyUrdfReading
-from arm_kinematics_gate.readers.writing import described, flattened, includes
 
 NO_TWIN = "the arm names no URDF twin (urdf and urdf_tip in its spec, or --urdf FILE --tip LINK)"
 # Configurations the rewritten arm of an unreadable file is compared at (a fixed sample).
@@ -116,11 +125,7 @@ def reading(name: ReaderName, arm: Arm, twin: UrdfTwin | None) -> Reading | NotR
 
 
 def _mjcf_reading(name: ReaderName, arm: Arm) -> Reading | Unreadable:
-    """An MJCF reader's reading of the arm's file, or of MuJoCo's writing of it (``writing``).
-
-    Raises:
-        ReaderMismatchError: the reader fails on the file for no known reason.
-    """
+    """An MJCF reader's reading of the file, or of MuJoCo's writing of it, or why it cannot."""
     ikpy = name is ReaderName.IKPY_MJCF
     build = IkpyMjcfReading if ikpy else PinocchioReading.from_mjcf
     try:
@@ -128,11 +133,11 @@ def _mjcf_reading(name: ReaderName, arm: Arm) -> Reading | Unreadable:
     except ReaderMismatchError as exc:
         failure = exc
     source = None
-    if includes(arm.mjcf) and (flat := flattened(arm)) is not None:
+    if (flat := _flattened(arm)) is not None:
         try:
-            return build(flat, described(arm, str(name), failure.problem))
+            return build(flat, _described(arm, name, failure.problem))
         except ReaderMismatchError as exc:
-            arm, failure, source = flat, exc, described(arm, str(name))
+            arm, failure, source = flat, exc, _described(arm, name)
     q = uniform_configs(arm.spec, np.random.default_rng(0), PROOF_SAMPLES)
     why = (explain_ikpy if ikpy else explain_pinocchio)(arm, q)
     if why is None:
@@ -150,4 +155,41 @@ def read_all(
     reference = MujocoReference(arm)
     return tuple(
         b if isinstance(b, NotRun | Unreadable) else compare(b, reference, q) for b in built
+    )
+
+
+def _flattened(arm: Arm) -> Arm | None:
+    """The arm loaded from MuJoCo's writing of its file, when it has an ``<include>``.
+
+    The text is saved in a temporary folder that lives as long as the returned arm (readers
+    and their explanations read the file again).
+
+    Returns:
+        The arm, or None when the file has no ``<include>`` (its element structure only; no
+        value read) or MuJoCo's writing is not the same chain (to round-off).
+    """
+    try:
+        root = ET.parse(arm.mjcf).getroot()
+    except (ET.ParseError, OSError):
+        return None
+    if next(root.iter("include"), None) is None:
+        return None
+    folder = Path(tempfile.mkdtemp(prefix="kinematics-readers-"))
+    flat = rewritten(arm, [], folder)
+    if flat is None:
+        shutil.rmtree(folder, ignore_errors=True)
+    else:
+        weakref.finalize(flat, shutil.rmtree, folder, True)
+    return flat
+
+
+def _described(arm: Arm, reader: ReaderName, problem: str | None = None) -> str:
+    """How reports name MuJoCo's writing of the arm's file, and why the reader reads it.
+
+    ``problem``: how the reader fails on the file itself, to say beside it (None: nothing).
+    """
+    itself = "" if problem is None else f": on the file itself, {problem}"
+    return (
+        f"MuJoCo's writing of {arm.mjcf} with its <include>s resolved ({reader} does not follow "
+        f"<include>{itself})"
     )

@@ -98,9 +98,7 @@ def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
         elements += [name, link]
         if kind in MOVABLE:
             movable.append(name)
-    elements.reverse()
-    movable.reverse()
-    return UrdfPath(root=link, elements=tuple(elements), movable=tuple(movable))
+    return UrdfPath(root=link, elements=tuple(reversed(elements)), movable=tuple(reversed(movable)))
 
 
 def twin_tolerance(twin: UrdfTwin) -> Tolerance:
