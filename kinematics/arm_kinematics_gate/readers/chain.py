@@ -66,11 +66,12 @@ class Poses:
     tip: np.ndarray
 
     @classmethod
-    def empty(cls, count: int, n: int, frames: Iterable[str]) -> Poses:
-        """Uninitialised poses of ``count`` configurations of ``n`` joints, to fill in place."""
+    def empty(cls, shape: tuple[int, ...], frames: Iterable[str]) -> Poses:
+        """Uninitialised poses of a batch of (N, n) joint values, to fill in place."""
+        count = shape[0]
         return cls(
-            axes=np.empty((count, n, 3)),
-            anchors=np.empty((count, n, 3)),
+            axes=np.empty((*shape, 3)),
+            anchors=np.empty((*shape, 3)),
             frames={name: np.empty((count, 4, 4)) for name in frames},
             tip=np.empty((count, 4, 4)),
         )

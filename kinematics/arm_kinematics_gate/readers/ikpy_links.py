@@ -67,8 +67,7 @@ class LinkPoses:
         others 0 (ikpy ignores MJCF ``ref``: its q is MuJoCo's qpos as it is).
         """
         batch = np.atleast_2d(q)
-        count, n = batch.shape
-        out = Poses.empty(count, n, self.frame_links)
+        out = Poses.empty(batch.shape, self.frame_links)
         for i, row in enumerate(batch):
             full = np.zeros(len(self.chain.links))
             full[self.joint_links] = row

@@ -1,27 +1,22 @@
 """ikpy's own MJCF reader (``Chain.from_mjcf_file``) as an oracle, its links matched by name.
 
-ikpy 4 parses the MJCF text itself: it follows the bodies named in ``base_elements``, makes one
-link per joint (named after the joint) or one fixed link per jointless body (named after the
-body), and takes joint axes and ranges from the joint, its ``class`` or its own body's
-``childclass``. It reads the arm here along the path MuJoCo's extractor found, evaluated at
-MuJoCo joint values: each joint's axis line and each body frame. Sites are not read: the tip is
-the end effector's body.
+ikpy 4 parses the MJCF text itself: along the bodies named in ``base_elements`` it makes one
+link per joint (named after it) or one fixed link per jointless body (named after the body). It
+reads the arm here along the path MuJoCo's extractor found, at MuJoCo joint values: each joint's
+axis line and each body frame (sites are not read: the tip is the end effector's body).
 
-Known gaps of that reader, which this oracle exists to expose (ikpy 4.2; each found by
-:func:`ikpy_limitations` from ikpy's own parse, and proven by
-:mod:`arm_kinematics_gate.readers.limits`):
+Known gaps it exposes (ikpy 4.2; found by :func:`ikpy_limitations` from ikpy's own parse, and
+proven by :mod:`arm_kinematics_gate.readers.limits`):
 
-- a joint gets its defaults only from its own ``class`` or its own body's ``childclass`` (not
-  an ancestor's), and only from that class's own ``<joint>`` (not its parents'); otherwise its
-  axis is ikpy's fallback ``0 1 0`` (MJCF's is ``0 0 1``) and it is unlimited. It keeps a range
-  only with ``limited="true"`` or no ``limited`` (MJCF's ``limited="auto"`` limits a joint that
-  has a range), converts only a range written on the joint from degrees, and reads ``type``
-  only from the joint;
+- a joint's defaults come only from its own ``class`` or its own body's ``childclass`` (not an
+  ancestor's), and only from that class's own ``<joint>`` (not its parents'): else its axis is
+  ikpy's fallback ``0 1 0`` (MJCF's: ``0 0 1``) and it is unlimited; a range is kept only with
+  ``limited="true"`` or none (MJCF's ``auto`` limits a joint that has one), converted from
+  degrees only when written on the joint; ``type`` is read only from the joint;
 - a joint axis is used as written, not normalised: its rotations are not rotations;
 - every ``eulerseq`` letter turns about the moving axes (MJCF: upper case, the fixed axes);
-- a ``zaxis`` within 1e-10 of -z (in the dot product) is read as exactly 180 degrees about x,
-  and one within 1e-10 of +z as no rotation (MJCF: the minimal rotation onto it); between, the
-  angle is ``arccos`` of the dot product, which loses precision near either;
+- a ``zaxis`` within 1e-10 of -z (of +z) in the dot product is read as exactly 180 degrees about
+  x (as no rotation), and between by ``arccos`` of it, which loses precision near either;
 - a body inside a ``<frame>`` is not followed: the chain ends at the frame's body.
 """
 
@@ -40,6 +35,8 @@ from arm_kinematics_gate.model.types import Frame, FrameKind, Joint, JointType
 from arm_kinematics_gate.readers.chain import Declared, ReaderName, Tolerance
 from arm_kinematics_gate.readers.ikpy_links import LinkPoses, ikpy_chain
 from arm_kinematics_gate.readers.limits import (
+    FRAME_RULE,
+    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -173,7 +170,7 @@ def ikpy_limitations(arm: Arm) -> list[Limitation]:
                     f"body {frame.name!r}"
                     + (f" and has no link for joint(s) {lost}" if lost else "")
                 )
-                out.append(Limitation.in_frame("body", frame.name, reads))
+                out.append(Limitation("body", frame.name, FRAME_RULE, reads, Fix.UNFRAME))
             break  # ikpy reads nothing past a body it lost
         out += _rotation(arm, spec, frame, links[names[0]])
         for joint in frame.joints:
@@ -223,7 +220,7 @@ def _meant_rotation(
         f"of -z as exactly 180 degrees about x (of +z as no turn), reading a rotation {turn:.6g} "
         "rad away from MuJoCo's"
     )
-    return meant, [Limitation.zaxis("body", name, reads)]
+    return meant, [Limitation("body", name, ZAXIS_RULE, reads, Fix.QUAT)]
 
 
 def _gimbal_snap(name: str, meant: np.ndarray, ikpy: np.ndarray) -> Limitation | None:

@@ -42,11 +42,11 @@ EQUIVALENT = Tolerances(translation=FK_POSITION_M, rotation=FK_ROTATION_RAD, ran
 _QUAT = mujoco.mjtOrientation.mjORIENTATION_QUAT
 _HINGE = mujoco.mjtJoint.mjJNT_HINGE
 _SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
-_FRAME_RULE = (
+FRAME_RULE = (
     "MJCF places a <frame>'s children in the enclosing body, offset by the frame's pos and "
     "orientation"
 )
-_ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"
+ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"
 
 
 class Fix(StrEnum):
@@ -97,16 +97,6 @@ class Limitation:
 
     def __str__(self) -> str:
         return "; ".join((f"{self.element}: {self.rule}", *self.how, self.reads))
-
-    @classmethod
-    def in_frame(cls, kind: str, name: str, reads: str) -> Limitation:
-        """An element inside a ``<frame>`` that the reader ``reads`` otherwise."""
-        return cls(kind, name, _FRAME_RULE, reads, Fix.UNFRAME)
-
-    @classmethod
-    def zaxis(cls, kind: str, name: str, reads: str) -> Limitation:
-        """An element's ``zaxis`` that the reader ``reads`` as another rotation."""
-        return cls(kind, name, _ZAXIS_RULE, reads, Fix.QUAT)
 
     @classmethod
     def moving_euler(
@@ -216,6 +206,8 @@ def explain_by_rewriting(
         make the reader agree (the disagreement is then unexplained).
     """
     found = detect(arm)
+    if not found:
+        return None
     # Rounds of "rewrite, read again, look again": a rewrite can expose elements the reader
     # could not reach before (ikpy stops at a body in a <frame>: each round unframes one of
     # nested frames). A round that does not end adds a limitation of another element, so one
@@ -223,8 +215,6 @@ def explain_by_rewriting(
     rounds = len(arm.spec.frames) + arm.spec.n_joints + 1
     with tempfile.TemporaryDirectory(prefix="kinematics-readers-") as folder:
         for _ in range(rounds):
-            if not found:
-                return None
             candidate = rewritten(arm, found, Path(folder))
             if candidate is None:
                 return None
@@ -397,12 +387,7 @@ def _compose_frames(spec: mujoco.MjSpec, item: Any) -> None:
 
 
 def _moved(text: str, unframe: Sequence[tuple[str, str]], first: Sequence[str]) -> str:
-    """MuJoCo's written text with elements out of their ``<frame>``s and bodies first in the world.
-
-    An element of ``unframe`` goes to its enclosing body, just before its outermost frame
-    (siblings stay in the frame; its pose was composed beforehand, :func:`_compose_frames`); a
-    body of ``first`` goes before every other body of ``<worldbody>``.
-    """
+    """MuJoCo's text, ``unframe`` moved before their outermost frame, ``first`` first in world."""
     root = ET.fromstring(text)
     parents = {child: parent for parent in root.iter() for child in parent}
     for tag, name in unframe:
@@ -426,9 +411,8 @@ def _moved(text: str, unframe: Sequence[tuple[str, str]], first: Sequence[str]) 
 def _explicit_joint(spec: mujoco.MjSpec, arm: Arm, name: str) -> None:
     """Make MuJoCo's writer write the joint's own axis, range, limited, type and pos.
 
-    The writer leaves out what the joint's class gives it; a new class (a child of the
-    joint's own, so nothing else it inherits changes) holding other values makes it write
-    them all. ``limited="auto"`` on a joint MuJoCo limits becomes ``limited="true"``.
+    The writer leaves out what the joint's class gives it: a new child class of the joint's own
+    holding other values makes it write them all (``limited="auto"`` as MuJoCo reads it).
     """
     limited = (mujoco.mjtLimited.mjLIMITED_FALSE, mujoco.mjtLimited.mjLIMITED_TRUE)
     joint = spec.joint(name)

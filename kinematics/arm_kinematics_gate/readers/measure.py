@@ -1,16 +1,15 @@
 """A reader measured against MuJoCo frame by frame: where the readings part, what and how far.
 
-The comparison walks MuJoCo's chain from the base to the tip: at each body the body's joints, as
-lines in space (direction, and distance of the reader's anchor from MuJoCo's axis line: whatever
+The comparison walks MuJoCo's chain from the base to the tip: at each body its joints, as lines
+in space (direction, and distance of the reader's anchor from MuJoCo's axis line: whatever
 either names its link frames), then the body's frame where the reader has one of that name, and
-last the tip. The first element beyond the reader's tolerance is where the readings part; what
-differs there is named (axis sign, direction or position, translation, rotation) with its size
-and its place in the chain. Joint ranges are compared bound by bound. When the poses differ, two
-explanations are tried: a zero offset of the joint just before the divergence, and a constant
-base and tool transform (``base @ reader(q) == mujoco(q) @ tool``, fitted to the joint lines and
-the tip) with what it leaves unexplained. The reader's own known limitations are the next step
-of :func:`~arm_kinematics_gate.readers.compare.compare`. The report's text is the failure
-message and the ``kinematics readers`` output, its JSON that command's ``--json``.
+last the tip; the first element beyond the reader's tolerance is where the readings part. Joint
+ranges are compared bound by bound. Poses that differ are explained, where they can be, by a
+zero offset of the joint before the divergence, or by a constant base and tool transform
+(``base @ reader(q) == mujoco(q) @ tool``) fitted to the joint lines and the tip. The report's
+text is the failure message and the ``kinematics readers`` output, its JSON that command's
+``--json``; its note (the reader's known limitations) comes from
+:func:`~arm_kinematics_gate.readers.compare.compare`.
 """
 
 from __future__ import annotations

@@ -43,6 +43,8 @@ from arm_kinematics_gate.model.twin import UrdfTwin
 from arm_kinematics_gate.model.types import FrameKind, JointType
 from arm_kinematics_gate.readers.chain import Declared, Poses, ReaderName, Tolerance
 from arm_kinematics_gate.readers.limits import (
+    FRAME_RULE,
+    ZAXIS_RULE,
     Explanation,
     Fix,
     Limitation,
@@ -202,8 +204,7 @@ class PinocchioReading:
         """pinocchio's poses at MuJoCo joint values q (N, n), in its universe frame."""
         pin = _pinocchio()
         batch = np.atleast_2d(q)
-        count, n = batch.shape
-        out = Poses.empty(count, n, self._frame_ids)
+        out = Poses.empty(batch.shape, self._frame_ids)
         config = pin.neutral(self.model)
         for i, row in enumerate(batch):
             for (_, idx_q, nq), value in zip(self._joints, row, strict=True):
@@ -269,7 +270,7 @@ def pinocchio_limitations(arm: Arm) -> list[Limitation]:
                 if failure is None
                 else f"pinocchio's parse fails: {failure}"
             )
-            out.append(Limitation.in_frame(kind, frame.name, reads))
+            out.append(Limitation(kind, frame.name, FRAME_RULE, reads, Fix.UNFRAME))
         out += _orientation_limitations(spec, kind, frame.name, item)
     root, first = arm.spec.frames[0].name, spec.worldbody.first_body()
     if first is not None and first.name != root and (model is None or not model.existFrame(root)):
@@ -331,7 +332,7 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
                 f"pinocchio's conversion of a zaxis this near -z (1 + cos = {gap:.3g}) loses "
                 "precision: the matrix it builds is no rotation to 1e-12"
             )
-            return [Limitation.zaxis(kind, name, reads)]
+            return [Limitation(kind, name, ZAXIS_RULE, reads, Fix.QUAT)]
     if alt.type == mujoco.mjtOrientation.mjORIENTATION_AXISANGLE:
         values = np.asarray(alt.axisangle, dtype=float)
         length = float(np.linalg.norm(values[:3]))

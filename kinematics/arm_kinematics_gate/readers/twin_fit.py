@@ -12,7 +12,6 @@ with MuJoCo, and says so in a comment above each, for the user to review.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,7 +22,7 @@ from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.spec_file import relative_mjcf
 from arm_kinematics_gate.model.twin import Origin, TwinFields, UrdfTwin
 from arm_kinematics_gate.readers.chain import Tolerance, xyz_rpy
-from arm_kinematics_gate.readers.measure import Fit, ReaderReport, measure
+from arm_kinematics_gate.readers.measure import ReaderReport, measure
 from arm_kinematics_gate.readers.reference import MujocoReference
 from arm_kinematics_gate.readers.text import describe_transform, is_rotation
 from arm_kinematics_gate.readers.urdf import IkpyUrdfReading
@@ -50,41 +49,29 @@ def twin_fields(arm: Arm, twin: UrdfTwin, spec_path: Path) -> tuple[TwinFields, 
     """
     reference = MujocoReference(arm)
     q = uniform_configs(arm.spec, np.random.default_rng(0), SAMPLES)
-
-    def compared(candidate: UrdfTwin) -> ReaderReport:
-        return measure(IkpyUrdfReading(arm, candidate), reference, q)
-
     twin = replace(twin, base=None, tool=None)
-    report = compared(twin)
+    report = measure(IkpyUrdfReading(arm, twin), reference, q)
     notes: tuple[tuple[str, str], ...] = ()
     fit = report.fit
-    found = _fitted(twin, fit, report.tolerance, compared) if fit and fit.fits else None
-    if found is not None:
-        twin, report, notes = found
+    if fit is not None and fit.fits:
+        for snap in (True, False):  # snapped if the twin still agrees so, else as fitted
+            base, tool = (
+                _snapped(m, report.tolerance) if snap else m for m in (fit.base, fit.tool)
+            )
+            candidate = replace(twin, base=_origin(base), tool=_origin(tool))
+            checked = measure(IkpyUrdfReading(arm, candidate), reference, q)
+            if checked.agrees:
+                how = "snapped to the clean value within tolerance" if snap else "as fitted"
+                fitted = (("urdf_base", base, candidate.base), ("urdf_tool", tool, candidate.tool))
+                notes = tuple(
+                    (key, f"fitted by kinematics init: {describe_transform(m)}, {how}; review it")
+                    for key, m, value in fitted
+                    if value is not None
+                )
+                twin, report = candidate, checked
+                break
     fields = TwinFields(relative_mjcf(twin.urdf, spec_path), twin, notes)
     return fields, [*(f"{key}: {note}" for key, note in notes), _verdict(report, spec_path)]
-
-
-def _fitted(
-    twin: UrdfTwin, fit: Fit, tol: Tolerance, compared: Callable[[UrdfTwin], ReaderReport]
-) -> tuple[UrdfTwin, ReaderReport, tuple[tuple[str, str], ...]] | None:
-    """The twin with the fitted transforms, snapped if it still agrees so; None if neither."""
-    for snap in (True, False):
-        base, tool = (_snapped(m, tol) if snap else m for m in (fit.base, fit.tool))
-        candidate = replace(twin, base=_origin(base), tool=_origin(tool))
-        checked = compared(candidate)
-        if checked.agrees:
-            how = "snapped to the clean value within tolerance" if snap else "as fitted"
-            notes = tuple(
-                (key, f"fitted by kinematics init: {describe_transform(m)}, {how}; review it")
-                for key, m, value in (
-                    ("urdf_base", base, candidate.base),
-                    ("urdf_tool", tool, candidate.tool),
-                )
-                if value is not None
-            )
-            return candidate, checked, notes
-    return None
 
 
 def _verdict(report: ReaderReport, spec_path: Path) -> str:
