@@ -30,13 +30,6 @@ def ikpy_chain(build: str, path: str | Path, elements: Sequence[str], *ignored: 
         return getattr(Chain, build)(str(path), base_elements=list(elements), symbolic=False)
 
 
-def link_axis(link: Any) -> np.ndarray:
-    """Unit axis of an ikpy joint link in its own frame (its rotation or translation axis)."""
-    axis = link.rotation if link.rotation is not None else link.translation
-    arr = np.asarray(axis, dtype=float)
-    return arr / np.linalg.norm(arr)
-
-
 class LinkPoses:
     """The base of both ikpy readings: their joints' ranges, the world poses of chosen links.
 
@@ -54,8 +47,11 @@ class LinkPoses:
         self.joint_links = joint_links
         self.frame_links = frame_links
         self.tip_link = tip_link
-        self._axes = [link_axis(chain.links[i]) for i in joint_links]
-        bounds = [chain.links[i].bounds for i in joint_links]
+        links = [chain.links[i] for i in joint_links]
+        # A joint link's own axis is its rotation or translation axis.
+        raw = [np.asarray(k.rotation if k.rotation is not None else k.translation) for k in links]
+        self._axes = [a / np.linalg.norm(a) for a in (r.astype(float) for r in raw)]
+        bounds = [k.bounds for k in links]
         # ikpy's bound of an unlimited side is None (URDF) or infinite (MJCF).
         self.lower = np.array([-np.inf if lo is None else float(lo) for lo, _ in bounds])
         self.upper = np.array([np.inf if hi is None else float(hi) for _, hi in bounds])

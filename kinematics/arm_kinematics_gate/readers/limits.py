@@ -240,9 +240,6 @@ def explain_by_rewriting(
     return None
 
 
-# --- the rewrites --------------------------------------------------------------------------
-
-
 def authored_spec(mjcf: str | Path) -> mujoco.MjSpec:
     """The file's MjSpec, set to be saved as authored and at full precision.
 

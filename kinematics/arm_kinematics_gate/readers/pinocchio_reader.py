@@ -96,13 +96,15 @@ def _pinocchio() -> ModuleType:
 class PinocchioReading:
     """An arm as one of pinocchio's parsers reads it, matched to MuJoCo's chain by joint name.
 
-    Build it with :meth:`from_mjcf` or :meth:`from_urdf`; its attributes are those of
-    :class:`~arm_kinematics_gate.readers.chain.Reading`, and ``model``, pinocchio's model.
+    Its attributes are those of :class:`~arm_kinematics_gate.readers.chain.Reading`, and
+    ``model``, pinocchio's model.
 
     Args:
-        arm: the MuJoCo arm whose joints are matched.
+        arm: the MuJoCo arm whose joints are matched; its MJCF is read by
+            ``pinocchio.buildModelFromMJCF``, frames compared by name.
         source: the MJCF's name in reports (default: its path).
-        twin: the URDF twin to read instead of the MJCF.
+        twin: the URDF twin to read instead, by ``pinocchio.buildModelFromUrdf`` (the tip is
+            the twin's tip link).
 
     Raises:
         UrdfError, ReaderMismatchError: pinocchio cannot read the file, it has no chain to the
@@ -178,13 +180,8 @@ class PinocchioReading:
 
     @classmethod
     def from_mjcf(cls, arm: Arm, source: str | None = None) -> PinocchioReading:
-        """The arm's MJCF read by ``pinocchio.buildModelFromMJCF``; frames compared by name."""
+        """The arm's MJCF as pinocchio reads it (``source``: its name in reports)."""
         return cls(arm, source)
-
-    @classmethod
-    def from_urdf(cls, arm: Arm, twin: UrdfTwin) -> PinocchioReading:
-        """The URDF twin read by ``pinocchio.buildModelFromUrdf``; tip is the twin's tip link."""
-        return cls(arm, twin=twin)
 
     def root_note(self, report: ReaderReport) -> str | None:
         """Why pinocchio's MJCF reading is off as a whole: the root body's pose it dropped."""
@@ -317,6 +314,7 @@ def _default_block_limitations(arm: Arm, failure: str) -> list[Limitation]:
 
 
 def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list[Limitation]:
+    """pinocchio's gaps in the element's written orientation (euler, zaxis, axisangle)."""
     alt = item.alt
     if alt.type == mujoco.mjtOrientation.mjORIENTATION_EULER and not eulerseq(spec).islower():
         turn = float(
@@ -354,6 +352,7 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
 
 
 def _class_ref_limitations(spec: Any, arm: Arm, model: Any) -> list[Limitation]:
+    """The default classes whose ref pinocchio subtracts from their joints' ranges."""
     out: dict[str, Limitation] = {}  # one per class, at its first joint
     for joint in arm.spec.joints:
         cls = spec.joint(joint.name).classname

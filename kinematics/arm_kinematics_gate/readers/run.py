@@ -121,7 +121,7 @@ def reading(name: ReaderName, arm: Arm, twin: UrdfTwin | None) -> Reading | NotR
     assert twin is not None  # checked above, for the URDF readers
     if name is ReaderName.IKPY_URDF:
         return IkpyUrdfReading(arm, twin)
-    return PinocchioReading.from_urdf(arm, twin)
+    return PinocchioReading(arm, twin=twin)
 
 
 def _mjcf_reading(name: ReaderName, arm: Arm) -> Reading | Unreadable:

@@ -167,9 +167,8 @@ class IkpyUrdfReading(LinkPoses):
         self.tolerance = twin_tolerance(twin)
         self.tip_name = twin.tip
         self.tip_frame = arm.spec.end_effector
-        # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too. (No
-        # mask quiets the fixed links: ikpy follows the tree past the tip when the path ends,
-        # so one could not be sized before reading.)
+        # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too. (No mask
+        # quiets the fixed links: ikpy follows the tree past the tip, so none is sized before.)
         fixed_axis = ".*type: fixed, but has an 'axis'"
         chain = ikpy_chain("from_urdf_file", twin.urdf, chain_path.elements, fixed_axis)
         names = [link.name for link in chain.links]
