@@ -384,7 +384,7 @@ def _compose_frames(spec: mujoco.MjSpec, item: Any) -> None:
 
 
 def _moved(text: str, unframe: Sequence[tuple[str, str]], first: Sequence[str]) -> str:
-    """MuJoCo's text, ``unframe`` moved before their outermost frame, ``first`` first in world."""
+    """MuJoCo's text with ``unframe`` moved out of their frames, ``first`` before other bodies."""
     root = ET.fromstring(text)
     parents = {child: parent for parent in root.iter() for child in parent}
     for tag, name in unframe:
@@ -409,7 +409,7 @@ def _explicit_joint(spec: mujoco.MjSpec, arm: Arm, name: str) -> None:
     """Make MuJoCo's writer write the joint's own axis, range, limited, type and pos.
 
     The writer leaves out what the joint's class gives it: a new child class of the joint's own
-    holding other values makes it write them all (``limited="auto"`` as MuJoCo reads it).
+    holding other values makes it write them all (``limited="auto"``: what MuJoCo makes of it).
     """
     limited = (mujoco.mjtLimited.mjLIMITED_FALSE, mujoco.mjtLimited.mjLIMITED_TRUE)
     joint = spec.joint(name)

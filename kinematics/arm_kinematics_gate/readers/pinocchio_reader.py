@@ -90,6 +90,7 @@ def pinocchio_available() -> bool:
 
 
 def _pinocchio() -> ModuleType:
+    """pinocchio, imported when first used (it is an optional extra)."""
     return importlib.import_module("pinocchio")
 
 
@@ -112,11 +113,11 @@ class PinocchioReading:
     """
 
     def __init__(self, arm: Arm, source: str | None = None, twin: UrdfTwin | None = None) -> None:
-        pin = _pinocchio()
         self.arm = arm
         self.joint_names = arm.spec.joint_names
         self.tip_frame = arm.spec.end_effector
         if twin is None:
+            pin = _pinocchio()
             self.reader = ReaderName.PINOCCHIO_MJCF
             self.source = str(arm.mjcf) if source is None else source
             self.model = build_from_mjcf(arm)
@@ -140,6 +141,7 @@ class PinocchioReading:
             self.source = str(twin.urdf)
             chain = urdf_path(twin.urdf, twin.tip)
             self.reader_joint_names = match_joints(arm, twin, chain, self.reader)
+            pin = _pinocchio()  # after the twin's checks, which need no pinocchio
             self.model = pin.buildModelFromUrdf(str(twin.urdf))
             self.tip_name = twin.tip
             self.declared = declared(twin)

@@ -35,11 +35,6 @@ class MujocoReference:
         self._qpos = np.array([int(model.jnt_qposadr[j]) for j in joints])
         self._kinds = {f.name: f.kind for f in arm.spec.frames}
 
-    def _frame_id(self, name: str) -> tuple[bool, int]:
-        is_site = self._kinds[name] is FrameKind.SITE
-        obj = mujoco.mjtObj.mjOBJ_SITE if is_site else mujoco.mjtObj.mjOBJ_BODY
-        return is_site, element_id(self.arm.model, obj, name)
-
     def poses(self, q: npt.ArrayLike, frames: Sequence[str], tip: str) -> Poses:
         """MuJoCo's poses at joint values q.
 
@@ -52,7 +47,11 @@ class MujocoReference:
             The poses; ``frames`` keeps the order given.
         """
         batch = np.atleast_2d(self.arm.spec.check_q(q))
-        wanted = {name: self._frame_id(name) for name in (*frames, tip)}
+        wanted: dict[str, tuple[bool, int]] = {}  # name -> (is a site, its id)
+        for name in (*frames, tip):
+            is_site = self._kinds[name] is FrameKind.SITE
+            obj = mujoco.mjtObj.mjOBJ_SITE if is_site else mujoco.mjtObj.mjOBJ_BODY
+            wanted[name] = (is_site, element_id(self.arm.model, obj, name))
         count, n = batch.shape
         axes = np.empty((count, n, 3))
         anchors = np.empty((count, n, 3))
