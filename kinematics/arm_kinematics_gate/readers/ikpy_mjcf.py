@@ -274,16 +274,12 @@ def _joint(arm: Arm, spec: mujoco.MjSpec, joint: Joint, link: Any) -> list[Limit
         how = tuple(dict.fromkeys(h for _, h in found if h is not None))
         out.append(Limitation("joint", name, _DEFAULTS_RULE, reads, Fix.EXPLICIT_JOINT, how=how))
     if abs(length - 1.0) > 1e-12 and not (found and found[0][0].startswith("type")):
-        out.append(
-            Limitation(
-                "joint",
-                name,
-                "MJCF normalises a joint's axis (its length means nothing)",
-                f"ikpy uses the axis as written, of length {length:.15g}, so what it turns the "
-                f"links after it by is no rotation (scaled and sheared by {abs(length - 1):.2g})",
-                Fix.UNIT_AXIS,
-            )
+        rule = "MJCF normalises a joint's axis (its length means nothing)"
+        reads = (
+            f"ikpy uses the axis as written, of length {length:.15g}, so what it turns the "
+            f"links after it by is no rotation (scaled and sheared by {abs(length - 1):.2g})"
         )
+        out.append(Limitation("joint", name, rule, reads, Fix.UNIT_AXIS))
     return out
 
 

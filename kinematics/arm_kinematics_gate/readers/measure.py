@@ -254,11 +254,7 @@ def measure(reading: Reading, reference: MujocoReference, q: np.ndarray) -> Read
         worst_q=batch[int(np.argmax(dp))],
         differences=differences,
         ranges=_ranges(reading, reference),
-        zero_offset=(
-            _zero_offset(reading, reference, batch, seen, mj, differences[0])
-            if differences
-            else None
-        ),
+        zero_offset=_zero_offset(reading, reference, batch, seen, mj, differences),
         fit=_fit(raw, mj, reading.tolerance) if differences else None,
     )
 
@@ -356,12 +352,12 @@ def _zero_offset(
     q: np.ndarray,
     seen: Poses,
     mj: Poses,
-    first: Difference,
+    differences: tuple[Difference, ...],
 ) -> Difference | None:
-    """A constant shift of the joint before the ``first`` difference that makes every pose agree."""
-    if first.joints_before == 0:
+    """A constant shift of the joint before the first difference that makes every pose agree."""
+    if not differences or differences[0].joints_before == 0:
         return None
-    k = first.joints_before - 1
+    k = differences[0].joints_before - 1
     joint = reference.arm.spec.joints[k]
     if not is_rotation(seen.tip[0, :3, :3]):
         return None  # a reader's matrix that is no rotation: no shift of q explains it
@@ -402,10 +398,5 @@ def _fit(raw: Poses, mj: Poses, tol: Tolerance) -> Fit:
     tip_distance, tip_angle = pose_differences(seen.tip, mj.tip)
     position = max(float(np.max(distance)), float(np.max(tip_distance)))
     rotation = max(float(np.max(angle)), float(np.max(tip_angle)))
-    return Fit(
-        base=base,
-        tool=tool,
-        position=position,
-        rotation=rotation,
-        fits=position <= tol.position and rotation <= tol.rotation,
-    )
+    fits = position <= tol.position and rotation <= tol.rotation
+    return Fit(base, tool, position, rotation, fits)

@@ -273,16 +273,12 @@ def pinocchio_limitations(arm: Arm) -> list[Limitation]:
         out += _orientation_limitations(spec, kind, frame.name, item)
     root, first = arm.spec.frames[0].name, spec.worldbody.first_body()
     if first is not None and first.name != root and (model is None or not model.existFrame(root)):
-        out.append(
-            Limitation(
-                "body",
-                root,
-                "MJCF's <worldbody> holds any number of bodies, each the root of a tree",
-                f"pinocchio reads only its first <body>, {first.name!r}, and its subtree: this "
-                "arm is not in its model",
-                Fix.FIRST_BODY,
-            )
+        rule = "MJCF's <worldbody> holds any number of bodies, each the root of a tree"
+        reads = (
+            f"pinocchio reads only its first <body>, {first.name!r}, and its subtree: this "
+            "arm is not in its model"
         )
+        out.append(Limitation("body", root, rule, reads, Fix.FIRST_BODY))
     if failure is not None and "IndexError" in failure:  # an unknown class name
         out += _default_block_limitations(arm, failure)
     if model is not None:
@@ -340,16 +336,12 @@ def _orientation_limitations(spec: Any, kind: str, name: str, item: Any) -> list
         # Any length off unit beyond round-off: 3.4e-13 already turns a Panda body 1.2e-12 rad
         # in the world frame, past the tolerance (whether it matters, the proof decides).
         if abs(length - 1.0) > _UNIT_ROUND_OFF and abs(half_turns - round(half_turns)) > 1e-12:
-            return [
-                Limitation(
-                    kind,
-                    name,
-                    "MJCF normalises an axisangle axis (its length means nothing)",
-                    f"pinocchio uses the axis as written, of length {length:.6g}, and builds a "
-                    "matrix that is no rotation",
-                    Fix.UNIT_AXISANGLE,
-                )
-            ]
+            rule = "MJCF normalises an axisangle axis (its length means nothing)"
+            reads = (
+                f"pinocchio uses the axis as written, of length {length:.6g}, and builds a "
+                "matrix that is no rotation"
+            )
+            return [Limitation(kind, name, rule, reads, Fix.UNIT_AXISANGLE)]
     return []
 
 
@@ -378,14 +370,14 @@ def _class_ref_limitations(spec: Any, arm: Arm, model: Any) -> list[Limitation]:
             continue
         kind = "slide" if cls.joint.type == mujoco.mjtJoint.mjJNT_SLIDE else "hinge"
         unconverted = f" (not converted from degrees: the class's joint type is {kind})"
-        out[cls.name] = Limitation(
-            "class",
-            cls.name,
+        rule = (
             "MJCF bounds qpos itself by range, and ref (the joint's own overriding its "
-            "class's) is only the qpos of the model's reference configuration",
+            "class's) is only the qpos of the model's reference configuration"
+        )
+        reads = (
             f"pinocchio subtracts the class's ref {refs[0]:g}"
             f"{unconverted if refs[0] != written * unit else ''} from the range of joint "
-            f"{joint.name!r}: MuJoCo {list(joint.range)}, pinocchio {list(read)}",
-            Fix.CLASS_REF,
+            f"{joint.name!r}: MuJoCo {list(joint.range)}, pinocchio {list(read)}"
         )
+        out[cls.name] = Limitation("class", cls.name, rule, reads, Fix.CLASS_REF)
     return list(out.values())
