@@ -97,9 +97,8 @@ class IkpyMjcfReading(LinkPoses):
         self.reader_joint_names = self.joint_names
         missing = [name for name in self.joint_names if name not in names]
         if missing:
-            raise ReaderMismatchError(
-                self.reader, self.source, f"no link for joint(s) {missing}", names
-            )
+            problem = f"no link for joint(s) {missing}"
+            raise ReaderMismatchError(self.reader, self.source, problem, names)
         # A body's frame is its last joint's link, or the fixed link named after it.
         frame_links: dict[str, int] = {}
         for body in (f for f in arm.spec.frames if f.kind is FrameKind.BODY):
@@ -233,17 +232,14 @@ def _gimbal_snap(name: str, meant: np.ndarray, ikpy: np.ndarray) -> Limitation |
         return None
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, ikpy.ravel())
-    return Limitation(
-        "body",
-        name,
-        "MJCF keeps a body's orientation as written (MuJoCo compiles it to a quaternion)",
+    rule = "MJCF keeps a body's orientation as written (MuJoCo compiles it to a quaternion)"
+    reads = (
         "ikpy stores it as roll-pitch-yaw and, with the pitch within 1.5e-5 rad of +-90 "
         "degrees (|R[2, 0]| >= 1 - 1e-10), sets the pitch to exactly +-90 degrees: it reads "
         f"the body turned {float(rotation_angle(meant, ikpy)):.3g} rad from that; no form "
-        "of the file avoids it",
-        Fix.AS_READ,
-        tuple(float(v) for v in quat),
+        "of the file avoids it"
     )
+    return Limitation("body", name, rule, reads, Fix.AS_READ, tuple(float(v) for v in quat))
 
 
 def _joint(arm: Arm, spec: mujoco.MjSpec, joint: Joint, link: Any) -> list[Limitation]:
@@ -257,9 +253,8 @@ def _joint(arm: Arm, spec: mujoco.MjSpec, joint: Joint, link: Any) -> list[Limit
     length = float(np.linalg.norm(written)) if written.ndim else 0.0
     axis = written / length if length > 0 else written
     if link.joint_type != _IKPY_TYPES[joint.type]:
-        found.append(
-            (f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}", None)
-        )
+        what = f"type: MuJoCo {joint.type.value} (class {cls!r}), ikpy {link.joint_type}"
+        found.append((what, None))
     elif float(vector_angle(axis, mj.axis)) > TOLERANCE.rotation:
         if not np.array_equal(written, _FALLBACK_AXIS):
             return []

@@ -106,15 +106,13 @@ class Limitation:
 
         ``turn`` is how far the rotation it reads is from MuJoCo's [rad].
         """
-        return cls(
-            kind,
-            name,
+        rule = (
             f"MJCF's eulerseq {eulerseq(spec)!r} turns about the moving axes for a lower-case "
-            "letter and about the fixed axes for an upper-case one",
-            f"it reads a rotation {turn:.6g} rad away from MuJoCo's",
-            Fix.QUAT,
-            how=(f"{reader} turns about the moving axes for every letter",),
+            "letter and about the fixed axes for an upper-case one"
         )
+        reads = f"it reads a rotation {turn:.6g} rad away from MuJoCo's"
+        how = (f"{reader} turns about the moving axes for every letter",)
+        return cls(kind, name, rule, reads, Fix.QUAT, how=how)
 
 
 Detect = Callable[[Arm], list[Limitation]]
@@ -269,11 +267,8 @@ def orientation(spec: mujoco.MjSpec, item: Any) -> np.ndarray:
     if item.alt.type == _QUAT:
         q = np.array(item.quat, dtype=float)
     else:
-        q = np.array(
-            mujoco.MjSpec.resolve_orientation(
-                spec.compiler.degree, spec.compiler.eulerseq, item.alt
-            )
-        )
+        c = spec.compiler
+        q = np.array(mujoco.MjSpec.resolve_orientation(c.degree, c.eulerseq, item.alt))
     return q / np.linalg.norm(q)
 
 

@@ -159,14 +159,11 @@ def read_all(
 
 
 def _flattened(arm: Arm) -> Arm | None:
-    """The arm loaded from MuJoCo's writing of its file, when it has an ``<include>``.
+    """The arm loaded from MuJoCo's writing of its file, when the file has an ``<include>``.
 
-    The text is saved in a temporary folder that lives as long as the returned arm (readers
-    and their explanations read the file again).
-
-    Returns:
-        The arm, or None when the file has no ``<include>`` (its element structure only; no
-        value read) or MuJoCo's writing is not the same chain (to round-off).
+    None when it has none (its element structure alone says; no value read) or when MuJoCo's
+    writing is not the same chain. The text lives in a temporary folder as long as the returned
+    arm (readers read the file again).
     """
     try:
         root = ET.parse(arm.mjcf).getroot()

@@ -83,11 +83,8 @@ def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
         parent, child = joint.find("parent"), joint.find("child")
         if parent is None or child is None:
             raise UrdfError(path, f"joint {joint.get('name')!r} lacks a parent or child")
-        parent_of[child.get("link", "")] = (
-            joint.get("name", ""),
-            joint.get("type", ""),
-            parent.get("link", ""),
-        )
+        edge = (joint.get("name", ""), joint.get("type", ""), parent.get("link", ""))
+        parent_of[child.get("link", "")] = edge
     elements = [tip]
     movable = []
     link = tip
