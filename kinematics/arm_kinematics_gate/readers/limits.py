@@ -4,16 +4,13 @@ A reader that misreads (or cannot read) a valid MJCF is the reader's fault, not 
 gate says so (an xfail with the explanation), never errors and never passes in silence. Each
 :class:`Limitation` names the element, the MJCF rule the reader breaks, and what it reads
 instead. It is proven, not assumed (:func:`explain_by_rewriting`): the elements are rewritten
-through MuJoCo's ``MjSpec`` into a form the reader reads right (an equivalent MJCF, checked by
-extracting its chain: equal to the original's to round-off), the reader reads that file, and
-the disagreement counts as explained only if the reader then agrees with MuJoCo. Whatever the
-rewrite does not cure stays a disagreement, and the check fails on it.
+(:class:`Fix`) into an equivalent MJCF (its chain equal to the original's to round-off) that the
+reader reads right, and the disagreement counts as explained only if the reader then agrees with
+MuJoCo; whatever the rewrite does not cure stays a disagreement, and the check fails on it.
 
-The rewrites (:class:`Fix`) are MjSpec edits saved by MuJoCo's own XML writer at full precision
-(``savecompiled="false"``), except taking an element out of a ``<frame>``, which MjSpec cannot
-express: its pose is composed with the frame's through MjSpec, the writer saves it, and only
-then is the element moved out of the ``<frame>`` element in the written text; MuJoCo compiles
-the result, and the chain comparison refuses it unless it is the same arm.
+The rewrites are MjSpec edits saved by MuJoCo's own XML writer at full precision
+(``savecompiled="false"``). MjSpec cannot take an element out of a ``<frame>``: its pose is
+composed with the frame's through MjSpec, and the element is moved in the written text.
 """
 
 from __future__ import annotations
@@ -45,11 +42,11 @@ EQUIVALENT = Tolerances(translation=FK_POSITION_M, rotation=FK_ROTATION_RAD, ran
 _QUAT = mujoco.mjtOrientation.mjORIENTATION_QUAT
 _HINGE = mujoco.mjtJoint.mjJNT_HINGE
 _SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
-_FRAME_RULE = (
+FRAME_RULE = (
     "MJCF places a <frame>'s children in the enclosing body, offset by the frame's pos and "
     "orientation"
 )
-_ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"
+ZAXIS_RULE = "MJCF's zaxis is the minimal rotation that turns z onto it, to round-off"
 
 
 class Fix(StrEnum):
@@ -102,16 +99,6 @@ class Limitation:
         return "; ".join((f"{self.element}: {self.rule}", *self.how, self.reads))
 
     @classmethod
-    def in_frame(cls, kind: str, name: str, reads: str) -> Limitation:
-        """An element inside a ``<frame>`` that the reader ``reads`` otherwise."""
-        return cls(kind, name, _FRAME_RULE, reads, Fix.UNFRAME)
-
-    @classmethod
-    def zaxis(cls, kind: str, name: str, reads: str) -> Limitation:
-        """An element's ``zaxis`` that the reader ``reads`` as another rotation."""
-        return cls(kind, name, _ZAXIS_RULE, reads, Fix.QUAT)
-
-    @classmethod
     def moving_euler(
         cls, reader: str, spec: mujoco.MjSpec, kind: str, name: str, turn: float
     ) -> Limitation:
@@ -119,15 +106,13 @@ class Limitation:
 
         ``turn`` is how far the rotation it reads is from MuJoCo's [rad].
         """
-        return cls(
-            kind,
-            name,
+        rule = (
             f"MJCF's eulerseq {eulerseq(spec)!r} turns about the moving axes for a lower-case "
-            "letter and about the fixed axes for an upper-case one",
-            f"it reads a rotation {turn:.6g} rad away from MuJoCo's",
-            Fix.QUAT,
-            how=(f"{reader} turns about the moving axes for every letter",),
+            "letter and about the fixed axes for an upper-case one"
         )
+        reads = f"it reads a rotation {turn:.6g} rad away from MuJoCo's"
+        how = (f"{reader} turns about the moving axes for every letter",)
+        return cls(kind, name, rule, reads, Fix.QUAT, how=how)
 
 
 Detect = Callable[[Arm], list[Limitation]]
@@ -219,6 +204,8 @@ def explain_by_rewriting(
         make the reader agree (the disagreement is then unexplained).
     """
     found = detect(arm)
+    if not found:
+        return None
     # Rounds of "rewrite, read again, look again": a rewrite can expose elements the reader
     # could not reach before (ikpy stops at a body in a <frame>: each round unframes one of
     # nested frames). A round that does not end adds a limitation of another element, so one
@@ -226,8 +213,6 @@ def explain_by_rewriting(
     rounds = len(arm.spec.frames) + arm.spec.n_joints + 1
     with tempfile.TemporaryDirectory(prefix="kinematics-readers-") as folder:
         for _ in range(rounds):
-            if not found:
-                return None
             candidate = rewritten(arm, found, Path(folder))
             if candidate is None:
                 return None
@@ -251,9 +236,6 @@ def explain_by_rewriting(
                 return None
             return Explanation(reader, tuple(found), report, rest)
     return None
-
-
-# --- the rewrites --------------------------------------------------------------------------
 
 
 def authored_spec(mjcf: str | Path) -> mujoco.MjSpec:
@@ -285,11 +267,8 @@ def orientation(spec: mujoco.MjSpec, item: Any) -> np.ndarray:
     if item.alt.type == _QUAT:
         q = np.array(item.quat, dtype=float)
     else:
-        q = np.array(
-            mujoco.MjSpec.resolve_orientation(
-                spec.compiler.degree, spec.compiler.eulerseq, item.alt
-            )
-        )
+        c = spec.compiler
+        q = np.array(mujoco.MjSpec.resolve_orientation(c.degree, c.eulerseq, item.alt))
     return q / np.linalg.norm(q)
 
 
@@ -329,11 +308,9 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
         compile, or its chain differs from the original's by more than round-off).
     """
     spec = authored_spec(arm.mjcf)
-    unframe: list[tuple[str, str]] = []
     for item in found:
         if item.fix is Fix.UNFRAME:
             _compose_frames(spec, element(spec, item.kind, item.name))
-            unframe.append((item.kind, item.name))
         elif item.fix is Fix.EXPLICIT_JOINT:
             _explicit_joint(spec, arm, item.name)
         elif item.fix is Fix.UNIT_AXIS:
@@ -350,11 +327,10 @@ def rewritten(arm: Arm, found: Sequence[Limitation], folder: Path) -> Arm | None
         elif item.fix is Fix.CLASS_REF:
             spec.find_default(item.name).joint.ref = 0.0
     text = spec.to_xml()
-    if unframe:
-        text = _out_of_frames(text, unframe)
-    for item in found:
-        if item.fix is Fix.FIRST_BODY:
-            text = _first_in_world(text, item.name)
+    unframe = [(f.kind, f.name) for f in found if f.fix is Fix.UNFRAME]
+    first = [f.name for f in found if f.fix is Fix.FIRST_BODY]
+    if unframe or first:
+        text = _moved(text, unframe, first)
     path = folder / f"rewritten-{len(list(folder.iterdir()))}-{Path(arm.mjcf).name}"
     path.write_text(text, encoding="utf-8")
     try:
@@ -402,70 +378,45 @@ def _compose_frames(spec: mujoco.MjSpec, item: Any) -> None:
     item.alt.type = _QUAT
 
 
-def _out_of_frames(text: str, moved: Sequence[tuple[str, str]]) -> str:
-    """MuJoCo's written text with each element moved out of its ``<frame>`` elements.
-
-    The element goes to its enclosing body, just before its outermost frame; siblings stay
-    in the frame. Its pose was composed beforehand (:func:`_compose_frames`).
-    """
+def _moved(text: str, unframe: Sequence[tuple[str, str]], first: Sequence[str]) -> str:
+    """MuJoCo's text with ``unframe`` moved out of their frames, ``first`` before other bodies."""
     root = ET.fromstring(text)
     parents = {child: parent for parent in root.iter() for child in parent}
-    for tag, name in moved:
+    for tag, name in unframe:
         node = next(e for e in root.iter(tag) if e.get("name") == name)
-        frame = parents[node]
-        outer = frame
+        frame = outer = parents[node]
         while parents[outer].tag == "frame":
             outer = parents[outer]
         body = parents[outer]
         frame.remove(node)
         body.insert(list(body).index(outer), node)
         parents[node] = body
-    return ET.tostring(root, encoding="unicode")
-
-
-def _first_in_world(text: str, name: str) -> str:
-    """MuJoCo's written text with body ``name`` moved before every other body of <worldbody>."""
-    root = ET.fromstring(text)
-    world = root.find("worldbody")
-    assert world is not None  # MuJoCo's writer always writes one
-    body = next(b for b in world.findall("body") if b.get("name") == name)
-    world.remove(body)
-    world.insert(next(i for i, e in enumerate(world) if e.tag == "body"), body)
+    for name in first:
+        world = root.find("worldbody")
+        assert world is not None  # MuJoCo's writer always writes one
+        body = next(b for b in world.findall("body") if b.get("name") == name)
+        world.remove(body)
+        world.insert(next(i for i, e in enumerate(world) if e.tag == "body"), body)
     return ET.tostring(root, encoding="unicode")
 
 
 def _explicit_joint(spec: mujoco.MjSpec, arm: Arm, name: str) -> None:
     """Make MuJoCo's writer write the joint's own axis, range, limited, type and pos.
 
-    The writer leaves out what the joint's class gives it; a new class (a child of the
-    joint's own, so nothing else it inherits changes) holding other values makes it write
-    them all. ``limited="auto"`` on a joint MuJoCo limits becomes ``limited="true"``.
+    The writer leaves out what the joint's class gives it: a new child class of the joint's own
+    holding other values makes it write them all (``limited="auto"``: what MuJoCo makes of it).
     """
+    limited = (mujoco.mjtLimited.mjLIMITED_FALSE, mujoco.mjtLimited.mjLIMITED_TRUE)
     joint = spec.joint(name)
-    model_joint = arm.model.joint(name)
     if joint.limited == mujoco.mjtLimited.mjLIMITED_AUTO:
-        limited = bool(model_joint.limited[0])
-        joint.limited = (
-            mujoco.mjtLimited.mjLIMITED_TRUE if limited else mujoco.mjtLimited.mjLIMITED_FALSE
-        )
+        joint.limited = limited[bool(arm.model.joint(name).limited[0])]
     count = 0
     while spec.find_default(cls_name := f"explicit{count}_{name}") is not None:
         count += 1
     cls = spec.add_default(cls_name, joint.classname)
-    axis = np.asarray(joint.axis, dtype=float)
-    cls.joint.axis = -axis
+    cls.joint.axis = -np.asarray(joint.axis, dtype=float)
     cls.joint.range = np.asarray(joint.range, dtype=float) + 1.0
-    cls.joint.limited = (
-        mujoco.mjtLimited.mjLIMITED_FALSE
-        if joint.limited == mujoco.mjtLimited.mjLIMITED_TRUE
-        else mujoco.mjtLimited.mjLIMITED_TRUE
-    )
+    cls.joint.limited = limited[joint.limited != limited[1]]
     cls.joint.type = _SLIDE if joint.type == _HINGE else _HINGE
     cls.joint.pos = np.asarray(joint.pos, dtype=float) + 1.0
     joint.classname = cls
-
-
-def framed(spec: mujoco.MjSpec, kind: str, name: str) -> bool:
-    """Whether the body or site sits inside a ``<frame>``."""
-    item = element(spec, kind, name)
-    return item is not None and item.frame is not None

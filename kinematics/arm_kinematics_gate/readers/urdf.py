@@ -83,11 +83,8 @@ def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
         parent, child = joint.find("parent"), joint.find("child")
         if parent is None or child is None:
             raise UrdfError(path, f"joint {joint.get('name')!r} lacks a parent or child")
-        parent_of[child.get("link", "")] = (
-            joint.get("name", ""),
-            joint.get("type", ""),
-            parent.get("link", ""),
-        )
+        edge = (joint.get("name", ""), joint.get("type", ""), parent.get("link", ""))
+        parent_of[child.get("link", "")] = edge
     elements = [tip]
     movable = []
     link = tip
@@ -98,9 +95,7 @@ def urdf_path(urdf: str | Path, tip: str) -> UrdfPath:
         elements += [name, link]
         if kind in MOVABLE:
             movable.append(name)
-    elements.reverse()
-    movable.reverse()
-    return UrdfPath(root=link, elements=tuple(elements), movable=tuple(movable))
+    return UrdfPath(root=link, elements=tuple(reversed(elements)), movable=tuple(reversed(movable)))
 
 
 def twin_tolerance(twin: UrdfTwin) -> Tolerance:
@@ -169,9 +164,8 @@ class IkpyUrdfReading(LinkPoses):
         self.tolerance = twin_tolerance(twin)
         self.tip_name = twin.tip
         self.tip_frame = arm.spec.end_effector
-        # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too. (No
-        # mask quiets the fixed links: ikpy follows the tree past the tip when the path ends,
-        # so one could not be sized before reading.)
+        # An exporter's axis on a fixed joint (onshape-to-robot's): URDF ignores it too. (No mask
+        # quiets the fixed links: ikpy follows the tree past the tip, so none is sized before.)
         fixed_axis = ".*type: fixed, but has an 'axis'"
         chain = ikpy_chain("from_urdf_file", twin.urdf, chain_path.elements, fixed_axis)
         names = [link.name for link in chain.links]
