@@ -19,7 +19,7 @@ from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``arms`` to the ``kinematics`` parser."""
     arms = subcommands.add_parser(
         "arms",

@@ -35,7 +35,7 @@ from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``bench``, ``bench compare`` and ``bench joints`` to the ``kinematics`` parser."""
     bench = subcommands.add_parser(
         "bench",

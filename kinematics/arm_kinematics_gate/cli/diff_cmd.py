@@ -17,7 +17,7 @@ import dataclasses
 import json
 import re
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -84,7 +84,7 @@ def add_parsers(subcommands: Any) -> None:
         help="write DIR/tcp-effect-<arm>.png (histograms of the TCP displacement and turn over "
         "the sampled configurations) for each arm whose change moves the TCP, and link it",
     )
-    diff.set_defaults(handler=_diff_handler(diff))
+    diff.set_defaults(handler=cmd_diff)
     log = subcommands.add_parser(
         "log",
         help="the commits that changed an arm's kinematics, and how",
@@ -101,21 +101,12 @@ def add_parsers(subcommands: Any) -> None:
     log.set_defaults(handler=cmd_log)
 
 
-def _diff_handler(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int]:
-    """``cmd_diff`` behind the check argparse cannot express (two files, unless --rev)."""
-
-    def handle(args: argparse.Namespace) -> int:
-        if args.rev is None and len(args.files) != 2:
-            parser.error("diff takes OLD and NEW, or --rev REV [ARM ...]")
-        return cmd_diff(args)
-
-    return handle
-
-
 def cmd_diff(args: argparse.Namespace) -> int:
     """``kinematics diff``: kinematic changes and their TCP effect; exit 1 when any."""
     if args.rev is not None:
         return _diff_revision(args)
+    if len(args.files) != 2:
+        args.parser.error("diff takes OLD and NEW, or --rev REV [ARM ...]")
     old, new = args.files
     with contextlib.ExitStack() as stack:
         located = [_locate(stack, path) for path in args.files]

@@ -5,6 +5,8 @@ Also the ``ik`` target's orientation, read from its ``--quat`` or ``--rpy`` opti
 
 from __future__ import annotations
 
+import json
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -15,6 +17,11 @@ from arm_kinematics_gate.errors import TargetError
 from arm_kinematics_gate.ik import IKResult, PoseSolutions, SolverName, Target
 from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.transforms import quat_to_matrix, rpy_matrix
+
+
+def emit(as_json: bool, fields: dict[str, Any], text: str) -> None:
+    """Print ``fields`` as one line of JSON when ``as_json``, else ``text``."""
+    sys.stdout.write(json.dumps(fields) + "\n" if as_json else text)
 
 
 def pose_fields(spec: KinematicSpec, q: np.ndarray, pose: np.ndarray) -> dict[str, Any]:

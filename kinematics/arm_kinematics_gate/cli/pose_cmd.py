@@ -8,7 +8,6 @@ converged. What they print is :mod:`arm_kinematics_gate.cli.output`.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
@@ -18,6 +17,7 @@ from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.cli.arms import add_arm_arguments, load_arm
 from arm_kinematics_gate.cli.batch_ik import batch_csv, read_targets, solve_batch
 from arm_kinematics_gate.cli.output import (
+    emit,
     ik_all_fields,
     ik_all_text,
     ik_fields,
@@ -98,7 +98,7 @@ def _add_ik(subcommands: Any) -> None:
     ik.add_argument("--max-iterations", type=int, help="iteration limit (solver default)")
     ik.add_argument("--damping", type=float, help="DLS damping (dls solvers only)")
     ik.add_argument("--json", action="store_true", help="print JSON instead of text")
-    ik.set_defaults(handler=cmd_ik, parser=ik)
+    ik.set_defaults(handler=cmd_ik)
 
 
 def _add_ik_target(ik: argparse.ArgumentParser) -> None:
@@ -156,7 +156,7 @@ def cmd_fk(args: argparse.Namespace) -> int:
     arm = load_arm(args)
     q = arm.spec.check_q(args.q, within_limits=not args.allow_out_of_range)
     fields = pose_fields(arm.spec, q, arm.mujoco.forward(q))
-    sys.stdout.write(json.dumps(fields) + "\n" if args.json else pose_text(fields))
+    emit(args.json, fields, pose_text(fields))
     return ExitStatus.OK
 
 
@@ -178,23 +178,17 @@ def cmd_ik(args: argparse.Namespace) -> int:
     target = Target(np.array([args.x, args.y, args.z]), ik_orientation(args.quat, args.rpy))
     name = args.solver or _default_ik_solver(arm, target.rotation is not None, args)
     solver = make_solver(name, arm, **params)
-    if args.all:
-        if not isinstance(solver, AnalyticSolver):
-            raise SolverParameterError(
-                name, "all", True, "only the analytic solver lists every branch of a pose"
-            )
-        solutions = solver.solve_all(target)
-        if args.json:
-            print(json.dumps(ik_all_fields(solutions)))
-        else:
-            sys.stdout.write(ik_all_text(solutions, arm.spec))
-        return ExitStatus.OK if solutions.converged else ExitStatus.NOT_CONVERGED
-    result = solver.solve(target, args.seed)
-    if args.json:
-        print(json.dumps(ik_fields(result, target)))
-    else:
-        sys.stdout.write(ik_text(result, arm.spec))
-    return ExitStatus.OK if result.converged else ExitStatus.NOT_CONVERGED
+    if not args.all:
+        result = solver.solve(target, args.seed)
+        emit(args.json, ik_fields(result, target), ik_text(result, arm.spec))
+        return ExitStatus.OK if result.converged else ExitStatus.NOT_CONVERGED
+    if not isinstance(solver, AnalyticSolver):
+        raise SolverParameterError(
+            name, "all", True, "only the analytic solver lists every branch of a pose"
+        )
+    solutions = solver.solve_all(target)
+    emit(args.json, ik_all_fields(solutions), ik_all_text(solutions, arm.spec))
+    return ExitStatus.OK if solutions.converged else ExitStatus.NOT_CONVERGED
 
 
 def _ik_batch(arm: Arm, args: argparse.Namespace, params: dict[str, Any]) -> int:
@@ -219,8 +213,7 @@ def _ik_batch(arm: Arm, args: argparse.Namespace, params: dict[str, Any]) -> int
     results, judged_by = solve_batch(solver, positions, rotations, seed)
     rows = list(results)
     sys.stdout.write(batch_csv(arm.spec, solver.name, judged_by, rows))
-    converged = all(r.converged for r in rows)
-    return ExitStatus.OK if converged else ExitStatus.NOT_CONVERGED
+    return ExitStatus.OK if all(r.converged for r in rows) else ExitStatus.NOT_CONVERGED
 
 
 def _default_ik_solver(arm: Arm, pose: bool, args: argparse.Namespace) -> SolverName:

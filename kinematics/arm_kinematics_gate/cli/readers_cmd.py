@@ -27,7 +27,7 @@ from arm_kinematics_gate.status import ExitStatus
 SAMPLES = 1000
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``readers`` to the ``kinematics`` parser."""
     readers = subcommands.add_parser(
         "readers",

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -70,7 +69,7 @@ def _add_spec(subcommands: Any) -> None:
         "--spec",
         help="with --check and ARM an MJCF file: the reviewed spec to check it against",
     )
-    spec.set_defaults(handler=_spec_handler(spec))
+    spec.set_defaults(handler=cmd_spec)
 
 
 def _add_init(subcommands: Any) -> None:
@@ -100,44 +99,24 @@ def _add_init(subcommands: Any) -> None:
     init.set_defaults(handler=cmd_init)
 
 
-def _spec_usage_problem(args: argparse.Namespace) -> str | None:
-    """What is wrong with a ``spec`` command line's combination of arguments, if anything."""
-    if not args.check:
-        if args.arm is None:
-            return "extracting a spec needs ARM (or give --check)"
-        if args.spec is not None:
-            return "--spec goes with --check"
-        return None
-    if args.output is not None:
-        return "--check writes nothing; -o goes without it"
-    return None
-
-
-def _spec_handler(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int]:
-    """``cmd_spec`` behind the checks argparse cannot express (which arguments go together)."""
-
-    def handle(args: argparse.Namespace) -> int:
-        problem = _spec_usage_problem(args)
-        if problem is not None:
-            parser.error(problem)
-        return cmd_spec(args)
-
-    return handle
-
-
 def cmd_spec(args: argparse.Namespace) -> int:
     """``kinematics spec``: print or write the extracted spec of an arm, or check it."""
+    if args.check and args.output is not None:
+        args.parser.error("--check writes nothing; -o goes without it")
     if args.check:
         return _check_specs(args)
+    if args.arm is None:
+        args.parser.error("extracting a spec needs ARM (or give --check)")
+    if args.spec is not None:
+        args.parser.error("--spec goes with --check")
     arm = load_arm(args)
-    mjcf, spec = arm.mjcf, arm.spec
-    header = spec_header(mjcf, spec.end_effector)
+    header = spec_header(arm.mjcf, arm.spec.end_effector)
     if args.output is None:
-        sys.stdout.write(spec_to_toml(spec, header=header))
+        sys.stdout.write(spec_to_toml(arm.spec, header=header))
     else:
         twin = kept_twin(args.output)
-        save_spec(spec, args.output, header=header, mjcf=mjcf, twin=twin)
-        print(f"wrote {args.output}: {_chain(spec)}{_kept(twin)}")
+        save_spec(arm.spec, args.output, header=header, mjcf=arm.mjcf, twin=twin)
+        print(f"wrote {args.output}: {_chain(arm.spec)}{_kept(twin)}")
     return ExitStatus.OK
 
 

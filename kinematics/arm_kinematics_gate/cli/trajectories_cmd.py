@@ -18,7 +18,7 @@ from arm_kinematics_gate.trajectory import cures
 from arm_kinematics_gate.verify.plots import jump_comparison_figure, png_bytes
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``trajectories`` to the ``kinematics`` parser."""
     traj = subcommands.add_parser(
         "trajectories",

@@ -18,7 +18,7 @@ from arm_kinematics_gate.verify.suite import SuiteOptions
 from arm_kinematics_gate.verify.summary import read_summaries, render_merged
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``verify`` to the ``kinematics`` parser."""
     check = subcommands.add_parser(
         "verify",
