@@ -219,11 +219,10 @@ def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:
         new = _append_to_specs(old, entry)
     if new is None:
         raise ConfigError(pyproject, f"tool.{TABLE}", f"cannot edit it in place: {by_hand}")
-    expected = [*(table or {}).get(SPECS_KEY, []), entry]
-    reread = tomllib.loads(new)
-    if reread.get("tool", {}).get(TABLE, {}).get(SPECS_KEY) != expected or _without_specs(
-        reread
-    ) != _without_specs(doc):
+    # The old document with the entry appended, and nothing else, or nothing is written.
+    tool = doc.setdefault("tool", {})
+    tool[TABLE] = {**(table or {}), SPECS_KEY: [*(table or {}).get(SPECS_KEY, []), entry]}
+    if tomllib.loads(new) != doc:
         raise ConfigError(pyproject, f"tool.{TABLE}", f"the edit would change more: {by_hand}")
     write_atomic(pyproject, new)
     return True
@@ -256,33 +255,13 @@ def _append_to_specs(text: str, entry: str) -> str | None:
     if "#" in body:
         return None
     stripped = body.rstrip()
+    comma = "" if stripped.endswith(",") else ","
     if not stripped.strip():
         new_body = quoted
     elif "\n" in body:
         indent = re.search(r"\n([ \t]*)\S", body)
-        pad = indent.group(1) if indent else "    "
-        comma = "" if stripped.endswith(",") else ","
-        new_body = f"{stripped}{comma}\n{pad}{quoted},\n"
+        new_body = f"{stripped}{comma}\n{indent.group(1) if indent else '    '}{quoted},\n"
     else:
-        comma = "" if stripped.endswith(",") else ","
         new_body = f"{stripped}{comma} {quoted}"
-    start = header.end() + array.start("body")
-    stop = header.end() + array.end("body")
-    return text[:start] + new_body + text[stop:]
-
-
-def _without_specs(doc: dict[str, object]) -> dict[str, object]:
-    """The document with ``[tool.kinematics] specs`` removed (an empty table dropped)."""
-    tool = dict(doc.get("tool", {}))  # type: ignore[call-overload]
-    table = dict(tool.get(TABLE, {}))
-    table.pop(SPECS_KEY, None)
-    if table:
-        tool[TABLE] = table
-    else:
-        tool.pop(TABLE, None)
-    out = dict(doc)
-    if tool:
-        out["tool"] = tool
-    else:
-        out.pop("tool", None)
-    return out
+    at = header.end()
+    return text[: at + array.start("body")] + new_body + text[at + array.end("body") :]

@@ -29,9 +29,7 @@ class ModelLoadError(KinematicsError):
     """An MJCF file could not be read or compiled by MuJoCo."""
 
     def __init__(self, path: str | Path, reason: str) -> None:
-        self.path = Path(path)
-        self.reason = " ".join(reason.split())
-        super().__init__(f"cannot load MJCF {str(self.path)!r}: {self.reason}")
+        super().__init__(f"cannot load MJCF {str(path)!r}: {' '.join(reason.split())}")
 
 
 class UnknownEndEffectorError(KinematicsError):
@@ -44,12 +42,9 @@ class UnknownEndEffectorError(KinematicsError):
         bodies: Iterable[str],
         source: str | Path | None = None,
     ) -> None:
-        self.name = name
-        self.sites = sorted(set(sites))
-        self.bodies = sorted(set(bodies))
         super().__init__(
-            f"unknown end effector {name!r}; sites: {listed(self.sites)}; "
-            f"bodies: {listed(self.bodies)}{_in_file(source)}"
+            f"unknown end effector {name!r}; sites: {listed(sites)}; "
+            f"bodies: {listed(bodies)}{_in_file(source)}"
         )
 
 
@@ -57,7 +52,6 @@ class AmbiguousEndEffectorError(KinematicsError):
     """The end-effector name is both a site and a body; the caller must say which."""
 
     def __init__(self, name: str) -> None:
-        self.name = name
         super().__init__(
             f"end effector {name!r} is both a site and a body; write 'site:{name}' or 'body:{name}'"
         )
@@ -69,7 +63,6 @@ class UnsupportedChainError(KinematicsError):
     def __init__(
         self, what: str, supported: Iterable[str] = (), source: str | Path | None = None
     ) -> None:
-        self.what = what
         supported = list(supported)
         tail = f"; supported: {listed(supported)}" if supported else ""
         super().__init__(f"cannot build a serial chain: {what}{tail}{_in_file(source)}")
@@ -112,7 +105,6 @@ class ArgumentError(KinematicsError):
     """A command line (or the pytest options) names no whole arm, or mixes what does not mix."""
 
     def __init__(self, problem: str) -> None:
-        self.problem = problem
         super().__init__(problem)
 
 
@@ -135,11 +127,10 @@ class JointVectorError(KinematicsError):
     """A joint vector has the wrong shape, a non-finite entry or an entry outside its range."""
 
     def __init__(self, problem: str, joint_names: Iterable[str]) -> None:
-        self.problem = problem
-        self.joint_names = list(joint_names)
+        names = list(joint_names)
         super().__init__(
-            f"bad joint vector: {problem}; the chain's {len(self.joint_names)} joints in order: "
-            f"{', '.join(self.joint_names)}"
+            f"bad joint vector: {problem}; the chain's {len(names)} joints in order: "
+            f"{', '.join(names)}"
         )
 
 
@@ -147,7 +138,6 @@ class SpecMismatchError(KinematicsError):
     """A spec does not describe the model it is used with (another arm, or an edited one)."""
 
     def __init__(self, spec_model: str, model: str, problem: str) -> None:
-        self.problem = problem
         super().__init__(
             f"spec of model {spec_model!r} does not fit MuJoCo model {model!r}: {problem}"
         )
@@ -157,7 +147,6 @@ class TargetError(KinematicsError):
     """An IK target has the wrong shape, non-finite values or an improper rotation."""
 
     def __init__(self, problem: str) -> None:
-        self.problem = problem
         super().__init__(
             f"bad IK target: {problem}; expected a position (3,) [m], a pose (4, 4) or a "
             "Target(position, rotation)"
@@ -175,7 +164,6 @@ class UnknownSolverError(KinematicsError):
     """No solver has the requested name."""
 
     def __init__(self, name: str, valid: Iterable[str]) -> None:
-        self.name = name
         super().__init__(f"unknown solver {name!r}; solvers: {listed(valid)}")
 
 
@@ -183,9 +171,6 @@ class SolverUnavailableError(KinematicsError):
     """A peer solver's package (an optional extra) is not installed."""
 
     def __init__(self, solver: str, package: str, extra: str) -> None:
-        self.solver = solver
-        self.package = package
-        self.extra = extra
         super().__init__(
             f"solver {str(solver)!r} needs {package!r}, which is not installed: "
             f"pip install 'arm-kinematics-gate[{extra}]'"
@@ -196,8 +181,6 @@ class PeerModelError(KinematicsError):
     """A peer solver's own model of the arm does not match MuJoCo's."""
 
     def __init__(self, solver: str, source: str | Path, problem: str) -> None:
-        self.solver = solver
-        self.problem = problem
         super().__init__(
             f"solver {str(solver)!r} cannot model the arm{_in_file(source)}: {problem}"
         )
@@ -207,24 +190,20 @@ class OutputError(KinematicsError):
     """A report, plot or spec file cannot be written."""
 
     def __init__(self, path: str | Path, reason: str) -> None:
-        self.path = Path(path)
-        self.reason = " ".join(reason.split())
-        super().__init__(f"cannot write {str(self.path)!r}: {self.reason}")
+        super().__init__(f"cannot write {str(path)!r}: {' '.join(reason.split())}")
 
 
 class SuiteRunError(KinematicsError):
     """``kinematics verify`` could not run the test suite or read its results."""
 
     def __init__(self, problem: str) -> None:
-        self.problem = " ".join(problem.split())
-        super().__init__(f"cannot run the verification suite: {self.problem}")
+        super().__init__(f"cannot run the verification suite: {' '.join(problem.split())}")
 
 
 class BenchmarkRunError(KinematicsError):
     """A benchmark run named by the user matches no saved run, or more than one."""
 
     def __init__(self, ref: str, problem: str, candidates: Iterable[str]) -> None:
-        self.ref = ref
         self.candidates = list(candidates)
         super().__init__(f"benchmark run {ref!r}: {problem}: {listed(self.candidates)}")
 
@@ -233,9 +212,7 @@ class BenchmarkFileError(KinematicsError):
     """A benchmark results file or the benchmark suite is missing, unreadable or malformed."""
 
     def __init__(self, path: str | Path, problem: str) -> None:
-        self.path = Path(path)
-        self.problem = problem
-        super().__init__(f"benchmark file {str(self.path)!r}: {problem}")
+        super().__init__(f"benchmark file {str(path)!r}: {problem}")
 
 
 class ParameterError(InvalidValueError):
@@ -250,9 +227,8 @@ class ExistingSpecError(KinematicsError):
     """``kinematics init`` would overwrite a reviewed spec file."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
         super().__init__(
-            f"spec {str(self.path)!r} exists already and a reviewed spec is never overwritten: "
+            f"spec {str(path)!r} exists already and a reviewed spec is never overwritten: "
             "run pytest to see what changed, or pass --force to regenerate it (then review "
             "the diff before committing)"
         )
@@ -262,8 +238,6 @@ class RegionNotFoundError(KinematicsError):
     """No well-conditioned region for the jump check could be found on an arm."""
 
     def __init__(self, arm: str, tried: str) -> None:
-        self.arm = arm
-        self.tried = tried
         super().__init__(f"no well-conditioned jump region for arm {arm}: {tried}")
 
 
@@ -280,29 +254,24 @@ class ReaderMismatchError(KinematicsError):
     def __init__(
         self, reader: str, source: str | Path, problem: str, valid: Iterable[str] = ()
     ) -> None:
-        self.reader = str(reader)
         self.problem = problem
-        self.valid = list(valid)
-        tail = f"; its joints and links: {listed(self.valid)}" if self.valid else ""
-        super().__init__(f"{self.reader} reading of {str(source)!r}: {problem}{tail}")
+        valid = list(valid)
+        tail = f"; its joints and links: {listed(valid)}" if valid else ""
+        super().__init__(f"{reader!s} reading of {str(source)!r}: {problem}{tail}")
 
 
 class UrdfError(KinematicsError):
     """A URDF twin is missing, unreadable, or has no chain to the named tip link."""
 
     def __init__(self, path: str | Path, problem: str, valid: Iterable[str] | None = None) -> None:
-        self.path = Path(path)
-        self.problem = problem
         tail = "" if valid is None else f"; links: {listed(valid)}"
-        super().__init__(f"URDF {str(self.path)!r}: {problem}{tail}")
+        super().__init__(f"URDF {str(path)!r}: {problem}{tail}")
 
 
 class NoDecompositionError(KinematicsError):
     """An arm has no known closed-form IK decomposition (the ``analytic`` solver refuses it)."""
 
     def __init__(self, model: str, family: str, hint: str) -> None:
-        self.model = model
-        self.family = family
         super().__init__(
             f"no known analytic IK decomposition for arm {model!r}: kinematic family {family}; "
             f"{hint}"
