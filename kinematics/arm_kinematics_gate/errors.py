@@ -104,9 +104,6 @@ class TaskFormatError(FileFormatError):
 class ArgumentError(KinematicsError):
     """A command line (or the pytest options) names no whole arm, or mixes what does not mix."""
 
-    def __init__(self, problem: str) -> None:
-        super().__init__(problem)
-
 
 class InvalidValueError(KinematicsError):
     """A named parameter or option has a value outside its valid range.

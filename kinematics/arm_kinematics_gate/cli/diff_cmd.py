@@ -120,13 +120,15 @@ def cmd_diff(args: argparse.Namespace) -> int:
         ]
     diff = compare_arm(Path(new).name, Side(old, kinematics[0]), Side(new, kinematics[1]))
     (diff,) = _with_plots([diff], args.plot)
-    if args.format == "json":
-        print(json.dumps(diff_fields(diff)))
-    elif args.format == "markdown":
-        sys.stdout.write(diff_markdown([diff], f"{old} -> {new}"))
-    else:
-        sys.stdout.write(diff_text(diff))
+    _write(
+        args.format, diff_fields(diff), diff_markdown([diff], f"{old} -> {new}"), diff_text(diff)
+    )
     return ExitStatus.FAILED if diff.changed else ExitStatus.OK
+
+
+def _write(form: str, fields: dict[str, Any], markdown: str, text: str) -> None:
+    """Print the JSON ``fields``, the ``markdown`` or the ``text``, as ``--format`` says."""
+    sys.stdout.write({"json": json.dumps(fields) + "\n", "markdown": markdown, "text": text}[form])
 
 
 def _with_plots(diffs: Sequence[ArmDiff], directory: Path | None) -> list[ArmDiff]:
@@ -191,14 +193,13 @@ def _diff_revision(args: argparse.Namespace) -> int:
     if not found.arms:
         pyproject_arms(Path(PYPROJECT))  # raises: no arm configured, with how to configure one
     found = dataclasses.replace(found, arms=tuple(_with_plots(found.arms, args.plot)))
-    if args.format == "json":
-        fields = {"rev": found.rev, "commit": found.commit, "changed": found.changed}
-        print(json.dumps({**fields, "arms": [arm_fields(d) for d in found.arms]}))
-    elif args.format == "markdown":
-        title = f"`{found.rev}` ({found.commit[:10]}) -> the work tree"
-        sys.stdout.write(diff_markdown(found.arms, title))
-    else:
-        sys.stdout.write("".join(diff_text(d, named=True) for d in found.arms))
+    fields = {"rev": found.rev, "commit": found.commit, "changed": found.changed}
+    _write(
+        args.format,
+        {**fields, "arms": [arm_fields(d) for d in found.arms]},
+        diff_markdown(found.arms, f"`{found.rev}` ({found.commit[:10]}) -> the work tree"),
+        "".join(diff_text(d, named=True) for d in found.arms),
+    )
     return ExitStatus.FAILED if found.changed else ExitStatus.OK
 
 
@@ -218,20 +219,14 @@ def _arms(files: list[str], end_effector: str | None) -> list[ArmConfig]:
 def cmd_log(args: argparse.Namespace) -> int:
     """``kinematics log``: the commits of a range that changed each arm's kinematics."""
     arm, rev_range = args.arm, args.rev_range
-    if rev_range is None and arm is not None and not _names_arm(arm):
-        arm, rev_range = None, arm
-    if arm is None:
-        configs = _arms([], args.ee) or pyproject_arms(Path(PYPROJECT))
-    else:
-        configs = _arms([arm], args.ee)
+    # One argument is ARM when it names a file, else REV_RANGE.
+    if rev_range is None and arm is not None:
+        path = Path(arm)
+        if not (path.exists() or path.suffix.lower() in (".toml", ".xml")):
+            arm, rev_range = None, arm
+    configs = _arms([] if arm is None else [arm], args.ee) or pyproject_arms(Path(PYPROJECT))
     repo = Repository.containing()
     arms = [TrackedArm.of(repo, config) for config in configs]
     for history in kinematic_log(repo, arms, rev_range or "HEAD"):
         sys.stdout.write(history_text(history))
     return ExitStatus.OK
-
-
-def _names_arm(argument: str) -> bool:
-    """Whether ``log``'s one argument is ARM (a file) rather than REV_RANGE."""
-    path = Path(argument)
-    return path.exists() or path.suffix.lower() in (".toml", ".xml")

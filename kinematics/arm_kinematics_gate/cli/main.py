@@ -1,33 +1,17 @@
 """Entry point of the ``kinematics`` command (also ``python -m arm_kinematics_gate``).
 
-Commands, each in its own module with its options:
-
-- ``init MJCF --ee NAME``: write the arm's reviewed spec beside the MJCF and list it in
-  ``[tool.kinematics]`` (:mod:`~arm_kinematics_gate.cli.spec_cmd`, as the next);
-- ``spec ARM``: print or write the extracted spec; ``spec --check``: does the MJCF still have
-  its reviewed kinematics;
-- ``diff OLD NEW`` and ``diff --rev REV``: every kinematic change between two files (or git
-  revisions) and its TCP effect; ``log``: the commits that changed an arm's kinematics
-  (``diff_cmd``);
-- ``verify [ARM]``: run the shipped checks and write the report (``verify_cmd``);
-- ``arms [--json]``: the configured arms, their specs, MJCFs, task tables and twins
-  (``arms_cmd``);
-- ``fk ARM Q...`` and ``ik ARM X Y Z``: a pose of a joint vector, a joint vector for a position
-  or pose (``pose_cmd``);
-- ``trajectories ARM``: the wrist-jump cures side by side (``trajectories_cmd``);
-- ``bench``, ``bench compare``, ``bench joints``: IK and FK timing, comparing runs
-  (``bench_cmd``);
-- ``readers ARM``: other tools' reading of the arm against MuJoCo's (``readers_cmd``).
-
-Each command module adds its own subcommand (its options beside the code that reads them).
-Every :class:`~arm_kinematics_gate.errors.KinematicsError` becomes one line on stderr and exit
-status 2, and so does every argument error, naming ``--help`` (argparse's usage block would
-hide the message in a terminal log); no traceback reaches the user for bad input. ``verify``
-exits 1 when a check failed, ``spec --check`` when an MJCF lost its reviewed kinematics, ``diff``
-when something kinematic changed, ``readers`` when a reader disagrees, ``bench`` when a
-benchmark's own check failed and ``bench compare`` on a regression; ``ik`` exits 3 when the
-solver did not converge. Output cut short by its reader (``| head``) ends quietly with 141, as a
-process killed by SIGPIPE does.
+Each command module adds its own subcommands, their options beside the code that reads them:
+``spec_cmd`` (init, spec), ``diff_cmd`` (diff, log), ``verify_cmd``, ``arms`` (the arm arguments,
+and the arms command), ``pose_cmd`` (fk, ik), ``trajectories_cmd``, ``bench_cmd`` (bench, bench
+compare, bench joints) and ``readers_cmd``. Every
+:class:`~arm_kinematics_gate.errors.KinematicsError` becomes one line on stderr and exit status 2,
+and so does every argument error, naming ``--help`` (argparse's usage block would hide the message
+in a terminal log); no traceback reaches the user for bad input. ``verify`` exits 1 when a check
+failed, ``spec --check`` when an MJCF lost its reviewed kinematics, ``diff`` when something
+kinematic changed, ``readers`` when a reader disagrees, ``bench`` when a benchmark's own check
+failed and ``bench compare`` on a regression; ``ik`` exits 3 when the solver did not converge.
+Output cut short by its reader (``| head``) ends quietly with 141, as a process killed by SIGPIPE
+does.
 """
 
 from __future__ import annotations
@@ -39,7 +23,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from arm_kinematics_gate.cli import (
-    arms_cmd,
+    arms,
     bench_cmd,
     diff_cmd,
     pose_cmd,
@@ -85,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
         spec_cmd,
         diff_cmd,
         verify_cmd,
-        arms_cmd,
+        arms,
         pose_cmd,
         trajectories_cmd,
         bench_cmd,

@@ -9,14 +9,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.cli.arms import arm_config
+from arm_kinematics_gate.cli.arms import load_arm
+from arm_kinematics_gate.cli.output import emit
 from arm_kinematics_gate.errors import ParameterError
 from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.twin import UrdfTwin
@@ -98,7 +97,7 @@ def cmd_readers(args: argparse.Namespace) -> int:
     twin = twin_from(args)
     if args.samples < 1:
         raise ParameterError("--samples", args.samples, "must be >= 1")
-    arm = Arm.configured(arm_config(args))
+    arm = load_arm(args)
     twin = twin or (None if arm.reviewed is None else arm.reviewed.urdf)
     if twin is not None:
         urdf_path(twin.urdf, twin.tip)  # a missing file or tip fails before any reading
@@ -107,25 +106,24 @@ def cmd_readers(args: argparse.Namespace) -> int:
     # A reader that cannot read the file (a known limitation of its own) agrees no more than
     # one that misreads it: both are reported with their explanation and exit 1.
     agree = all(o.agrees for o in outcomes if not isinstance(o, NotRun))
-    if args.json:
-        fields = {
-            "mjcf": str(arm.mjcf),
-            "end_effector": arm.spec.end_effector,
-            "samples": args.samples,
-            "agree": agree,
-            "readers": [
-                {"ran": False, "reader": str(o.reader), "reason": o.reason}
-                if isinstance(o, NotRun)
-                else {"ran": True, **o.to_json()}
-                for o in outcomes
-            ],
-        }
-        print(json.dumps(fields))
-    else:
-        print(f"{arm.mjcf} --ee {arm.spec.end_effector}: {args.samples} configurations")
-        for outcome in outcomes:
-            print(outcome.text())
-        print("every reader agrees with MuJoCo" if agree else "a reader DISAGREES with MuJoCo")
+    fields = {
+        "mjcf": str(arm.mjcf),
+        "end_effector": arm.spec.end_effector,
+        "samples": args.samples,
+        "agree": agree,
+        "readers": [
+            {"ran": False, "reader": str(o.reader), "reason": o.reason}
+            if isinstance(o, NotRun)
+            else {"ran": True, **o.to_json()}
+            for o in outcomes
+        ],
+    }
+    lines = [
+        f"{arm.mjcf} --ee {arm.spec.end_effector}: {args.samples} configurations",
+        *(o.text() for o in outcomes),
+        "every reader agrees with MuJoCo" if agree else "a reader DISAGREES with MuJoCo",
+    ]
+    emit(args.json, fields, "\n".join(lines) + "\n")
     return ExitStatus.OK if agree else ExitStatus.FAILED
 
 
