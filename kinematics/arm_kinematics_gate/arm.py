@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -60,11 +60,9 @@ class Arm:
         """Compile ``mjcf`` and extract the chain to ``end_effector`` (site or body name).
 
         Raises:
-            KinematicsError: see :func:`~arm_kinematics_gate.model.extract.load_model` and
-                :func:`~arm_kinematics_gate.model.extract.extract_spec`.
+            KinematicsError: the MJCF does not compile, or names no such serial chain.
         """
-        path = Path(mjcf)
-        return cls.from_model(load_model(path), end_effector, mjcf=path)
+        return cls.from_model(load_model(Path(mjcf)), end_effector, mjcf=mjcf)
 
     @classmethod
     def from_model(cls, model: MjModel, end_effector: str, *, mjcf: str | Path = "<model>") -> Arm:
@@ -99,5 +97,4 @@ class Arm:
                 "`kinematics init MJCF --ee NAME --force` or pass --mjcf",
             )
         end_effector = config.end_effector or (reviewed.spec.end_effector if reviewed else "")
-        loaded = cls.load(mjcf, end_effector)
-        return cls(loaded.mjcf, loaded.model, loaded.spec, reviewed, config.name)
+        return replace(cls.load(mjcf, end_effector), reviewed=reviewed, name=config.name)

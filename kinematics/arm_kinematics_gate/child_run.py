@@ -41,12 +41,11 @@ def child_pytest_command(suite: Path, ini_folder: Path, arm: ArmConfig) -> list[
 
     Args:
         suite: the folder of the shipped suite to run.
-        ini_folder: a folder to write the child's own ini file into (a temporary one).
-        arm: the arm (its plugin options go on the command line).
+        ini_folder: a (temporary) folder to write the child's own ini file into.
+        arm: the arm, whose plugin options go on the command line.
 
     Returns:
-        ``python -m pytest -c INI --rootdir CWD --confcutdir SUITE -p no:cacheprovider SUITE
-        ARM_OPTIONS``; callers append their own options.
+        The command up to the arm's options; callers append their own.
     """
     ini = ini_folder / INI_NAME
     ini.write_text(INI_TEXT, encoding="utf-8")

@@ -203,13 +203,10 @@ def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:
     """
     entry = Path(os.path.relpath(spec.resolve(), pyproject.resolve().parent)).as_posix()
     old = pyproject.read_text(encoding="utf-8") if pyproject.exists() else ""
-    try:
-        doc = tomllib.loads(old)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(pyproject, "file", f"not valid TOML ({exc})") from None
-    listed = read_pyproject(pyproject) if old else ()
+    listed = read_pyproject(pyproject) if old else ()  # refuses a file that is not TOML
     if any(case.spec is not None and case.spec.resolve() == spec.resolve() for case in listed):
         return False
+    doc = tomllib.loads(old)
     by_hand = f"add {entry!r} to [tool.kinematics] specs by hand"
     table = doc.get("tool", {}).get(TABLE)
     if table is None:

@@ -1,13 +1,10 @@
 """``kinematics ik --batch FILE``: a file of targets in, one CSV row per target's answer out.
 
-The file is a ``.npy`` array, (N, 3) positions, (N, 7) positions and quaternions (w x y z,
-MuJoCo's order, normalised) or (N, 4, 4) poses [m], or a CSV file of rows of 3 or 7 such
-numbers (a first line of column names and lines starting with ``#`` are skipped). Pose targets
-on an arm with a known decomposition go through the analytic solver's batch path
-(:meth:`~arm_kinematics_gate.ik.analytic.AnalyticSolver.solve_many`: one EAIK call per 1,000
-poses, judged in array operations); any other solver solves the targets one by one. Every
-answer is judged by MuJoCo FK (the batch path: by the hand FK once it equals MuJoCo's on the
-arm, rows near a tolerance by MuJoCo; the output's first comment line says which).
+The file is a ``.npy`` array or a CSV file (a first line of column names and lines starting
+with ``#`` are skipped), as ``ik --help`` says. Pose targets with the analytic solver go through
+its batch path (:meth:`~arm_kinematics_gate.ik.analytic.AnalyticSolver.solve_many`, judged by
+the hand FK once it equals MuJoCo's, rows near a tolerance by MuJoCo; the output's first comment
+line says which); any other solver solves the targets one by one, judged by MuJoCo FK.
 """
 
 from __future__ import annotations
@@ -21,7 +18,7 @@ import numpy as np
 from arm_kinematics_gate.errors import FileFormatError
 from arm_kinematics_gate.ik import AnalyticSolver, IKResult, Solver, Target
 from arm_kinematics_gate.model.types import KinematicSpec
-from arm_kinematics_gate.transforms import quat_to_matrix
+from arm_kinematics_gate.transforms import homogeneous, quat_to_matrix
 
 # Numbers per row: a position, or a position and a quaternion w x y z.
 POSITION_COLUMNS = 3
@@ -78,6 +75,7 @@ def _csv(source: Path) -> np.ndarray:
 
 
 def _numeric(line: str) -> bool:
+    """Whether a CSV line is all numbers (not a line of column names)."""
     try:
         [float(cell) for cell in line.split(",")]
     except ValueError:
@@ -97,9 +95,7 @@ def solve_batch(
     target at a time.
     """
     if rotations is not None and isinstance(solver, AnalyticSolver):
-        poses = np.tile(np.eye(4), (positions.shape[0], 1, 1))
-        poses[:, :3, :3], poses[:, :3, 3] = rotations, positions
-        batch = solver.solve_many(poses, seed)
+        batch = solver.solve_many(homogeneous(rotations, positions), seed)
         return batch, batch.judged_by
     if rotations is None:
         targets = [Target(p) for p in positions]
