@@ -28,6 +28,7 @@ from arm_kinematics_gate.bench.runner import STORAGE_NAME, Mode, Timing, run_ben
 from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
 from arm_kinematics_gate.cli.arms import pyproject_arms
+from arm_kinematics_gate.cli.verify_cmd import add_quiet_option
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.progress import Progress
@@ -78,13 +79,7 @@ def add_parsers(subcommands: Any) -> None:
     bench.add_argument(
         "-k", metavar="EXPR", help="only benchmarks matching this pytest -k expression"
     )
-    bench.add_argument(
-        "-q",
-        "--quiet",
-        action="store_true",
-        help="no progress while the benchmarks run (by default on standard error: a live bar "
-        "on a terminal, else a line per benchmark module and at least one every 10 s)",
-    )
+    add_quiet_option(bench, "benchmark")
     bench.set_defaults(handler=cmd_bench)
     sub = bench.add_subparsers(metavar="SUBCOMMAND")
     _add_compare(sub)

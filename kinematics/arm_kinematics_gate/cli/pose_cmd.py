@@ -35,11 +35,6 @@ NEGATIVE_NUMBERS = "Write values like -1e-3 after a lone -- (argparse would read
 
 def add_parsers(subcommands: Any) -> None:
     """Add ``fk`` and ``ik`` to the ``kinematics`` parser."""
-    _add_fk(subcommands)
-    _add_ik(subcommands)
-
-
-def _add_fk(subcommands: Any) -> None:
     fk = subcommands.add_parser(
         "fk",
         help="end-effector pose of a joint vector (MuJoCo FK)",
@@ -56,6 +51,7 @@ def _add_fk(subcommands: Any) -> None:
         help="accept joint values outside the joint limits",
     )
     fk.set_defaults(handler=cmd_fk)
+    _add_ik(subcommands)
 
 
 def _add_ik(subcommands: Any) -> None:

@@ -40,11 +40,6 @@ from arm_kinematics_gate.table import PYPROJECT
 
 def add_parsers(subcommands: Any) -> None:
     """Add ``spec`` and ``init`` to the ``kinematics`` parser."""
-    _add_spec(subcommands)
-    _add_init(subcommands)
-
-
-def _add_spec(subcommands: Any) -> None:
     spec = subcommands.add_parser(
         "spec",
         help="extract the kinematic spec of an arm (to review and commit), or check it",
@@ -70,9 +65,6 @@ def _add_spec(subcommands: Any) -> None:
         help="with --check and ARM an MJCF file: the reviewed spec to check it against",
     )
     spec.set_defaults(handler=cmd_spec)
-
-
-def _add_init(subcommands: Any) -> None:
     init = subcommands.add_parser(
         "init",
         help="gate an arm in this repository: write its spec and configure pytest",

@@ -8,8 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_config
+from arm_kinematics_gate.cli.arms import add_arm_arguments, load_arm
 from arm_kinematics_gate.errors import ArgumentError
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.task import find_task
@@ -70,9 +69,8 @@ def _count(text: str) -> int:
 
 def cmd_trajectories(args: argparse.Namespace) -> int:
     """``kinematics trajectories``: the wrist-jump cures side by side."""
-    config = arm_config(args)
-    arm = Arm.configured(config)
-    table = None if config.spec is None else find_task(config.spec)
+    arm = load_arm(args)
+    table = None if arm.reviewed is None else find_task(arm.reviewed.path)
     path, box = args.path, args.box
     if path is None and table is not None and table.paths:
         path = [*table.paths[0].start, *table.paths[0].end]

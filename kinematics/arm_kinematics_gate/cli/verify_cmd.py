@@ -65,13 +65,7 @@ def add_parsers(subcommands: Any) -> None:
         metavar="EXPR",
         help="run only the checks matching this pytest -k expression (the report says so)",
     )
-    check.add_argument(
-        "-q",
-        "--quiet",
-        action="store_true",
-        help="no progress while the checks run (by default on standard error: a live bar on "
-        "a terminal, else a line per check module and at least one every 10 s)",
-    )
+    add_quiet_option(check, "check")
     check.add_argument(
         "--output-dir",
         default="reports",
@@ -79,6 +73,17 @@ def add_parsers(subcommands: Any) -> None:
         "current folder)",
     )
     check.set_defaults(handler=cmd_verify)
+
+
+def add_quiet_option(parser: argparse.ArgumentParser, unit: str) -> None:
+    """``-q``/``--quiet`` of a command that runs a child pytest, showing progress per ``unit``."""
+    parser.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help=f"no progress while the {unit}s run (by default on standard error: a live bar on "
+        f"a terminal, else a line per {unit} module and at least one every 10 s)",
+    )
 
 
 def _workers(text: str) -> str:
