@@ -82,12 +82,8 @@ class ArmConfig:
         like a test path to pytest's first pass over the arguments, before the plugin declares
         them.
         """
-        args = [] if self.spec is None else [f"--spec={self.spec}"]
-        if self.mjcf is not None:
-            args.append(f"--mjcf={self.mjcf}")
-        if self.end_effector is not None:
-            args.append(f"--ee={self.end_effector}")
-        return args
+        options = {"spec": self.spec, "mjcf": self.mjcf, "ee": self.end_effector}
+        return [f"--{name}={value}" for name, value in options.items() if value is not None]
 
 
 def _incomplete(mjcf: Path | None, end_effector: str | None) -> str:
@@ -166,18 +162,14 @@ def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
         specs: the spec files.
         root: the folder the paths are shown relative to when two stems are equal.
     """
-    stems = [spec_stem(p) for p in specs]
-    clash = {s for s, n in Counter(stems).items() if n > 1}
+    counts = Counter(spec_stem(p) for p in specs)
     names = []
-    for stem, path in zip(stems, specs, strict=True):
-        if stem not in clash:
-            names.append(stem)
-            continue
-        try:
-            relative = path.resolve().parent.relative_to(root.resolve()).as_posix()
-        except ValueError:
-            relative = path.resolve().parent.as_posix()
-        names.append(f"{relative}/{stem}".replace("/", "-").strip("-"))
+    for path in specs:
+        stem, folder, top = spec_stem(path), path.resolve().parent, root.resolve()
+        if counts[stem] > 1:
+            where = folder.relative_to(top) if folder.is_relative_to(top) else folder
+            stem = f"{where.as_posix()}/{stem}".replace("/", "-").strip("-")
+        names.append(stem)
     return names
 
 

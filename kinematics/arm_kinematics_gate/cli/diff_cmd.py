@@ -204,11 +204,7 @@ def _diff_revision(args: argparse.Namespace) -> int:
 
 
 def _arms(files: list[str], end_effector: str | None) -> list[ArmConfig]:
-    """The arms ``ARM...`` name, or without them every arm of ./pyproject.toml.
-
-    Raises:
-        ArgumentError: ``--ee`` without ``ARM``.
-    """
+    """The arms ``ARM...`` name (``--ee`` goes with them), else every arm of ./pyproject.toml."""
     if not files:
         if end_effector is not None:
             raise ArgumentError("--ee needs ARM (an MJCF file)")
