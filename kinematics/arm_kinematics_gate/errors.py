@@ -18,6 +18,7 @@ def listed(names: Iterable[str]) -> str:
 
 
 def _in_file(source: str | Path | None) -> str:
+    """`` (in 'FILE')`` for a message, or nothing."""
     return "" if source is None else f" (in {str(source)!r})"
 
 

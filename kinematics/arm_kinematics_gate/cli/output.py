@@ -108,6 +108,7 @@ def ik_all_fields(solutions: PoseSolutions) -> dict[str, Any]:
 
 
 def _result_line(result: IKResult) -> str:
+    """Whether the result converged, and its errors [m, rad]."""
     verdict = "converged" if result.converged else "NOT converged"
     errors = f"error {result.position_error:.3g} m"
     if result.orientation_error is not None:
@@ -116,6 +117,7 @@ def _result_line(result: IKResult) -> str:
 
 
 def _joints(spec: KinematicSpec, q: np.ndarray) -> str:
+    """``name=value`` of each joint of q (n,) [rad or m]."""
     return ", ".join(f"{n}={v:.12g}" for n, v in zip(spec.joint_names, q, strict=True))
 
 
@@ -135,12 +137,11 @@ def ik_text(result: IKResult, spec: KinematicSpec) -> str:
 
 def ik_all_text(solutions: PoseSolutions, spec: KinematicSpec) -> str:
     """Every solution of a pose as lines for a terminal, branch by branch."""
-    exact = solutions.exact
-    within = sum(b.within_limits for b in exact)
-    least_squares = len(solutions.branches) - len(exact)
+    counts = solutions.to_json_dict()
     lines = [
-        f"analytic ({solutions.family}): {len(exact)} branches ({within} within the joint "
-        f"limits), {least_squares} least-squares outputs; {len(solutions.solutions)} "
+        f"analytic ({solutions.family}): {counts['branches']} branches "
+        f"({counts['branches_within_limits']} within the joint limits), "
+        f"{counts['least_squares_outputs']} least-squares outputs; {len(solutions.solutions)} "
         f"solutions, {len(solutions.converged)} converged"
     ]
     for branch in solutions.branches:
@@ -152,4 +153,5 @@ def ik_all_text(solutions: PoseSolutions, spec: KinematicSpec) -> str:
 
 
 def _numbers(values: list[float]) -> str:
+    """The values, space-separated, to 12 significant digits."""
     return " ".join(f"{v:.12g}" for v in values)

@@ -179,6 +179,7 @@ def _kept(twin: TwinFields | None) -> str:
 
 
 def _chain(spec: KinematicSpec) -> str:
+    """The chain in a line: its joints and end effector."""
     return (
         f"{spec.n_joints} joints {', '.join(spec.joint_names)} -> {spec.end_effector_kind} "
         f"{spec.end_effector!r}"

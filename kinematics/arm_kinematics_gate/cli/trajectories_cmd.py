@@ -61,6 +61,7 @@ def add_parsers(subcommands: Any) -> None:
 
 
 def _count(text: str) -> int:
+    """A count option's value: an integer >= 0."""
     value = int(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
