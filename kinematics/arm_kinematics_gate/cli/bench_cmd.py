@@ -51,11 +51,12 @@ def add_parsers(subcommands: Any) -> None:
     # options the pytest plugin takes.
     bench.add_argument(
         "--spec",
+        type=Path,
         help="reviewed spec file of the arm (it names its MJCF and end effector; default: "
         "every arm of ./pyproject.toml)",
     )
     bench.add_argument(
-        "--mjcf", help="the MJCF file (with --ee, or overriding the one the spec names)"
+        "--mjcf", type=Path, help="the MJCF file (with --ee, or overriding the one the spec names)"
     )
     bench.add_argument("--ee", help="the end effector (with --mjcf, or overriding the spec's)")
     bench.add_argument(
@@ -153,11 +154,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if VARIABLE in os.environ:
         # Checked here too, so that a bad value is one line and exit 2, not a failed child run.
         Slowdown.parse(os.environ[VARIABLE])
-    named = ArmConfig.from_options(
-        None if args.spec is None else Path(args.spec),
-        None if args.mjcf is None else Path(args.mjcf),
-        args.ee,
-    )
+    named = ArmConfig.from_options(args.spec, args.mjcf, args.ee)
     # With no spec nothing is gated: the benchmarks only need the chain (no task table).
     configs = [named] if named is not None else pyproject_arms(Path(PYPROJECT))
     for config in configs:

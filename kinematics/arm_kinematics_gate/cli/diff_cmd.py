@@ -1,12 +1,9 @@
 """The history commands: ``diff`` (two files, or every arm at a git revision) and ``log``.
 
-``diff OLD NEW`` compares two MJCF files or specs, each a file of the work tree or ``REV:path``
-(git's syntax: the file at REV, its includes and assets as they were there); a spec names its
-arm, so ``--ee`` is needed for two MJCF files only. ``diff --rev REV [ARM...]`` compares every
-arm of ``./pyproject.toml`` (or those given) at REV with the work tree. Both print every
-kinematic change and its TCP effect as text, JSON or a pull-request comment (``--format``) and
-exit 0 when nothing kinematic changed, 1 when something did. ``log [ARM] [REV_RANGE]`` lists
-the commits that changed an arm's kinematics, oldest first.
+A file argument is a path of the work tree or git's ``REV:path`` (the file at REV, its includes
+and assets as they were there); a spec names its arm, so ``--ee`` is needed for two MJCF files
+only. ``diff`` prints every kinematic change and its TCP effect as text, JSON or a pull-request
+comment (``--format``) and exits 1 when something kinematic changed.
 """
 
 from __future__ import annotations

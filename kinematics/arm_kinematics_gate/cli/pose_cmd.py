@@ -189,19 +189,16 @@ def cmd_ik(args: argparse.Namespace) -> int:
 
 def _ik_batch(arm: Arm, args: argparse.Namespace, params: dict[str, Any]) -> int:
     """``ik --batch FILE``: every target of the file, one CSV row each; exit 3 if any missed."""
-    given = [
-        option
-        for option, value in (
-            ("X Y Z", args.x),
-            ("--quat", args.quat),
-            ("--rpy", args.rpy),
-            ("--all", args.all or None),
-            ("--json", args.json or None),
-        )
-        if value is not None
-    ]
-    if given:
-        raise ArgumentError(f"--batch FILE takes its targets from the file, not {given[0]}")
+    given = {
+        "X Y Z": args.x,
+        "--quat": args.quat,
+        "--rpy": args.rpy,
+        "--all": args.all or None,
+        "--json": args.json or None,
+    }
+    for option, value in given.items():
+        if value is not None:
+            raise ArgumentError(f"--batch FILE takes its targets from the file, not {option}")
     positions, rotations = read_targets(args.batch)
     name = args.solver or _default_ik_solver(arm, rotations is not None, args)
     solver = make_solver(name, arm, **params)

@@ -28,7 +28,9 @@ def add_parsers(subcommands: Any) -> None:
         "first path and region of the arm's task table (ARM as a spec file).",
     )
     add_arm_arguments(traj)
-    traj.add_argument("-o", "--output", default="reports/trajectories.md", help="report file")
+    traj.add_argument(
+        "-o", "--output", type=Path, default="reports/trajectories.md", help="report file"
+    )
     traj.add_argument(
         "--path",
         type=float,
@@ -96,7 +98,7 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
     figure = jump_comparison_figure(
         arm.spec, cures.compared_paths(arm, reference.paths[0]), f"the {reference.label}"
     )
-    output = Path(args.output)
+    output: Path = args.output
     plot = output.with_name(f"{output.stem}-jump.png")
     write_atomic(plot, png_bytes(figure))
     write_atomic(output, cures.render_cures(arm, rows, plot=plot.name))
