@@ -82,12 +82,8 @@ class ArmConfig:
         like a test path to pytest's first pass over the arguments, before the plugin declares
         them.
         """
-        args = [] if self.spec is None else [f"--spec={self.spec}"]
-        if self.mjcf is not None:
-            args.append(f"--mjcf={self.mjcf}")
-        if self.end_effector is not None:
-            args.append(f"--ee={self.end_effector}")
-        return args
+        options = {"spec": self.spec, "mjcf": self.mjcf, "ee": self.end_effector}
+        return [f"--{name}={value}" for name, value in options.items() if value is not None]
 
 
 def _incomplete(mjcf: Path | None, end_effector: str | None) -> str:
@@ -166,18 +162,14 @@ def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
         specs: the spec files.
         root: the folder the paths are shown relative to when two stems are equal.
     """
-    stems = [spec_stem(p) for p in specs]
-    clash = {s for s, n in Counter(stems).items() if n > 1}
+    counts = Counter(spec_stem(p) for p in specs)
     names = []
-    for stem, path in zip(stems, specs, strict=True):
-        if stem not in clash:
-            names.append(stem)
-            continue
-        try:
-            relative = path.resolve().parent.relative_to(root.resolve()).as_posix()
-        except ValueError:
-            relative = path.resolve().parent.as_posix()
-        names.append(f"{relative}/{stem}".replace("/", "-").strip("-"))
+    for path in specs:
+        stem, folder, top = spec_stem(path), path.resolve().parent, root.resolve()
+        if counts[stem] > 1:
+            where = folder.relative_to(top) if folder.is_relative_to(top) else folder
+            stem = f"{where.as_posix()}/{stem}".replace("/", "-").strip("-")
+        names.append(stem)
     return names
 
 
@@ -203,13 +195,10 @@ def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:
     """
     entry = Path(os.path.relpath(spec.resolve(), pyproject.resolve().parent)).as_posix()
     old = pyproject.read_text(encoding="utf-8") if pyproject.exists() else ""
-    try:
-        doc = tomllib.loads(old)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(pyproject, "file", f"not valid TOML ({exc})") from None
-    listed = read_pyproject(pyproject) if old else ()
+    listed = read_pyproject(pyproject) if old else ()  # refuses a file that is not TOML
     if any(case.spec is not None and case.spec.resolve() == spec.resolve() for case in listed):
         return False
+    doc = tomllib.loads(old)
     by_hand = f"add {entry!r} to [tool.kinematics] specs by hand"
     table = doc.get("tool", {}).get(TABLE)
     if table is None:
@@ -219,11 +208,10 @@ def add_spec_to_pyproject(pyproject: Path, spec: Path) -> bool:
         new = _append_to_specs(old, entry)
     if new is None:
         raise ConfigError(pyproject, f"tool.{TABLE}", f"cannot edit it in place: {by_hand}")
-    expected = [*(table or {}).get(SPECS_KEY, []), entry]
-    reread = tomllib.loads(new)
-    if reread.get("tool", {}).get(TABLE, {}).get(SPECS_KEY) != expected or _without_specs(
-        reread
-    ) != _without_specs(doc):
+    # The old document with the entry appended, and nothing else, or nothing is written.
+    tool = doc.setdefault("tool", {})
+    tool[TABLE] = {**(table or {}), SPECS_KEY: [*(table or {}).get(SPECS_KEY, []), entry]}
+    if tomllib.loads(new) != doc:
         raise ConfigError(pyproject, f"tool.{TABLE}", f"the edit would change more: {by_hand}")
     write_atomic(pyproject, new)
     return True
@@ -256,33 +244,13 @@ def _append_to_specs(text: str, entry: str) -> str | None:
     if "#" in body:
         return None
     stripped = body.rstrip()
+    comma = "" if stripped.endswith(",") else ","
     if not stripped.strip():
         new_body = quoted
     elif "\n" in body:
         indent = re.search(r"\n([ \t]*)\S", body)
-        pad = indent.group(1) if indent else "    "
-        comma = "" if stripped.endswith(",") else ","
-        new_body = f"{stripped}{comma}\n{pad}{quoted},\n"
+        new_body = f"{stripped}{comma}\n{indent.group(1) if indent else '    '}{quoted},\n"
     else:
-        comma = "" if stripped.endswith(",") else ","
         new_body = f"{stripped}{comma} {quoted}"
-    start = header.end() + array.start("body")
-    stop = header.end() + array.end("body")
-    return text[:start] + new_body + text[stop:]
-
-
-def _without_specs(doc: dict[str, object]) -> dict[str, object]:
-    """The document with ``[tool.kinematics] specs`` removed (an empty table dropped)."""
-    tool = dict(doc.get("tool", {}))  # type: ignore[call-overload]
-    table = dict(tool.get(TABLE, {}))
-    table.pop(SPECS_KEY, None)
-    if table:
-        tool[TABLE] = table
-    else:
-        tool.pop(TABLE, None)
-    out = dict(doc)
-    if tool:
-        out["tool"] = tool
-    else:
-        out.pop("tool", None)
-    return out
+    at = header.end()
+    return text[: at + array.start("body")] + new_body + text[at + array.end("body") :]

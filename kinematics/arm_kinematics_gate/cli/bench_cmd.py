@@ -28,6 +28,7 @@ from arm_kinematics_gate.bench.runner import STORAGE_NAME, Mode, Timing, run_ben
 from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
 from arm_kinematics_gate.cli.arms import pyproject_arms
+from arm_kinematics_gate.cli.verify_cmd import add_quiet_option
 from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.progress import Progress
@@ -35,7 +36,7 @@ from arm_kinematics_gate.status import ExitStatus
 from arm_kinematics_gate.table import PYPROJECT
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``bench``, ``bench compare`` and ``bench joints`` to the ``kinematics`` parser."""
     bench = subcommands.add_parser(
         "bench",
@@ -50,11 +51,12 @@ def add_parser(subcommands: Any) -> None:
     # options the pytest plugin takes.
     bench.add_argument(
         "--spec",
+        type=Path,
         help="reviewed spec file of the arm (it names its MJCF and end effector; default: "
         "every arm of ./pyproject.toml)",
     )
     bench.add_argument(
-        "--mjcf", help="the MJCF file (with --ee, or overriding the one the spec names)"
+        "--mjcf", type=Path, help="the MJCF file (with --ee, or overriding the one the spec names)"
     )
     bench.add_argument("--ee", help="the end effector (with --mjcf, or overriding the spec's)")
     bench.add_argument(
@@ -78,13 +80,7 @@ def add_parser(subcommands: Any) -> None:
     bench.add_argument(
         "-k", metavar="EXPR", help="only benchmarks matching this pytest -k expression"
     )
-    bench.add_argument(
-        "-q",
-        "--quiet",
-        action="store_true",
-        help="no progress while the benchmarks run (by default on standard error: a live bar "
-        "on a terminal, else a line per benchmark module and at least one every 10 s)",
-    )
+    add_quiet_option(bench, "benchmark")
     bench.set_defaults(handler=cmd_bench)
     sub = bench.add_subparsers(metavar="SUBCOMMAND")
     _add_compare(sub)
@@ -158,11 +154,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if VARIABLE in os.environ:
         # Checked here too, so that a bad value is one line and exit 2, not a failed child run.
         Slowdown.parse(os.environ[VARIABLE])
-    named = ArmConfig.from_options(
-        None if args.spec is None else Path(args.spec),
-        None if args.mjcf is None else Path(args.mjcf),
-        args.ee,
-    )
+    named = ArmConfig.from_options(args.spec, args.mjcf, args.ee)
     # With no spec nothing is gated: the benchmarks only need the chain (no task table).
     configs = [named] if named is not None else pyproject_arms(Path(PYPROJECT))
     for config in configs:

@@ -1,12 +1,9 @@
 """The history commands: ``diff`` (two files, or every arm at a git revision) and ``log``.
 
-``diff OLD NEW`` compares two MJCF files or specs, each a file of the work tree or ``REV:path``
-(git's syntax: the file at REV, its includes and assets as they were there); a spec names its
-arm, so ``--ee`` is needed for two MJCF files only. ``diff --rev REV [ARM...]`` compares every
-arm of ``./pyproject.toml`` (or those given) at REV with the work tree. Both print every
-kinematic change and its TCP effect as text, JSON or a pull-request comment (``--format``) and
-exit 0 when nothing kinematic changed, 1 when something did. ``log [ARM] [REV_RANGE]`` lists
-the commits that changed an arm's kinematics, oldest first.
+A file argument is a path of the work tree or git's ``REV:path`` (the file at REV, its includes
+and assets as they were there); a spec names its arm, so ``--ee`` is needed for two MJCF files
+only. ``diff`` prints every kinematic change and its TCP effect as text, JSON or a pull-request
+comment (``--format``) and exits 1 when something kinematic changed.
 """
 
 from __future__ import annotations
@@ -17,7 +14,7 @@ import dataclasses
 import json
 import re
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -84,7 +81,7 @@ def add_parsers(subcommands: Any) -> None:
         help="write DIR/tcp-effect-<arm>.png (histograms of the TCP displacement and turn over "
         "the sampled configurations) for each arm whose change moves the TCP, and link it",
     )
-    diff.set_defaults(handler=_diff_handler(diff))
+    diff.set_defaults(handler=cmd_diff)
     log = subcommands.add_parser(
         "log",
         help="the commits that changed an arm's kinematics, and how",
@@ -101,21 +98,12 @@ def add_parsers(subcommands: Any) -> None:
     log.set_defaults(handler=cmd_log)
 
 
-def _diff_handler(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], int]:
-    """``cmd_diff`` behind the check argparse cannot express (two files, unless --rev)."""
-
-    def handle(args: argparse.Namespace) -> int:
-        if args.rev is None and len(args.files) != 2:
-            parser.error("diff takes OLD and NEW, or --rev REV [ARM ...]")
-        return cmd_diff(args)
-
-    return handle
-
-
 def cmd_diff(args: argparse.Namespace) -> int:
     """``kinematics diff``: kinematic changes and their TCP effect; exit 1 when any."""
     if args.rev is not None:
         return _diff_revision(args)
+    if len(args.files) != 2:
+        args.parser.error("diff takes OLD and NEW, or --rev REV [ARM ...]")
     old, new = args.files
     with contextlib.ExitStack() as stack:
         located = [_locate(stack, path) for path in args.files]
@@ -129,13 +117,15 @@ def cmd_diff(args: argparse.Namespace) -> int:
         ]
     diff = compare_arm(Path(new).name, Side(old, kinematics[0]), Side(new, kinematics[1]))
     (diff,) = _with_plots([diff], args.plot)
-    if args.format == "json":
-        print(json.dumps(diff_fields(diff)))
-    elif args.format == "markdown":
-        sys.stdout.write(diff_markdown([diff], f"{old} -> {new}"))
-    else:
-        sys.stdout.write(diff_text(diff))
+    _write(
+        args.format, diff_fields(diff), diff_markdown([diff], f"{old} -> {new}"), diff_text(diff)
+    )
     return ExitStatus.FAILED if diff.changed else ExitStatus.OK
+
+
+def _write(form: str, fields: dict[str, Any], markdown: str, text: str) -> None:
+    """Print the JSON ``fields``, the ``markdown`` or the ``text``, as ``--format`` says."""
+    sys.stdout.write({"json": json.dumps(fields) + "\n", "markdown": markdown, "text": text}[form])
 
 
 def _with_plots(diffs: Sequence[ArmDiff], directory: Path | None) -> list[ArmDiff]:
@@ -200,23 +190,18 @@ def _diff_revision(args: argparse.Namespace) -> int:
     if not found.arms:
         pyproject_arms(Path(PYPROJECT))  # raises: no arm configured, with how to configure one
     found = dataclasses.replace(found, arms=tuple(_with_plots(found.arms, args.plot)))
-    if args.format == "json":
-        fields = {"rev": found.rev, "commit": found.commit, "changed": found.changed}
-        print(json.dumps({**fields, "arms": [arm_fields(d) for d in found.arms]}))
-    elif args.format == "markdown":
-        title = f"`{found.rev}` ({found.commit[:10]}) -> the work tree"
-        sys.stdout.write(diff_markdown(found.arms, title))
-    else:
-        sys.stdout.write("".join(diff_text(d, named=True) for d in found.arms))
+    fields = {"rev": found.rev, "commit": found.commit, "changed": found.changed}
+    _write(
+        args.format,
+        {**fields, "arms": [arm_fields(d) for d in found.arms]},
+        diff_markdown(found.arms, f"`{found.rev}` ({found.commit[:10]}) -> the work tree"),
+        "".join(diff_text(d, named=True) for d in found.arms),
+    )
     return ExitStatus.FAILED if found.changed else ExitStatus.OK
 
 
 def _arms(files: list[str], end_effector: str | None) -> list[ArmConfig]:
-    """The arms ``ARM...`` name, or without them every arm of ./pyproject.toml.
-
-    Raises:
-        ArgumentError: ``--ee`` without ``ARM``.
-    """
+    """The arms ``ARM...`` name (``--ee`` goes with them), else every arm of ./pyproject.toml."""
     if not files:
         if end_effector is not None:
             raise ArgumentError("--ee needs ARM (an MJCF file)")
@@ -227,20 +212,14 @@ def _arms(files: list[str], end_effector: str | None) -> list[ArmConfig]:
 def cmd_log(args: argparse.Namespace) -> int:
     """``kinematics log``: the commits of a range that changed each arm's kinematics."""
     arm, rev_range = args.arm, args.rev_range
-    if rev_range is None and arm is not None and not _names_arm(arm):
-        arm, rev_range = None, arm
-    if arm is None:
-        configs = _arms([], args.ee) or pyproject_arms(Path(PYPROJECT))
-    else:
-        configs = _arms([arm], args.ee)
+    # One argument is ARM when it names a file, else REV_RANGE.
+    if rev_range is None and arm is not None:
+        path = Path(arm)
+        if not (path.exists() or path.suffix.lower() in (".toml", ".xml")):
+            arm, rev_range = None, arm
+    configs = _arms([] if arm is None else [arm], args.ee) or pyproject_arms(Path(PYPROJECT))
     repo = Repository.containing()
     arms = [TrackedArm.of(repo, config) for config in configs]
     for history in kinematic_log(repo, arms, rev_range or "HEAD"):
         sys.stdout.write(history_text(history))
     return ExitStatus.OK
-
-
-def _names_arm(argument: str) -> bool:
-    """Whether ``log``'s one argument is ARM (a file) rather than REV_RANGE."""
-    path = Path(argument)
-    return path.exists() or path.suffix.lower() in (".toml", ".xml")

@@ -8,8 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.cli.arms import add_arm_arguments, arm_config
+from arm_kinematics_gate.cli.arms import add_arm_arguments, load_arm
 from arm_kinematics_gate.errors import ArgumentError
 from arm_kinematics_gate.files import write_atomic
 from arm_kinematics_gate.model.task import find_task
@@ -18,7 +17,7 @@ from arm_kinematics_gate.trajectory import cures
 from arm_kinematics_gate.verify.plots import jump_comparison_figure, png_bytes
 
 
-def add_parser(subcommands: Any) -> None:
+def add_parsers(subcommands: Any) -> None:
     """Add ``trajectories`` to the ``kinematics`` parser."""
     traj = subcommands.add_parser(
         "trajectories",
@@ -29,7 +28,9 @@ def add_parser(subcommands: Any) -> None:
         "first path and region of the arm's task table (ARM as a spec file).",
     )
     add_arm_arguments(traj)
-    traj.add_argument("-o", "--output", default="reports/trajectories.md", help="report file")
+    traj.add_argument(
+        "-o", "--output", type=Path, default="reports/trajectories.md", help="report file"
+    )
     traj.add_argument(
         "--path",
         type=float,
@@ -62,6 +63,7 @@ def add_parser(subcommands: Any) -> None:
 
 
 def _count(text: str) -> int:
+    """A count option's value: an integer >= 0."""
     value = int(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
@@ -70,9 +72,8 @@ def _count(text: str) -> int:
 
 def cmd_trajectories(args: argparse.Namespace) -> int:
     """``kinematics trajectories``: the wrist-jump cures side by side."""
-    config = arm_config(args)
-    arm = Arm.configured(config)
-    table = None if config.spec is None else find_task(config.spec)
+    arm = load_arm(args)
+    table = None if arm.reviewed is None else find_task(arm.reviewed.path)
     path, box = args.path, args.box
     if path is None and table is not None and table.paths:
         path = [*table.paths[0].start, *table.paths[0].end]
@@ -97,7 +98,7 @@ def cmd_trajectories(args: argparse.Namespace) -> int:
     figure = jump_comparison_figure(
         arm.spec, cures.compared_paths(arm, reference.paths[0]), f"the {reference.label}"
     )
-    output = Path(args.output)
+    output: Path = args.output
     plot = output.with_name(f"{output.stem}-jump.png")
     write_atomic(plot, png_bytes(figure))
     write_atomic(output, cures.render_cures(arm, rows, plot=plot.name))
