@@ -48,11 +48,10 @@ from arm_kinematics_gate.ik.batch import (
     BatchResult,
     BatchSolutions,
     Candidates,
+    PoseBatch,
     batch_poses,
     hand_fk_agrees,
     joined,
-    judge_rows,
-    leading,
 )
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
@@ -265,8 +264,7 @@ class AnalyticSolver(JudgedSolver[float]):
 
         The bare call is ``robot.calculate_IK(eaik_pose(target))``: its outputs are joint
         values ``theta + reference`` with no turn chosen, no limit or seed consulted (an
-        output outside the limits is not converged); a least-squares output is never
-        converged.
+        output outside the limits, or a least-squares one, is not converged).
 
         Args:
             target: the pose the call solved.
@@ -333,12 +331,9 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchResult:
         """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
 
-        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each. Every
-        pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
-        candidate is found by a segmented minimum over the batch and judged in one FK pass;
-        the poses where it does not converge (few) are ranked fully, in one sort, and judged
-        rank by rank, one FK pass per rank. The only Python loop over poses reads EAIK's
-        output objects.
+        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each, every
+        pose's outputs ranked as :meth:`solve` ranks them (:meth:`Candidates.choose`). The
+        only Python loop over poses reads EAIK's output objects.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
@@ -351,33 +346,17 @@ class AnalyticSolver(JudgedSolver[float]):
             One row per pose, in order; :meth:`solve`'s answer to each.
         """
         positions, rotations = batch_poses(targets)
-        start = self._start(seed)
-        fk = self._batch_fk(fk)
-        if positions.shape[0] <= BATCH_CHUNK:
-            return self._solve_chunk(positions, rotations, start, fk)
-        return joined(
-            [
-                self._solve_chunk(
-                    positions[i : i + BATCH_CHUNK], rotations[i : i + BATCH_CHUNK], start, fk
-                )
-                for i in range(0, positions.shape[0], BATCH_CHUNK)
-            ]
-        )
-
-    def _solve_chunk(
-        self, positions: np.ndarray, rotations: np.ndarray, start: np.ndarray, fk: BatchFK
-    ) -> BatchResult:
-        """:meth:`solve_many` of positions (N, 3) [m] and rotations (N, 3, 3), validated."""
-        theta, least_squares, owner = self._batch_outputs(positions, rotations)
-        near, distance, outside = self._nearest(theta, start)
-        candidates = Candidates(self.judge, fk, positions, rotations, near, least_squares, owner)
-        # Usually each pose's first candidate converges: one FK pass decides the batch.
-        pending = candidates.judge(leading(distance, outside, least_squares, owner))
-        if pending.size:  # the rest in solve's full order, rank by rank
-            rows = np.flatnonzero(np.isin(owner, pending))
-            keys = (distance[rows], outside[rows], least_squares[rows], owner[rows])
-            candidates.judge_in_order(rows[np.lexsort(keys)])
-        return candidates.result(start)
+        start, fk = self._start(seed), self._batch_fk(fk)
+        parts = []
+        for i in range(0, max(positions.shape[0], 1), BATCH_CHUNK):
+            chunk = slice(i, i + BATCH_CHUNK)
+            batch = PoseBatch(self.judge, fk, positions[chunk], rotations[chunk])
+            theta, least_squares, owner = self._batch_outputs(batch)
+            near, distance, outside = self._nearest(theta, start)
+            candidates = Candidates(batch, near, least_squares, owner)
+            candidates.choose(distance, outside)
+            parts.append(candidates.result(start))
+        return joined(parts)
 
     def _batch_fk(self, fk: BatchFK) -> BatchFK:
         """The FK asked for, MuJoCo's where the hand FK is not shown equal (once per solver)."""
@@ -385,19 +364,16 @@ class AnalyticSolver(JudgedSolver[float]):
             self._hand_fk = hand_fk_agrees(self.arm)
         return "mujoco" if fk == "hand" and not self._hand_fk else fk
 
-    def _batch_outputs(
-        self, positions: np.ndarray, rotations: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One batched EAIK call: its finite outputs, their flags and their poses.
+    def _batch_outputs(self, batch: PoseBatch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One batched EAIK call: finite outputs (k, n) in the joints' senses [rad], flags, poses.
 
-        Returns:
-            (k, n) EAIK's angles in the joints' senses (reversed axes negated) [rad], (k,)
-            least-squares flags and (k,) the pose of each, grouped in batch order.
+        The least-squares flags (k,) and the pose of each output (k,), grouped in batch order.
         """
         n = self._reference.shape[0]
-        if not positions.shape[0]:
+        if not batch.positions.shape[0]:
             return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
-        solutions = self.robot.calculate_IK_batched(homogeneous(rotations, positions), 1)
+        poses = homogeneous(batch.rotations, batch.positions)
+        solutions = self.robot.calculate_IK_batched(poses, 1)
         flags = [solution.is_LS for solution in solutions]
         angles = [solution.Q for solution in solutions]
         try:  # each a (k, n) array: one concatenation (a reshape each costs 0.3 us a pose)
@@ -444,9 +420,8 @@ class AnalyticSolver(JudgedSolver[float]):
             targets: Targets with rotations, or (N, 4, 4) poses [m].
             fk: the FK that judges, as for :meth:`solve_many`.
         """
-        positions, rotations = batch_poses(targets)
-        fk = self._batch_fk(fk)
-        theta, least_squares, owner = self._batch_outputs(positions, rotations)
+        batch = PoseBatch(self.judge, self._batch_fk(fk), *batch_poses(targets))
+        theta, least_squares, owner = self._batch_outputs(batch)
         q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
         order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
         q, least_squares, owner = q[order], least_squares[order], owner[order]
@@ -454,25 +429,17 @@ class AnalyticSolver(JudgedSolver[float]):
         q, least_squares, owner = q[kept], least_squares[kept], owner[kept]
         branch = np.arange(owner.size) - np.searchsorted(owner, owner)
         rows, solutions = self._representatives(q)
-        verdicts = judge_rows(
-            self.judge,
-            fk,
-            solutions,
-            positions[owner[rows]],
-            rotations[owner[rows]],
-            ~least_squares[rows],
-        )
+        verdicts = batch.verdicts(solutions, owner[rows], ~least_squares[rows])
         return BatchSolutions(
-            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, fk
+            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, batch.fk
         )
 
     def _representatives(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Every in-range ``q + 2 pi k`` of each branch q (b, n) [rad]: their branches (m,), (m, n).
 
-        Per joint, the turns that bring a branch into the range, ``ceil((lower - q) / 2 pi)``
-        up to ``floor((upper - q) / 2 pi)``, in ``itertools.product``'s order (locked and
-        unlimited joints are one value); a branch with a joint no turn brings into range is
-        itself, once.
+        Per joint, the turns ``ceil((lower - q) / 2 pi)`` to ``floor((upper - q) / 2 pi)``, in
+        ``itertools.product``'s order (locked and unlimited joints are one value); a branch
+        with a joint no turn brings into range is itself, once.
         """
         limited = np.isfinite(self._lower) & np.isfinite(self._upper)
         limited[self._locked] = False
@@ -499,25 +466,18 @@ class AnalyticSolver(JudgedSolver[float]):
         """An EAIK solution's finite outputs as joint values (k, n) [rad], their flags (k,)."""
         angles, least_squares = self._outputs(solution.Q, solution.is_LS)
         # Locked joints exactly at their values, not theta + ref to round-off.
-        q, least_squares = _finite(
-            self._held(self._signed(angles) + self._reference), least_squares
-        )
-        return q, least_squares
+        q = self._held(self._signed(angles) + self._reference)
+        return _finite(q, least_squares)  # type: ignore[return-value]  # two arrays
 
     def _signed(self, theta: np.ndarray) -> np.ndarray:
         """EAIK's angles (k, n) [rad] in the joints' own senses (reversed axes negated)."""
         return theta if self._signs is None else theta * self._signs
 
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Each output moved by whole turns to within pi of the seed, joint by joint.
+        """EAIK's outputs theta (k, n) moved by whole turns to within pi of the seed (n,) [rad].
 
-        Args:
-            theta: (k, n) EAIK outputs [rad].
-            start: (n,) the seed.
-
-        Returns:
-            (k, n) the steps from the seed, ``wrap(theta + reference - start)`` [rad], and
-            (k, n) the joint values ``start + step`` (locked joints at their values).
+        Returns the steps (k, n) ``wrap(theta + reference - start)`` and the joint values
+        ``start + step`` (k, n).
         """
         # In as few numpy calls as the formula allows: each costs about as much as EAIK's
         # own arithmetic on these 48 numbers.
@@ -529,15 +489,10 @@ class AnalyticSolver(JudgedSolver[float]):
     def _moved(
         self, step: np.ndarray, near: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-        """:meth:`_turns`'s joints outside their range moved one more turn towards it.
+        """:meth:`_turns`'s joints outside their range moved a turn towards it, in place.
 
-        Args:
-            step: (k, n) the steps from the seed [rad] (updated in place).
-            near: (k, n) the joint values [rad] (updated in place).
-
-        Returns:
-            near, step, and (k,) whether each output is still outside the limits, or None
-            when every joint of every output was inside them (nothing moved).
+        Returns near, step and (k,) whether each output is still outside the limits, or None
+        when nothing moved (every joint of every output was inside them).
         """
         upper, lower = self._upper, self._lower
         above, below = near > upper, near < lower
@@ -552,15 +507,10 @@ class AnalyticSolver(JudgedSolver[float]):
     def _nearest(
         self, theta: np.ndarray, start: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Each output's representative nearest the seed, a turn away where that is in range.
+        """Each output's representative (k, n) [rad] nearest the seed (n,), or a turn in range.
 
-        Args:
-            theta: (k, n) EAIK outputs [rad].
-            start: (n,) the seed.
-
-        Returns:
-            (k, n) representatives [rad], (k,) their squared distances to the seed [rad^2],
-            and (k,) whether each is outside the limits.
+        Returns the representatives, their squared distances to the seed (k,) [rad^2] and
+        whether each is outside the limits (k,).
         """
         near, step, outside = self._moved(*self._turns(theta, start))
         if outside is None:
@@ -570,22 +520,14 @@ class AnalyticSolver(JudgedSolver[float]):
     def _first_inside(
         self, goal: Target, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
     ) -> IKResult | None:
-        """The first candidate of :meth:`solve`'s order, judged, if it converges; else None.
+        """:meth:`solve`'s first candidate for outputs theta (k, n), judged, if it converges.
 
         That candidate is the nearest exact output inside the limits. An output that
-        :meth:`_moved` moves a turn further has a joint at least pi from the seed, so when an
-        unmoved one inside the limits is nearer than pi (squared distance), it comes first
-        and the turns need not be tried. The usual case, the output nearest the seed being
-        that candidate, is decided in four numpy calls and a pass over one row in plain
-        floats (a numpy call costs about as much as EAIK's own arithmetic on these numbers).
+        :meth:`_moved` moves has a joint at least pi from the seed, so an unmoved one inside
+        the limits nearer than pi (squared) comes first and the turns need not be tried. The
+        usual case is decided in four numpy calls and a pass over one row in plain floats.
         Non-finite outputs compare as outside. None leaves the decision to the full order:
         no exact output is inside the limits, or the first one does not converge.
-
-        Args:
-            goal: the pose.
-            theta: (k, n) EAIK outputs [rad].
-            least_squares: (k,) their flags.
-            start: (n,) the seed.
         """
         step, near = self._turns(theta, start)
         distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
@@ -611,11 +553,10 @@ class AnalyticSolver(JudgedSolver[float]):
         return result if result.converged else None
 
     def _start(self, seed: npt.ArrayLike | None) -> np.ndarray:
-        """The seed validated as :func:`checked_seed` does; a float (n,) array in range as is.
+        """The seed checked as :func:`checked_seed` does: a float (n,) array in range as is.
 
-        The usual seed (a float array of the right length, inside the limits) is checked by
-        one pass over plain floats (NaN and +-inf fail the comparisons); anything else goes
-        through :func:`checked_seed`, which converts it or raises JointVectorError.
+        Such a seed is checked by one pass over plain floats (NaN and +-inf fail); anything
+        else goes through :func:`checked_seed`, which converts it or raises JointVectorError.
         """
         if seed is None:
             return self._seed
@@ -629,13 +570,11 @@ class AnalyticSolver(JudgedSolver[float]):
         return checked_seed(self.arm.spec, seed)
 
     def _judge_inside(self, goal: Target, q: np.ndarray, exact: bool = True) -> IKResult:
-        """:meth:`Judge.evaluate` of a pose at q inside the limits, on the solver's own MjData.
+        """:meth:`Judge.evaluate` of q (n,) [rad] inside the limits, on the solver's MjData.
 
-        The same MuJoCo FK, error formulas and verdict as :meth:`Judge.evaluate` (to
-        round-off: MuJoCo's C sums the squares) for q (n,) [rad] that this solver made
-        (finite, the chain's length) and found inside the limits with ``evaluate``'s bounds;
-        it costs a fraction of ``evaluate``, whose time in a closed-form solve is mostly
-        numpy's per-call overhead and the re-validation of q.
+        The same FK, error formulas and verdict (to round-off: MuJoCo's C sums the squares)
+        for a q this solver made (finite, the chain's length) and found inside ``evaluate``'s
+        bounds, at a fraction of its cost (mostly numpy's per-call overhead and the checks).
         """
         fk, rotation = self._fk, goal.rotation
         assert rotation is not None  # the caller's pose target
@@ -654,14 +593,12 @@ class AnalyticSolver(JudgedSolver[float]):
         least_squares: np.ndarray,
         order: np.ndarray,
         start: np.ndarray,
-        best: IKResult | None = None,
     ) -> IKResult:
         """Judge ``near[order]`` in turn until one converges; else the best (``_rank``) one.
 
-        A candidate inside the limits is judged by :meth:`_judge_inside`, one outside them
-        by :meth:`Judge.evaluate`; a least-squares one is never converged. With no candidate
-        at all (EAIK gave nothing) the seed is judged, not converged.
+        A least-squares candidate never converges; with none at all the seed is judged.
         """
+        best: IKResult | None = None
         for i in order:
             q, exact = near[i], not least_squares[i]
             result = (
@@ -679,20 +616,14 @@ class AnalyticSolver(JudgedSolver[float]):
 
 
 def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
-    """Whether q (n,) lies inside (lower, upper) as plain floats; NaN and +-inf fail.
-
-    One pass over plain floats: for six joints cheaper than numpy's per-call overhead.
-    """
+    """Whether q (n,) lies inside (lower, upper), in plain floats (cheaper than numpy's calls)."""
     values = q.tolist()
     lower, upper = bounds
     return all(map(operator.le, lower, values)) and all(map(operator.le, values, upper))
 
 
 def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The rows of q (k, n) and of each (k,) column where q is finite.
-
-    A non-finite output is no solution (none seen, but EAIK does not promise).
-    """
+    """The rows of q (k, n) and of each (k,) column where q is finite (EAIK does not promise)."""
     finite = np.isfinite(q).all(axis=1)
     if finite.all():
         return (q, *columns)
@@ -734,9 +665,8 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
 def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
     """(k,) whether each output of q (k, n), grouped by pose, is a branch of its own.
 
-    An output is kept unless an earlier kept output of its pose lies within
-    :data:`DUPLICATE_RAD` of it (:meth:`AnalyticSolver.branches`' rule), decided rank by rank
-    over the whole batch.
+    Kept unless an earlier kept output of its pose lies within :data:`DUPLICATE_RAD` of it
+    (:meth:`AnalyticSolver.branches`' rule), decided rank by rank over the whole batch.
     """
     if not owner.size:
         return np.zeros(0, dtype=bool)

@@ -16,7 +16,7 @@ tolerance is judged again by MuJoCo, so that every verdict is MuJoCo's.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -115,6 +115,8 @@ class BatchSolutions:
 
 def joined(parts: Sequence[BatchResult]) -> BatchResult:
     """The results of consecutive chunks of one batch (same solver and FK) as one."""
+    if len(parts) == 1:
+        return parts[0]
     fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
     arrays: dict[str, Any] = {f: np.concatenate([getattr(p, f) for p in parts]) for f in fields}
     flags = np.concatenate([p.least_squares for p in parts])
@@ -181,44 +183,64 @@ class Verdicts:
     within_bounds: np.ndarray
     converged: np.ndarray
 
+    @classmethod
+    def unjudged(cls, count: int) -> Verdicts:
+        """(count,) rows not judged yet: NaN errors, neither inside the limits nor converged."""
+        errors = np.full(count, np.nan), np.full(count, np.nan)
+        return cls(*errors, np.zeros(count, bool), np.zeros(count, bool))
 
-def judge_rows(
-    judge: Judge[float],
-    fk: BatchFK,
-    q: np.ndarray,
-    positions: np.ndarray,
-    rotations: np.ndarray,
-    exact: np.ndarray,
-) -> Verdicts:
-    """Row i of q (M, n) [rad] against pose i, by :class:`Judge`'s rule in array operations.
+    def put(self, rows: np.ndarray, other: Verdicts, picked: Any = slice(None)) -> None:
+        """Set ``rows`` (an index or a mask) of every array to ``other``'s rows ``picked``."""
+        for name, values in vars(other).items():
+            getattr(self, name)[rows] = values[picked]
 
-    Args:
+
+@dataclass(frozen=True, eq=False)
+class PoseBatch:
+    """A batch's target poses and what judges the joint values proposed for them.
+
+    Attributes:
         judge: the solver's judge (arm, tolerances).
         fk: the FK to judge with (``"hand"`` only once :func:`hand_fk_agrees`).
-        q: (M, n) joint values [rad].
-        positions: (M, 3) target positions [m].
-        rotations: (M, 3, 3) target rotations.
-        exact: (M,) False for a least-squares output or no output: never converged.
+        positions: (N, 3) target positions [m].
+        rotations: (N, 3, 3) target rotations.
     """
-    arm = judge.arm
-    poses = arm.hand.forward(q) if fk == "hand" else arm.mujoco.forward(q)
-    position_error, orientation_error = _errors(poses, positions, rotations)
-    if fk == "hand":
-        # Within the FKs' agreement of a tolerance the hand FK could flip MuJoCo's verdict.
-        close = (np.abs(position_error - judge.tolerance) <= FK_POSITION_M) | (
-            np.abs(orientation_error - judge.orientation_tolerance) <= FK_ROTATION_RAD
+
+    judge: Judge[float]
+    fk: BatchFK
+    positions: np.ndarray
+    rotations: np.ndarray
+
+    def verdicts(self, q: np.ndarray, poses: np.ndarray, exact: np.ndarray) -> Verdicts:
+        """Row i of q against pose ``poses[i]``, by :class:`Judge`'s rule in array operations.
+
+        Args:
+            q: (M, n) joint values [rad].
+            poses: (M,) the pose of each row (an index into the batch), or an (N,) mask.
+            exact: (M,) False for a least-squares output or no output: never converged.
+        """
+        judge, positions, rotations = self.judge, self.positions[poses], self.rotations[poses]
+        arm = judge.arm
+        hand = self.fk == "hand"
+        position_error, orientation_error = _errors(
+            arm.hand.forward(q) if hand else arm.mujoco.forward(q), positions, rotations
         )
-        if close.any():
-            again = _errors(arm.mujoco.forward(q[close]), positions[close], rotations[close])
-            position_error[close], orientation_error[close] = again
-    within = inside_limits(arm.spec, q)
-    converged = (
-        within
-        & exact
-        & (position_error <= judge.tolerance)
-        & (orientation_error <= judge.orientation_tolerance)
-    )
-    return Verdicts(position_error, orientation_error, within, converged)
+        if hand:
+            # Within the FKs' agreement of a tolerance the hand FK could flip MuJoCo's verdict.
+            close = (np.abs(position_error - judge.tolerance) <= FK_POSITION_M) | (
+                np.abs(orientation_error - judge.orientation_tolerance) <= FK_ROTATION_RAD
+            )
+            if close.any():
+                again = _errors(arm.mujoco.forward(q[close]), positions[close], rotations[close])
+                position_error[close], orientation_error[close] = again
+        within = inside_limits(arm.spec, q)
+        converged = (
+            within
+            & exact
+            & (position_error <= judge.tolerance)
+            & (orientation_error <= judge.orientation_tolerance)
+        )
+        return Verdicts(position_error, orientation_error, within, converged)
 
 
 def _errors(
@@ -232,159 +254,119 @@ def _errors(
     )
 
 
-def leading(
-    distance: np.ndarray, outside: np.ndarray, least_squares: np.ndarray, owner: np.ndarray
-) -> np.ndarray:
-    """Each pose's first candidate: exact before least-squares, inside before outside, nearest.
-
-    The order of a lexsort by (owner, least_squares, outside, distance), ties to the first
-    row, found by a segmented minimum of one key instead of a sort of the batch: the class
-    times a gap larger than every distance, plus the distance (exact for the exact candidates
-    inside the limits, the usual first ones).
-
-    Args:
-        distance: (k,) squared distances of the candidates to the seed [rad^2].
-        outside: (k,) whether each is outside the limits.
-        least_squares: (k,) whether each is a least-squares output.
-        owner: (k,) the pose of each, grouped in ascending order.
-
-    Returns:
-        (m,) the row of each pose's first candidate, for the m poses with any, by pose.
-    """
-    if not owner.size:
-        return np.zeros(0, dtype=int)
-    gap = float(distance.max()) + 1.0
-    key = (2.0 * least_squares + outside) * gap + distance
-    starts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
-    minimum = np.minimum.reduceat(key, starts)
-    at_minimum = np.flatnonzero(key == np.repeat(minimum, np.diff(np.r_[starts, key.size])))
-    return at_minimum[np.r_[True, owner[at_minimum][1:] != owner[at_minimum][:-1]]]
+def _firsts(owner: np.ndarray) -> np.ndarray:
+    """(k,) whether each row of owner (k,) non-negative ints, grouped, is its group's first."""
+    return np.diff(owner, prepend=-1) != 0
 
 
+@dataclass(eq=False)
 class Candidates:
-    """A batch's candidate answers (k,) and their verdicts, judged in FK passes by the caller.
+    """A batch's candidate answers (k,), their verdicts, and the one chosen for each pose.
 
-    Args:
-        judge: the solver's judge.
-        fk: the FK that judges.
-        positions: (N, 3) the poses' positions [m].
-        rotations: (N, 3, 3) their rotations.
+    Attributes:
+        batch: the poses and their judge.
         q: (k, n) the candidates [rad].
         least_squares: (k,) whether each is a least-squares output.
         owner: (k,) the pose of each.
+        verdicts: (k,) the candidates' verdicts (NaN errors until judged).
+        chosen: (N,) each pose's chosen candidate, -1 until it has one.
     """
 
-    def __init__(
-        self,
-        judge: Judge[float],
-        fk: BatchFK,
-        positions: np.ndarray,
-        rotations: np.ndarray,
-        q: np.ndarray,
-        least_squares: np.ndarray,
-        owner: np.ndarray,
-    ) -> None:
-        self._judge, self._fk = judge, fk
-        self._positions, self._rotations = positions, rotations
-        self._q, self._least_squares, self._owner = q, least_squares, owner
-        count = q.shape[0]
-        self._position, self._orientation = np.full(count, np.nan), np.full(count, np.nan)
-        self._within, self._converged = np.zeros(count, bool), np.zeros(count, bool)
-        self._chosen = np.full(positions.shape[0], -1)
+    batch: PoseBatch
+    q: np.ndarray
+    least_squares: np.ndarray
+    owner: np.ndarray
+    verdicts: Verdicts = field(init=False)
+    chosen: np.ndarray = field(init=False)
 
-    def judge(self, rows: np.ndarray) -> np.ndarray:
-        """Judge candidates ``rows`` (m,) of distinct poses in one FK pass; choose converged ones.
+    def __post_init__(self) -> None:
+        self.verdicts = Verdicts.unjudged(self.q.shape[0])
+        self.chosen = np.full(self.batch.positions.shape[0], -1)
+
+    def choose(self, distance: np.ndarray, outside: np.ndarray) -> None:
+        """Choose each pose's candidate in :meth:`AnalyticSolver.solve`'s order, judging few.
+
+        The order: exact before least-squares, inside the limits before outside, nearest the
+        seed first; a pose takes its first converged candidate, else its best (inside the
+        limits first, then the smaller position and orientation errors, ties to the earlier
+        rank). Each pose's first candidate, usually converged, is found by a segmented minimum
+        of one key instead of a sort of the batch (the class times a gap larger than every
+        distance, plus the distance: exact for the exact candidates inside the limits) and
+        judged in one FK pass; the poses where it does not converge are ranked fully, in one
+        sort, and judged rank by rank, one FK pass per rank.
+
+        Args:
+            distance: (k,) squared distances of the candidates to the seed [rad^2].
+            outside: (k,) whether each is outside the limits.
+        """
+        owner, least_squares = self.owner, self.least_squares
+        if not owner.size:
+            return
+        gap = float(distance.max()) + 1.0
+        key = (2.0 * least_squares + outside) * gap + distance
+        starts = np.flatnonzero(_firsts(owner))
+        minimum = np.minimum.reduceat(key, starts)
+        at_minimum = np.flatnonzero(key == np.repeat(minimum, np.diff(np.r_[starts, key.size])))
+        pending = self._judge(at_minimum[_firsts(owner[at_minimum])])
+        if pending.size:
+            rows = np.flatnonzero(np.isin(owner, pending))
+            keys = (distance[rows], outside[rows], least_squares[rows], owner[rows])
+            self._judge_in_order(rows[np.lexsort(keys)])
+
+    def _judge(self, rows: np.ndarray) -> np.ndarray:
+        """Judge rows (m,) of distinct poses in one FK pass, choosing the converged ones.
 
         Returns:
             The poses of the rows that did not converge.
         """
-        poses = self._owner[rows]
-        verdicts = judge_rows(
-            self._judge,
-            self._fk,
-            self._q[rows],
-            self._positions[poses],
-            self._rotations[poses],
-            ~self._least_squares[rows],
-        )
-        self._position[rows] = verdicts.position_error
-        self._orientation[rows] = verdicts.orientation_error
-        self._within[rows] = verdicts.within_bounds
-        self._converged[rows] = verdicts.converged
-        self._chosen[poses[verdicts.converged]] = rows[verdicts.converged]
+        poses = self.owner[rows]
+        verdicts = self.batch.verdicts(self.q[rows], poses, ~self.least_squares[rows])
+        self.verdicts.put(rows, verdicts)
+        self.chosen[poses[verdicts.converged]] = rows[verdicts.converged]
         return poses[~verdicts.converged]
 
-    def judge_in_order(self, order: np.ndarray) -> None:
-        """Judge the candidates ``order`` (grouped by pose, ranked) rank by rank.
-
-        Each pose takes its first converged candidate; a pose with none takes its best:
-        inside the limits first, then the smaller position and orientation errors, ties to
-        the earlier rank (:meth:`AnalyticSolver.solve`'s choice).
-        """
-        owner = self._owner[order]
-        begins = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+    def _judge_in_order(self, order: np.ndarray) -> None:
+        """Judge the candidates ``order`` (grouped by pose, ranked) rank by rank, then choose."""
+        owner = self.owner[order]
+        begins = np.flatnonzero(_firsts(owner))
         sizes = np.diff(np.r_[begins, owner.size])
         pending = np.arange(begins.size)  # indices into begins: the poses still open
         for rank in range(int(sizes.max(initial=0))):
             pending = pending[sizes[pending] > rank]
-            open_poses = self.judge(order[begins[pending] + rank])
+            open_poses = self._judge(order[begins[pending] + rank])
             pending = pending[np.isin(owner[begins[pending]], open_poses)]
             if not pending.size:
                 break
-        ranked = order[np.isin(owner, np.flatnonzero(self._chosen < 0))]
-        if not ranked.size:
-            return
-        best = ranked[
-            np.lexsort(
-                (
-                    self._orientation[ranked],
-                    self._position[ranked],
-                    ~self._within[ranked],
-                    self._owner[ranked],
-                )
-            )
-        ]
-        poses = self._owner[best]
-        firsts = np.r_[True, poses[1:] != poses[:-1]]
-        self._chosen[poses[firsts]] = best[firsts]
+        ranked = order[np.isin(owner, np.flatnonzero(self.chosen < 0))]
+        v = self.verdicts
+        keys = (v.orientation_error, v.position_error, ~v.within_bounds, self.owner)
+        best = ranked[np.lexsort([key[ranked] for key in keys])]
+        firsts = _firsts(self.owner[best])
+        self.chosen[self.owner[best][firsts]] = best[firsts]
 
     def result(self, start: np.ndarray) -> BatchResult:
         """The chosen candidate of each pose, or the seed (n,) judged where it has none."""
-        chosen = self._chosen
-        found, shape = chosen >= 0, chosen.shape
-        rows = chosen[found]
-        q = np.tile(start, (shape[0], 1))
-        q[found] = self._q[rows]
-        position_error, orientation_error = np.empty(shape), np.empty(shape)
-        within, converged = np.empty(shape, bool), np.zeros(shape, bool)
-        position_error[found] = self._position[rows]
-        orientation_error[found] = self._orientation[rows]
-        within[found], converged[found] = self._within[rows], self._converged[rows]
-        none = ~found
-        if none.any():  # EAIK gave no output: the seed, judged, never converged
-            seeds = judge_rows(
-                self._judge,
-                self._fk,
-                q[none],
-                self._positions[none],
-                self._rotations[none],
-                np.zeros(int(none.sum()), bool),
-            )
-            position_error[none] = seeds.position_error
-            orientation_error[none] = seeds.orientation_error
-            within[none] = seeds.within_bounds
-        flags = np.ones(shape, bool)
-        flags[found] = self._least_squares[rows]
-        judge = self._judge
+        found = self.chosen >= 0
+        rows = self.chosen[found]
+        q = np.tile(start, (found.size, 1))
+        q[found] = self.q[rows]
+        flags = np.ones(found.size, bool)
+        flags[found] = self.least_squares[rows]
+        verdicts = Verdicts.unjudged(found.size)
+        verdicts.put(found, self.verdicts, rows)
+        if not found.all():  # EAIK gave no output: the seed, judged, never converged
+            none = ~found
+            verdicts.put(none, self.batch.verdicts(q[none], none, ~flags[none]))
+        judge = self.batch.judge
         return BatchResult(
             q,
-            converged,
-            position_error,
-            orientation_error,
-            within,
+            verdicts.converged,
+            verdicts.position_error,
+            verdicts.orientation_error,
+            verdicts.within_bounds,
             flags,
             judge.solver,
             judge.tolerance,
             judge.orientation_tolerance,
-            self._fk,
+            self.batch.fk,
         )
