@@ -186,8 +186,8 @@ class AnalyticSolver(JudgedSolver[float]):
     Attributes:
         robot: the EAIK robot (``robot.calculate_IK(pose)`` is the bare call this wraps).
         axis_signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed
-            (:func:`~arm_kinematics_gate.ik.decomposition.axis_signs`): EAIK's angle of joint i is
-            ``axis_signs[i] * (q[i] - reference[i])``.
+            (:class:`~arm_kinematics_gate.ik.decomposition.Decomposition`): EAIK's angle of
+            joint i is ``axis_signs[i] * (q[i] - reference[i])``.
         family: EAIK's kinematic family of the (locked) chain.
 
     Raises:

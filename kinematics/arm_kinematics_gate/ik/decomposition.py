@@ -19,10 +19,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from eaik.pybindings import EAIK
 
 from arm_kinematics_gate.errors import NoDecompositionError
@@ -43,38 +42,26 @@ NEAR_MISS = 1e-3
 _ITERATIVE = f"use an iterative solver such as {SolverName.OURS.value!r}"
 
 
-@dataclass(frozen=True)
-class NearMiss:
-    """Two joint axes that EAIK's exact tests just miss.
+@dataclass(frozen=True, eq=False)
+class Decomposition:
+    """A chain as EAIK is given it.
 
     Attributes:
-        joints: the two joints, in chain order.
-        relation: what they almost are.
-        miss: the angle between the axes [rad] (parallel), or the distance between their
-            lines [m] (intersecting).
+        robot: the EAIK robot (decomposable or not).
+        signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed: EAIK's angle of
+            joint i is ``signs[i] * (q[i] - reference[i])``.
     """
 
-    joints: tuple[str, str]
-    relation: Literal["parallel", "intersecting"]
-    miss: float
-
-    def __str__(self) -> str:
-        a, b = self.joints
-        if self.relation == "parallel":
-            return f"{a} and {b} are {self.miss:.2g} rad from parallel"
-        return f"the axes of {a} and {b} pass {self.miss:.2g} m apart"
+    robot: Any
+    signs: np.ndarray
 
 
-def screw_axes(spec: KinematicSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The chain at its reference configuration, as EAIK takes it.
+def _screw_axes(spec: KinematicSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The chain at its reference configuration: axes (n, 3), offsets (n + 1, 3) [m], rotation.
 
-    Args:
-        spec: the chain.
-
-    Returns:
-        (n, 3) unit joint axes in the world frame; (n + 1, 3) offsets [m]: the first joint's
-        anchor from the world origin, each anchor from the previous one, and the end effector
-        from the last anchor; (3, 3) the end effector's rotation in the world frame.
+    The unit joint axes and the end effector's rotation (3, 3) in the world frame; the offsets
+    are the first joint's anchor from the world origin, each anchor from the previous one, and
+    the end effector from the last anchor.
     """
     pose = np.eye(4)
     axes: list[np.ndarray] = []
@@ -90,60 +77,40 @@ def screw_axes(spec: KinematicSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return np.array(axes), offsets, pose[:3, :3]
 
 
-def near_misses(spec: KinematicSpec, lock: Mapping[str, float] | None = None) -> list[NearMiss]:
-    """Joint axes within :data:`NEAR_MISS` of parallel or intersecting, but not exactly.
+def _near_misses(spec: KinematicSpec, lock: Mapping[str, float]) -> list[str]:
+    """Joint axes within :data:`NEAR_MISS` of parallel or intersecting but not exactly, said.
 
     The pairs are those EAIK's patterns are made of: neighbours and next-but-one neighbours
-    among the free joints. A pair with a locked joint between them is skipped (the lock
-    turns one against the other).
-
-    Args:
-        spec: a revolute chain.
-        lock: joints held at a value [rad], by name.
-
-    Returns:
-        The near misses, in chain order.
+    among the free joints, but for a pair with a locked joint between them (the lock turns one
+    against the other). In chain order.
     """
-    axes, offsets, _ = screw_axes(spec)
+    axes, offsets, _ = _screw_axes(spec)
     anchors = np.cumsum(offsets[:-1], axis=0)
     names = spec.joint_names
-    locked = {names.index(name) for name in lock or {}}
+    locked = {names.index(name) for name in lock}
     free = [i for i in range(len(names)) if i not in locked]
-    found: list[NearMiss] = []
+    found: list[str] = []
     for k, a in enumerate(free):
         for b in free[k + 1 : k + 3]:
             if any(a < i < b for i in locked):
                 continue
             normal = np.cross(axes[a], axes[b])
             sine = float(np.linalg.norm(normal))
-            pair = (names[a], names[b])
             if sine <= EAIK_PARALLEL:
                 continue
             if sine < NEAR_MISS:
-                found.append(NearMiss(pair, "parallel", float(np.arcsin(sine))))
+                angle = float(np.arcsin(sine))
+                found.append(f"{names[a]} and {names[b]} are {angle:.2g} rad from parallel")
                 continue
             product = abs(float(normal @ (anchors[b] - anchors[a])))
             if product >= EAIK_INTERSECTING and product / sine < NEAR_MISS:
-                found.append(NearMiss(pair, "intersecting", product / sine))
+                gap = product / sine
+                found.append(f"the axes of {names[a]} and {names[b]} pass {gap:.2g} m apart")
     return found
 
 
-@dataclass(frozen=True, eq=False)
-class Decomposition:
-    """A chain as EAIK is given it.
-
-    Attributes:
-        robot: the EAIK robot (decomposable or not).
-        signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed: EAIK's angle of
-            joint i is ``signs[i] * (q[i] - reference[i])``.
-    """
-
-    robot: Any
-    signs: np.ndarray
-
-
-def axis_signs(axes: npt.ArrayLike) -> np.ndarray:
-    """(n,) -1 for each axis anti-parallel to an earlier one it is parallel to, else +1.
+def _axis_signs(axes: np.ndarray) -> np.ndarray:
+    """(n,) -1 for each axis (n, 3) anti-parallel to an earlier one it is parallel to, else +1.
 
     Turning about -h by -theta is turning about h by theta: reversing an axis only negates its
     angle. EAIK's solver of three parallel axes returns wrong angles for anti-parallel ones
@@ -151,29 +118,23 @@ def axis_signs(axes: npt.ArrayLike) -> np.ndarray:
     once they point the same way), so each is reversed to point as the first of its parallel
     group does. Axes within :data:`NEAR_MISS` of parallel count as parallel: reversing is exact
     either way.
-
-    Args:
-        axes: (n, 3) unit joint axes.
     """
-    h = np.asarray(axes, float)
-    signs = np.ones(len(h))
-    for i in range(1, len(h)):
+    signs = np.ones(len(axes))
+    for i in range(1, len(axes)):
         for j in range(i):
-            if np.linalg.norm(np.cross(h[j], h[i])) < NEAR_MISS:
-                signs[i] = signs[j] if h[j] @ h[i] > 0 else -signs[j]
+            if np.linalg.norm(np.cross(axes[j], axes[i])) < NEAR_MISS:
+                signs[i] = signs[j] if axes[j] @ axes[i] > 0 else -signs[j]
                 break
     return signs
 
 
 def eaik_robot(spec: KinematicSpec, lock: Mapping[str, float]) -> Decomposition:
     """The EAIK robot of a revolute chain with six free joints (decomposable or not)."""
-    axes, offsets, rotation = screw_axes(spec)
-    signs = axis_signs(axes)
-    names = spec.joint_names
-    fixed = []
-    for name, value in lock.items():
-        i = names.index(name)
-        fixed.append((i, signs[i] * (value - spec.joints[i].reference)))
+    axes, offsets, rotation = _screw_axes(spec)
+    signs = _axis_signs(axes)
+    locked = [spec.joint_names.index(name) for name in lock]
+    values = zip(locked, lock.values(), strict=True)
+    fixed = [(i, signs[i] * (value - spec.joints[i].reference)) for i, value in values]
     robot = EAIK.Robot((axes * signs[:, None]).T, offsets.T, rotation, fixed, True)
     return Decomposition(robot, signs)
 
@@ -189,12 +150,12 @@ def lockable_joints(spec: KinematicSpec) -> dict[str, float]:
     """
     if spec.n_joints != FREE_JOINTS + 1 or any(j.type is JointType.SLIDE for j in spec.joints):
         return {}
-    found: dict[str, float] = {}
-    for joint in spec.joints:
-        value = joint.reference if joint.range is None else sum(joint.range) / 2
-        if eaik_robot(spec, {joint.name: value}).robot.has_known_decomposition():
-            found[joint.name] = value
-    return found
+    tried = {j.name: j.reference if j.range is None else sum(j.range) / 2 for j in spec.joints}
+    return {
+        name: value
+        for name, value in tried.items()
+        if eaik_robot(spec, {name: value}).robot.has_known_decomposition()
+    }
 
 
 def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Decomposition:
@@ -230,13 +191,13 @@ def decompose(spec: KinematicSpec, lock: Mapping[str, float]) -> Decomposition:
     decomposition = eaik_robot(spec, lock)
     robot = decomposition.robot
     if not robot.has_known_decomposition():
-        misses = near_misses(spec, lock)
+        misses = _near_misses(spec, lock)
         hint = _ITERATIVE + (_lock_hint(spec) if lock else "")
         if misses:
             hint = (
                 f"nearly a pattern EAIK solves, but its tests are exact to round-off "
                 f"(parallel to {EAIK_PARALLEL:g} rad, intersecting to {EAIK_INTERSECTING:g} m): "
-                f"{', '.join(map(str, misses))} (rounded rotations in the file?); {hint}"
+                f"{', '.join(misses)} (rounded rotations in the file?); {hint}"
             )
         raise NoDecompositionError(spec.model, robot.get_kinematic_family() + locked, hint)
     return decomposition
