@@ -12,17 +12,12 @@ import numpy.typing as npt
 
 
 def quat_to_matrix(quat: npt.ArrayLike) -> np.ndarray:
-    """Rotation matrix of a quaternion.
+    """Rotation matrix (..., 3, 3) of a quaternion.
 
     Args:
         quat: (..., 4) quaternion (w, x, y, z); normalised here.
-
-    Returns:
-        (..., 3, 3) rotation matrix.
     """
-    q = np.asarray(quat, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
+    w, x, y, z = np.moveaxis(_unit(quat), -1, 0)
     rows = [
         [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
         [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
@@ -32,14 +27,11 @@ def quat_to_matrix(quat: npt.ArrayLike) -> np.ndarray:
 
 
 def axis_angle_matrix(axis: npt.ArrayLike, angle: npt.ArrayLike) -> np.ndarray:
-    """Rotation about a unit axis (Rodrigues), batched over angles.
+    """Rotations (..., 3, 3) about a unit axis (Rodrigues), batched over angles.
 
     Args:
         axis: (3,) unit rotation axis.
         angle: (...,) rotation angles [rad].
-
-    Returns:
-        (..., 3, 3) rotation matrices.
     """
     a = np.asarray(axis, dtype=float)
     theta = np.asarray(angle, dtype=float)[..., None, None]
@@ -48,15 +40,12 @@ def axis_angle_matrix(axis: npt.ArrayLike, angle: npt.ArrayLike) -> np.ndarray:
 
 
 def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """Rotation of roll, pitch, yaw about the fixed axes x, y, z in that order (URDF's rpy).
+    """Rotation (3, 3) ``Rz(yaw) Ry(pitch) Rx(roll)``: about the fixed x, y, z (URDF's rpy).
 
     Args:
         roll: angle about x [rad].
         pitch: angle about y [rad].
         yaw: angle about z [rad].
-
-    Returns:
-        (3, 3) ``Rz(yaw) Ry(pitch) Rx(roll)``.
     """
     return (
         axis_angle_matrix((0.0, 0.0, 1.0), yaw)
@@ -66,17 +55,13 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
 
 def homogeneous(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> np.ndarray:
-    """Homogeneous transform from a rotation and a translation.
+    """Homogeneous transform (..., 4, 4) from a rotation and a translation.
 
     Args:
         rotation: (..., 3, 3) rotation matrix.
         translation: (..., 3) translation [m].
-
-    Returns:
-        (..., 4, 4) transform.
     """
-    r = np.asarray(rotation, dtype=float)
-    t = np.asarray(translation, dtype=float)
+    r, t = np.asarray(rotation, dtype=float), np.asarray(translation, dtype=float)
     shape = np.broadcast_shapes(r.shape[:-2], t.shape[:-1])
     out = np.zeros((*shape, 4, 4))
     out[..., :3, :3] = r
@@ -130,10 +115,7 @@ def quat_angle(q_a: npt.ArrayLike, q_b: npt.ArrayLike) -> np.ndarray:
     Returns:
         (...,) angle [rad] in [0, pi].
     """
-    a = np.asarray(q_a, float)
-    b = np.asarray(q_b, float)
-    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
-    b = b / np.linalg.norm(b, axis=-1, keepdims=True)
+    a, b = _unit(q_a), _unit(q_b)
     # Relative quaternion conj(a) * b: scalar part and vector part.
     w = np.sum(a * b, axis=-1)
     v = a[..., :1] * b[..., 1:] - b[..., :1] * a[..., 1:] - np.cross(a[..., 1:], b[..., 1:])
@@ -150,6 +132,11 @@ def vector_angle(u: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
     Returns:
         (...,) angle [rad] in [0, pi].
     """
-    a = np.asarray(u, float)
-    b = np.asarray(v, float)
+    a, b = np.asarray(u, float), np.asarray(v, float)
     return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1))
+
+
+def _unit(quat: npt.ArrayLike) -> np.ndarray:
+    """Quaternions (..., 4) normalised."""
+    q = np.asarray(quat, dtype=float)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)

@@ -157,8 +157,7 @@ def branch_distance(a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
 def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
     """Largest joint difference of configurations [rad], unlimited hinges modulo whole turns.
 
-    A limited joint's values are compared as they are (q and q + 2 pi are different
-    solutions there); an unlimited joint's modulo 2 pi (its solutions are wrapped to one).
+    A limited joint's q and q + 2 pi are two solutions; an unlimited joint's are wrapped to one.
 
     Args:
         spec: the chain.
@@ -248,23 +247,21 @@ class AnalyticSolver(JudgedSolver[float]):
         return homogeneous(required_rotation(self.name, target), target.position)
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
+        """EAIK's finite outputs for a pose as joint values, unjudged and unwrapped.
 
         Args:
             target: a pose: a Target with a rotation or a (4, 4) matrix [m].
 
         Returns:
-            (k, n) joint values [rad] (locked joints at their value), and (k,) whether each
-            is a least-squares output. Non-finite outputs are dropped.
+            (k, n) joint values [rad] (locked joints at their value), (k,) least-squares flags.
         """
         return self._joint_values(self.robot.calculate_IK(self.eaik_pose(Target.parse(target))))
 
     def judge_outputs(self, target: Target, solution: Any) -> tuple[IKResult, ...]:
         """Every output of one bare EAIK call, as it is, judged by MuJoCo FK.
 
-        The bare call is ``robot.calculate_IK(eaik_pose(target))``: its outputs are joint
-        values ``theta + reference`` with no turn chosen, no limit or seed consulted (an
-        output outside the limits, or a least-squares one, is not converged).
+        The bare call ``robot.calculate_IK(eaik_pose(target))`` chooses no turn and consults
+        no limit or seed: an output outside the limits, or a least-squares one, is unconverged.
 
         Args:
             target: the pose the call solved.
@@ -294,11 +291,9 @@ class AnalyticSolver(JudgedSolver[float]):
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """The converged solution nearest the seed; else the best one, not converged.
 
-        The candidates are each output's representative nearest the seed (an unlimited
-        joint takes the turn nearest the seed): exact outputs inside the limits first,
-        nearest first, each judged by MuJoCo FK until one converges (usually the first).
-        When none does, the one with the smallest errors inside the limits (or anywhere) is
-        returned.
+        The candidates, each output's representative nearest the seed, are judged by MuJoCo
+        FK until one converges (usually the first): exact ones inside the limits first,
+        nearest first. Else the one with the smallest errors inside the limits (or anywhere).
 
         Args:
             target: a pose: a Target with a rotation or a (4, 4) matrix [m].
@@ -331,9 +326,8 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchResult:
         """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
 
-        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each, every
-        pose's outputs ranked as :meth:`solve` ranks them (:meth:`Candidates.choose`). The
-        only Python loop over poses reads EAIK's output objects.
+        One EAIK call per :data:`BATCH_CHUNK` poses, ranked as :meth:`solve` ranks them
+        (:meth:`Candidates.choose`); the only Python loop over poses reads EAIK's outputs.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
@@ -367,7 +361,7 @@ class AnalyticSolver(JudgedSolver[float]):
     def _batch_outputs(self, batch: PoseBatch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One batched EAIK call: finite outputs (k, n) in the joints' senses [rad], flags, poses.
 
-        The least-squares flags (k,) and the pose of each output (k,), grouped in batch order.
+        The least-squares flags and the pose of each output, each (k,), grouped by pose.
         """
         n = self._reference.shape[0]
         if not batch.positions.shape[0]:
@@ -411,10 +405,8 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchSolutions:
         """:meth:`solve_all` for a batch of poses: one EAIK call, then array operations only.
 
-        Each pose's distinct branches (exact first; outputs within :data:`DUPLICATE_RAD` one
-        branch, as :meth:`branches` keeps them) and every branch's in-range representatives,
-        all judged in one FK pass, in :meth:`solve_all`'s order. The loops run over the ranks
-        of a pose's outputs and over the joints, never over poses or branches.
+        The solutions of :meth:`solve_all`, in its order, judged in one FK pass; the loops run
+        over the ranks of a pose's outputs and over the joints, never over poses or branches.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
@@ -437,9 +429,8 @@ class AnalyticSolver(JudgedSolver[float]):
     def _representatives(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Every in-range ``q + 2 pi k`` of each branch q (b, n) [rad]: their branches (m,), (m, n).
 
-        Per joint, the turns ``ceil((lower - q) / 2 pi)`` to ``floor((upper - q) / 2 pi)``, in
-        ``itertools.product``'s order (locked and unlimited joints are one value); a branch
-        with a joint no turn brings into range is itself, once.
+        In ``itertools.product``'s order of the joints' turns (one for locked and unlimited
+        joints); a branch with a joint no turn brings into range is itself, once.
         """
         limited = np.isfinite(self._lower) & np.isfinite(self._upper)
         limited[self._locked] = False
@@ -476,8 +467,7 @@ class AnalyticSolver(JudgedSolver[float]):
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """EAIK's outputs theta (k, n) moved by whole turns to within pi of the seed (n,) [rad].
 
-        Returns the steps (k, n) ``wrap(theta + reference - start)`` and the joint values
-        ``start + step`` (k, n).
+        Returns the steps ``wrap(theta + reference - start)`` and ``start + step``, each (k, n).
         """
         # In as few numpy calls as the formula allows: each costs about as much as EAIK's
         # own arithmetic on these 48 numbers.
@@ -491,8 +481,7 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """:meth:`_turns`'s joints outside their range moved a turn towards it, in place.
 
-        Returns near, step and (k,) whether each output is still outside the limits, or None
-        when nothing moved (every joint of every output was inside them).
+        Returns near, step and (k,) whether each is still outside the limits (None: none moved).
         """
         upper, lower = self._upper, self._lower
         above, below = near > upper, near < lower
@@ -509,8 +498,7 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Each output's representative (k, n) [rad] nearest the seed (n,), or a turn in range.
 
-        Returns the representatives, their squared distances to the seed (k,) [rad^2] and
-        whether each is outside the limits (k,).
+        Returns them, their squared distances to the seed [rad^2] and outside flags, each (k,).
         """
         near, step, outside = self._moved(*self._turns(theta, start))
         if outside is None:
@@ -522,12 +510,10 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> IKResult | None:
         """:meth:`solve`'s first candidate for outputs theta (k, n), judged, if it converges.
 
-        That candidate is the nearest exact output inside the limits. An output that
-        :meth:`_moved` moves has a joint at least pi from the seed, so an unmoved one inside
-        the limits nearer than pi (squared) comes first and the turns need not be tried. The
-        usual case is decided in four numpy calls and a pass over one row in plain floats.
-        Non-finite outputs compare as outside. None leaves the decision to the full order:
-        no exact output is inside the limits, or the first one does not converge.
+        That is the nearest exact output inside the limits: an output :meth:`_moved` moves
+        has a joint at least pi from the seed, so an unmoved one nearer than pi comes first.
+        The usual case takes four numpy calls and a pass over one row in plain floats. None
+        (no exact output inside the limits, or the first unconverged) leaves the full order.
         """
         step, near = self._turns(theta, start)
         distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
@@ -553,10 +539,9 @@ class AnalyticSolver(JudgedSolver[float]):
         return result if result.converged else None
 
     def _start(self, seed: npt.ArrayLike | None) -> np.ndarray:
-        """The seed checked as :func:`checked_seed` does: a float (n,) array in range as is.
+        """The seed checked as :func:`checked_seed` does; a float (n,) array in range as is.
 
-        Such a seed is checked by one pass over plain floats (NaN and +-inf fail); anything
-        else goes through :func:`checked_seed`, which converts it or raises JointVectorError.
+        That is one pass over plain floats (NaN and +-inf fail); anything else is converted.
         """
         if seed is None:
             return self._seed
@@ -572,9 +557,8 @@ class AnalyticSolver(JudgedSolver[float]):
     def _judge_inside(self, goal: Target, q: np.ndarray, exact: bool = True) -> IKResult:
         """:meth:`Judge.evaluate` of q (n,) [rad] inside the limits, on the solver's MjData.
 
-        The same FK, error formulas and verdict (to round-off: MuJoCo's C sums the squares)
-        for a q this solver made (finite, the chain's length) and found inside ``evaluate``'s
-        bounds, at a fraction of its cost (mostly numpy's per-call overhead and the checks).
+        The same FK, formulas (to round-off: MuJoCo's C sums the squares) and verdict for a
+        finite q found inside the bounds, without ``evaluate``'s numpy overhead and checks.
         """
         fk, rotation = self._fk, goal.rotation
         assert rotation is not None  # the caller's pose target
@@ -665,8 +649,8 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
 def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
     """(k,) whether each output of q (k, n), grouped by pose, is a branch of its own.
 
-    Kept unless an earlier kept output of its pose lies within :data:`DUPLICATE_RAD` of it
-    (:meth:`AnalyticSolver.branches`' rule), decided rank by rank over the whole batch.
+    :meth:`AnalyticSolver.branches`' rule (no earlier kept output of its pose within
+    :data:`DUPLICATE_RAD`), decided rank by rank over the whole batch.
     """
     if not owner.size:
         return np.zeros(0, dtype=bool)

@@ -286,14 +286,12 @@ class Candidates:
     def choose(self, distance: np.ndarray, outside: np.ndarray) -> None:
         """Choose each pose's candidate in :meth:`AnalyticSolver.solve`'s order, judging few.
 
-        The order: exact before least-squares, inside the limits before outside, nearest the
-        seed first; a pose takes its first converged candidate, else its best (inside the
-        limits first, then the smaller position and orientation errors, ties to the earlier
-        rank). Each pose's first candidate, usually converged, is found by a segmented minimum
-        of one key instead of a sort of the batch (the class times a gap larger than every
-        distance, plus the distance: exact for the exact candidates inside the limits) and
-        judged in one FK pass; the poses where it does not converge are ranked fully, in one
-        sort, and judged rank by rank, one FK pass per rank.
+        Exact before least-squares, inside the limits before outside, nearest first: a pose
+        takes its first converged candidate, else its best (inside the limits, then smaller
+        errors, then earlier). Each pose's first candidate, usually converged, is found by a
+        segmented minimum of one key (the class times a gap larger than every distance, plus
+        the distance) and judged in one FK pass; the rest of the poses where it does not
+        converge are ranked in one sort and judged rank by rank, one FK pass per rank.
 
         Args:
             distance: (k,) squared distances of the candidates to the seed [rad^2].
@@ -359,14 +357,11 @@ class Candidates:
             verdicts.put(none, self.batch.verdicts(q[none], none, ~flags[none]))
         judge = self.batch.judge
         return BatchResult(
-            q,
-            verdicts.converged,
-            verdicts.position_error,
-            verdicts.orientation_error,
-            verdicts.within_bounds,
-            flags,
-            judge.solver,
-            judge.tolerance,
-            judge.orientation_tolerance,
-            self.batch.fk,
+            q=q,
+            least_squares=flags,
+            solver=judge.solver,
+            tolerance=judge.tolerance,
+            orientation_tolerance=judge.orientation_tolerance,
+            judged_by=self.batch.fk,
+            **vars(verdicts),
         )
