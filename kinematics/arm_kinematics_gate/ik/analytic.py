@@ -172,9 +172,9 @@ def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLi
 class AnalyticSolver(JudgedSolver[float]):
     """Closed-form pose IK (EAIK) with every branch, judged by MuJoCo FK.
 
-    ``solve`` returns the converged solution nearest the seed (the fast path, one MuJoCo
-    judgement in the usual case); ``solve_all`` returns every solution of every branch. A
-    solver reuses its own buffers and ``MjData`` on every solve: one solver per thread.
+    ``solve`` returns the converged solution nearest the seed (one MuJoCo judgement in the
+    usual case), ``solve_all`` every solution of every branch. A solver reuses its own
+    buffers and ``MjData``: one solver per thread.
 
     Args:
         arm: the arm (revolute joints only; six free joints after ``lock``).
@@ -217,14 +217,11 @@ class AnalyticSolver(JudgedSolver[float]):
         self._locked_values = np.array(list(self.lock.values()), dtype=float)
         self._reference = np.array([j.reference for j in spec.joints])
         self._reference_pi = self._reference + math.pi
-        self._lower = spec.lower - BOUNDS_SLACK
-        self._upper = spec.upper + BOUNDS_SLACK
+        self._lower, self._upper = spec.lower - BOUNDS_SLACK, spec.upper + BOUNDS_SLACK
         self._seed = default_seed(spec)
-        # The fast path's: the limits (with slack) and a seed's bounds as plain floats (a
-        # Python pass over six floats is cheaper than numpy's per-call overhead), the largest
-        # float for an unlimited joint's seed bound (so that +-inf fails them as NaN does);
-        # the solver's own MjData and a rotation difference buffer for the judgement; the
-        # pose buffer EAIK copies from.
+        # The fast path's: the limits and a seed's bounds as plain floats (cheaper than numpy
+        # for six), the largest float for an unlimited joint's (so that +-inf fails as NaN
+        # does); its own MjData and buffers for the judgement and for the pose EAIK copies.
         self._bounds = (self._lower.tolist(), self._upper.tolist())
         self._seed_bounds = (np.nan_to_num(spec.lower).tolist(), np.nan_to_num(spec.upper).tolist())
         self._fk = arm.mujoco.linearisation()
@@ -332,9 +329,8 @@ class AnalyticSolver(JudgedSolver[float]):
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
             seed: (n,) joint values every solution should be near; None for the default seed.
-            fk: the FK that judges: ``"hand"`` (the vectorised hand FK, used once shown equal
-                to MuJoCo's on the arm; else MuJoCo's) or ``"mujoco"``. The result's
-                ``judged_by`` says which.
+            fk: the FK that judges: ``"hand"`` (the vectorised hand FK once shown equal to
+                MuJoCo's on the arm, else MuJoCo's) or ``"mujoco"``; ``judged_by`` says which.
 
         Returns:
             One row per pose, in order; :meth:`solve`'s answer to each.
@@ -627,12 +623,11 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
         raise SolverParameterError(
             SolverName.ANALYTIC, "lock", lock, "must map joint names to values"
         )
-    names = spec.joint_names
-    checked: dict[str, float] = {}
+    joints = {joint.name: joint for joint in spec.joints}
     for name, value in lock.items():
-        joint = spec.joints[names.index(name)] if name in names else None
+        joint = joints.get(name)
         if joint is None:
-            reason = f"is not a joint of the chain (joints: {', '.join(names)})"
+            reason = f"is not a joint of the chain (joints: {', '.join(joints)})"
         elif (
             isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value)
         ):
@@ -640,10 +635,9 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
         elif joint.range is not None and not joint.range[0] <= value <= joint.range[1]:
             reason = f"= {value:g} is outside its range [{joint.range[0]:g}, {joint.range[1]:g}]"
         else:
-            checked[name] = float(value)
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
-    return {name: checked[name] for name in names if name in checked}
+    return {name: float(lock[name]) for name in joints if name in lock}
 
 
 def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
