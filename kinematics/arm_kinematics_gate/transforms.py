@@ -71,7 +71,7 @@ def homogeneous(rotation: npt.ArrayLike, translation: npt.ArrayLike) -> np.ndarr
 
 
 def rotation_angle(r_a: npt.ArrayLike, r_b: npt.ArrayLike) -> np.ndarray:
-    """Angle of the relative rotation between two rotation matrices.
+    """Angle (...,) [rad] in [0, pi] of the relative rotation between two rotation matrices.
 
     Uses ``||R_a - R_b||_F = 2 sqrt(2) sin(angle / 2)``, exact for proper rotations and
     accurate to round-off for tiny angles.
@@ -79,9 +79,6 @@ def rotation_angle(r_a: npt.ArrayLike, r_b: npt.ArrayLike) -> np.ndarray:
     Args:
         r_a: (..., 3, 3) rotation matrix.
         r_b: (..., 3, 3) rotation matrix.
-
-    Returns:
-        (...,) angle [rad] in [0, pi].
     """
     diff = np.asarray(r_a, float) - np.asarray(r_b, float)
     # The Frobenius norm by einsum: a third of np.linalg.norm's cost on one 3x3 matrix, which
@@ -106,14 +103,11 @@ def pose_differences(a: npt.ArrayLike, b: npt.ArrayLike) -> tuple[np.ndarray, np
 
 
 def quat_angle(q_a: npt.ArrayLike, q_b: npt.ArrayLike) -> np.ndarray:
-    """Angle of the rotation taking quaternion ``q_a`` to ``q_b`` (``q`` and ``-q`` agree).
+    """Angle (...,) [rad] in [0, pi] of the rotation taking ``q_a`` to ``q_b`` (q, -q agree).
 
     Args:
         q_a: (..., 4) quaternion (w, x, y, z).
         q_b: (..., 4) quaternion (w, x, y, z).
-
-    Returns:
-        (...,) angle [rad] in [0, pi].
     """
     a, b = _unit(q_a), _unit(q_b)
     # Relative quaternion conj(a) * b: scalar part and vector part.
@@ -123,14 +117,11 @@ def quat_angle(q_a: npt.ArrayLike, q_b: npt.ArrayLike) -> np.ndarray:
 
 
 def vector_angle(u: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
-    """Angle between two non-zero vectors.
+    """Angle (...,) [rad] in [0, pi] between two non-zero vectors.
 
     Args:
         u: (..., 3) vector.
         v: (..., 3) vector.
-
-    Returns:
-        (...,) angle [rad] in [0, pi].
     """
     a, b = np.asarray(u, float), np.asarray(v, float)
     return np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1))

@@ -312,11 +312,7 @@ class Candidates:
             self._judge_in_order(rows[np.lexsort(keys)])
 
     def _judge(self, rows: np.ndarray) -> np.ndarray:
-        """Judge rows (m,) of distinct poses in one FK pass, choosing the converged ones.
-
-        Returns:
-            The poses of the rows that did not converge.
-        """
+        """Judge rows (m,) of distinct poses at once, choose the converged; the others' poses."""
         poses = self.owner[rows]
         verdicts = self.batch.verdicts(self.q[rows], poses, ~self.least_squares[rows])
         self.verdicts.put(rows, verdicts)
