@@ -324,7 +324,8 @@ class AnalyticSolver(JudgedSolver[float]):
         """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
 
         One EAIK call per :data:`BATCH_CHUNK` poses, ranked as :meth:`solve` ranks them
-        (:meth:`Candidates.choose`); the only Python loop over poses reads EAIK's outputs.
+        (:meth:`~arm_kinematics_gate.ik.batch.Candidates.choose`); the only Python loop over
+        poses reads EAIK's outputs.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
