@@ -579,7 +579,7 @@ class AnalyticSolver(JudgedSolver[float]):
 
         A least-squares candidate never converges; with none at all the seed is judged.
         """
-        best: IKResult | None = None
+        judged: list[IKResult] = []
         for i in order:
             q, exact = near[i], not least_squares[i]
             result = (
@@ -589,11 +589,10 @@ class AnalyticSolver(JudgedSolver[float]):
             )
             if result.converged:
                 return result
-            if best is None or _rank(result) < _rank(best):
-                best = result
-        if best is None:
+            judged.append(result)
+        if not judged:
             return self.judge.evaluate(goal, start, iterations=0, exact=False)
-        return best
+        return min(judged, key=_rank)  # the first of the best
 
 
 def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
