@@ -48,11 +48,10 @@ from arm_kinematics_gate.ik.batch import (
     BatchResult,
     BatchSolutions,
     Candidates,
+    PoseBatch,
     batch_poses,
     hand_fk_agrees,
     joined,
-    judge_rows,
-    leading,
 )
 from arm_kinematics_gate.ik.decomposition import decompose
 from arm_kinematics_gate.ik.names import SolverName
@@ -158,8 +157,7 @@ def branch_distance(a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
 def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
     """Largest joint difference of configurations [rad], unlimited hinges modulo whole turns.
 
-    A limited joint's values are compared as they are (q and q + 2 pi are different
-    solutions there); an unlimited joint's modulo 2 pi (its solutions are wrapped to one).
+    A limited joint's q and q + 2 pi are two solutions; an unlimited joint's are wrapped to one.
 
     Args:
         spec: the chain.
@@ -174,9 +172,9 @@ def configuration_distance(spec: KinematicSpec, a: npt.ArrayLike, b: npt.ArrayLi
 class AnalyticSolver(JudgedSolver[float]):
     """Closed-form pose IK (EAIK) with every branch, judged by MuJoCo FK.
 
-    ``solve`` returns the converged solution nearest the seed (the fast path, one MuJoCo
-    judgement in the usual case); ``solve_all`` returns every solution of every branch. A
-    solver reuses its own buffers and ``MjData`` on every solve: one solver per thread.
+    ``solve`` returns the converged solution nearest the seed (one MuJoCo judgement in the
+    usual case), ``solve_all`` every solution of every branch. A solver reuses its own
+    buffers and ``MjData``: one solver per thread.
 
     Args:
         arm: the arm (revolute joints only; six free joints after ``lock``).
@@ -187,8 +185,8 @@ class AnalyticSolver(JudgedSolver[float]):
     Attributes:
         robot: the EAIK robot (``robot.calculate_IK(pose)`` is the bare call this wraps).
         axis_signs: (n,) +1, or -1 for a joint whose axis EAIK is given reversed
-            (:func:`~arm_kinematics_gate.ik.decomposition.axis_signs`): EAIK's angle of joint i is
-            ``axis_signs[i] * (q[i] - reference[i])``.
+            (:class:`~arm_kinematics_gate.ik.decomposition.Decomposition`): EAIK's angle of
+            joint i is ``axis_signs[i] * (q[i] - reference[i])``.
         family: EAIK's kinematic family of the (locked) chain.
 
     Raises:
@@ -219,14 +217,11 @@ class AnalyticSolver(JudgedSolver[float]):
         self._locked_values = np.array(list(self.lock.values()), dtype=float)
         self._reference = np.array([j.reference for j in spec.joints])
         self._reference_pi = self._reference + math.pi
-        self._lower = spec.lower - BOUNDS_SLACK
-        self._upper = spec.upper + BOUNDS_SLACK
+        self._lower, self._upper = spec.lower - BOUNDS_SLACK, spec.upper + BOUNDS_SLACK
         self._seed = default_seed(spec)
-        # The fast path's: the limits (with slack) and a seed's bounds as plain floats (a
-        # Python pass over six floats is cheaper than numpy's per-call overhead), the largest
-        # float for an unlimited joint's seed bound (so that +-inf fails them as NaN does);
-        # the solver's own MjData and a rotation difference buffer for the judgement; the
-        # pose buffer EAIK copies from.
+        # The fast path's: the limits and a seed's bounds as plain floats (cheaper than numpy
+        # for six), the largest float for an unlimited joint's (so that +-inf fails as NaN
+        # does); its own MjData and buffers for the judgement and for the pose EAIK copies.
         self._bounds = (self._lower.tolist(), self._upper.tolist())
         self._seed_bounds = (np.nan_to_num(spec.lower).tolist(), np.nan_to_num(spec.upper).tolist())
         self._fk = arm.mujoco.linearisation()
@@ -249,24 +244,21 @@ class AnalyticSolver(JudgedSolver[float]):
         return homogeneous(required_rotation(self.name, target), target.position)
 
     def configurations(self, target: Target | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """EAIK's outputs for a pose as joint values, unjudged and unwrapped.
+        """EAIK's finite outputs for a pose as joint values, unjudged and unwrapped.
 
         Args:
             target: a pose: a Target with a rotation or a (4, 4) matrix [m].
 
         Returns:
-            (k, n) joint values [rad] (locked joints at their value), and (k,) whether each
-            is a least-squares output. Non-finite outputs are dropped.
+            (k, n) joint values [rad] (locked joints at their value), (k,) least-squares flags.
         """
         return self._joint_values(self.robot.calculate_IK(self.eaik_pose(Target.parse(target))))
 
     def judge_outputs(self, target: Target, solution: Any) -> tuple[IKResult, ...]:
         """Every output of one bare EAIK call, as it is, judged by MuJoCo FK.
 
-        The bare call is ``robot.calculate_IK(eaik_pose(target))``: its outputs are joint
-        values ``theta + reference`` with no turn chosen, no limit or seed consulted (an
-        output outside the limits is not converged); a least-squares output is never
-        converged.
+        The bare call ``robot.calculate_IK(eaik_pose(target))`` chooses no turn and consults
+        no limit or seed: an output outside the limits, or a least-squares one, is unconverged.
 
         Args:
             target: the pose the call solved.
@@ -296,11 +288,9 @@ class AnalyticSolver(JudgedSolver[float]):
     def solve(self, target: Target | npt.ArrayLike, seed: npt.ArrayLike | None = None) -> IKResult:
         """The converged solution nearest the seed; else the best one, not converged.
 
-        The candidates are each output's representative nearest the seed (an unlimited
-        joint takes the turn nearest the seed): exact outputs inside the limits first,
-        nearest first, each judged by MuJoCo FK until one converges (usually the first).
-        When none does, the one with the smallest errors inside the limits (or anywhere) is
-        returned.
+        The candidates, each output's representative nearest the seed, are judged by MuJoCo
+        FK until one converges (usually the first): exact ones inside the limits first,
+        nearest first. Else the one with the smallest errors inside the limits (or anywhere).
 
         Args:
             target: a pose: a Target with a rotation or a (4, 4) matrix [m].
@@ -333,51 +323,31 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchResult:
         """:meth:`solve` for a batch of poses: batched EAIK calls, then array operations only.
 
-        The batch is solved in chunks of :data:`BATCH_CHUNK` poses, one EAIK call each. Every
-        pose's outputs are ranked as :meth:`solve` ranks them: each pose's first
-        candidate is found by a segmented minimum over the batch and judged in one FK pass;
-        the poses where it does not converge (few) are ranked fully, in one sort, and judged
-        rank by rank, one FK pass per rank. The only Python loop over poses reads EAIK's
-        output objects.
+        One EAIK call per :data:`BATCH_CHUNK` poses, ranked as :meth:`solve` ranks them
+        (:meth:`~arm_kinematics_gate.ik.batch.Candidates.choose`); the only Python loop over
+        poses reads EAIK's outputs.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
             seed: (n,) joint values every solution should be near; None for the default seed.
-            fk: the FK that judges: ``"hand"`` (the vectorised hand FK, used once shown equal
-                to MuJoCo's on the arm; else MuJoCo's) or ``"mujoco"``. The result's
-                ``judged_by`` says which.
+            fk: the FK that judges: ``"hand"`` (the vectorised hand FK once shown equal to
+                MuJoCo's on the arm, else MuJoCo's) or ``"mujoco"``; ``judged_by`` says which.
 
         Returns:
             One row per pose, in order; :meth:`solve`'s answer to each.
         """
         positions, rotations = batch_poses(targets)
-        start = self._start(seed)
-        fk = self._batch_fk(fk)
-        if positions.shape[0] <= BATCH_CHUNK:
-            return self._solve_chunk(positions, rotations, start, fk)
-        return joined(
-            [
-                self._solve_chunk(
-                    positions[i : i + BATCH_CHUNK], rotations[i : i + BATCH_CHUNK], start, fk
-                )
-                for i in range(0, positions.shape[0], BATCH_CHUNK)
-            ]
-        )
-
-    def _solve_chunk(
-        self, positions: np.ndarray, rotations: np.ndarray, start: np.ndarray, fk: BatchFK
-    ) -> BatchResult:
-        """:meth:`solve_many` of positions (N, 3) [m] and rotations (N, 3, 3), validated."""
-        theta, least_squares, owner = self._batch_outputs(positions, rotations)
-        near, distance, outside = self._nearest(theta, start)
-        candidates = Candidates(self.judge, fk, positions, rotations, near, least_squares, owner)
-        # Usually each pose's first candidate converges: one FK pass decides the batch.
-        pending = candidates.judge(leading(distance, outside, least_squares, owner))
-        if pending.size:  # the rest in solve's full order, rank by rank
-            rows = np.flatnonzero(np.isin(owner, pending))
-            keys = (distance[rows], outside[rows], least_squares[rows], owner[rows])
-            candidates.judge_in_order(rows[np.lexsort(keys)])
-        return candidates.result(start)
+        start, fk = self._start(seed), self._batch_fk(fk)
+        parts = []
+        for i in range(0, max(positions.shape[0], 1), BATCH_CHUNK):
+            chunk = slice(i, i + BATCH_CHUNK)
+            batch = PoseBatch(self.judge, fk, positions[chunk], rotations[chunk])
+            theta, least_squares, owner = self._batch_outputs(batch)
+            near, distance, outside = self._nearest(theta, start)
+            candidates = Candidates(batch, near, least_squares, owner)
+            candidates.choose(distance, outside)
+            parts.append(candidates.result(start))
+        return joined(parts)
 
     def _batch_fk(self, fk: BatchFK) -> BatchFK:
         """The FK asked for, MuJoCo's where the hand FK is not shown equal (once per solver)."""
@@ -385,19 +355,16 @@ class AnalyticSolver(JudgedSolver[float]):
             self._hand_fk = hand_fk_agrees(self.arm)
         return "mujoco" if fk == "hand" and not self._hand_fk else fk
 
-    def _batch_outputs(
-        self, positions: np.ndarray, rotations: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One batched EAIK call: its finite outputs, their flags and their poses.
+    def _batch_outputs(self, batch: PoseBatch) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One batched EAIK call: finite outputs (k, n) in the joints' senses [rad], flags, poses.
 
-        Returns:
-            (k, n) EAIK's angles in the joints' senses (reversed axes negated) [rad], (k,)
-            least-squares flags and (k,) the pose of each, grouped in batch order.
+        The least-squares flags and the pose of each output, each (k,), grouped by pose.
         """
         n = self._reference.shape[0]
-        if not positions.shape[0]:
+        if not batch.positions.shape[0]:
             return np.zeros((0, n)), np.zeros(0, bool), np.zeros(0, int)
-        solutions = self.robot.calculate_IK_batched(homogeneous(rotations, positions), 1)
+        poses = homogeneous(batch.rotations, batch.positions)
+        solutions = self.robot.calculate_IK_batched(poses, 1)
         flags = [solution.is_LS for solution in solutions]
         angles = [solution.Q for solution in solutions]
         try:  # each a (k, n) array: one concatenation (a reshape each costs 0.3 us a pose)
@@ -435,18 +402,15 @@ class AnalyticSolver(JudgedSolver[float]):
     ) -> BatchSolutions:
         """:meth:`solve_all` for a batch of poses: one EAIK call, then array operations only.
 
-        Each pose's distinct branches (exact first; outputs within :data:`DUPLICATE_RAD` one
-        branch, as :meth:`branches` keeps them) and every branch's in-range representatives,
-        all judged in one FK pass, in :meth:`solve_all`'s order. The loops run over the ranks
-        of a pose's outputs and over the joints, never over poses or branches.
+        The solutions of :meth:`solve_all`, in its order, judged in one FK pass; the loops run
+        over the ranks of a pose's outputs and over the joints, never over poses or branches.
 
         Args:
             targets: Targets with rotations, or (N, 4, 4) poses [m].
             fk: the FK that judges, as for :meth:`solve_many`.
         """
-        positions, rotations = batch_poses(targets)
-        fk = self._batch_fk(fk)
-        theta, least_squares, owner = self._batch_outputs(positions, rotations)
+        batch = PoseBatch(self.judge, self._batch_fk(fk), *batch_poses(targets))
+        theta, least_squares, owner = self._batch_outputs(batch)
         q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
         order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
         q, least_squares, owner = q[order], least_squares[order], owner[order]
@@ -454,25 +418,16 @@ class AnalyticSolver(JudgedSolver[float]):
         q, least_squares, owner = q[kept], least_squares[kept], owner[kept]
         branch = np.arange(owner.size) - np.searchsorted(owner, owner)
         rows, solutions = self._representatives(q)
-        verdicts = judge_rows(
-            self.judge,
-            fk,
-            solutions,
-            positions[owner[rows]],
-            rotations[owner[rows]],
-            ~least_squares[rows],
-        )
+        verdicts = batch.verdicts(solutions, owner[rows], ~least_squares[rows])
         return BatchSolutions(
-            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, fk
+            owner[rows], branch[rows], least_squares[rows], solutions, verdicts, batch.fk
         )
 
     def _representatives(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Every in-range ``q + 2 pi k`` of each branch q (b, n) [rad]: their branches (m,), (m, n).
 
-        Per joint, the turns that bring a branch into the range, ``ceil((lower - q) / 2 pi)``
-        up to ``floor((upper - q) / 2 pi)``, in ``itertools.product``'s order (locked and
-        unlimited joints are one value); a branch with a joint no turn brings into range is
-        itself, once.
+        In ``itertools.product``'s order of the joints' turns (one for locked and unlimited
+        joints); a branch with a joint no turn brings into range is itself, once.
         """
         limited = np.isfinite(self._lower) & np.isfinite(self._upper)
         limited[self._locked] = False
@@ -499,25 +454,17 @@ class AnalyticSolver(JudgedSolver[float]):
         """An EAIK solution's finite outputs as joint values (k, n) [rad], their flags (k,)."""
         angles, least_squares = self._outputs(solution.Q, solution.is_LS)
         # Locked joints exactly at their values, not theta + ref to round-off.
-        q, least_squares = _finite(
-            self._held(self._signed(angles) + self._reference), least_squares
-        )
-        return q, least_squares
+        q = self._held(self._signed(angles) + self._reference)
+        return _finite(q, least_squares)  # type: ignore[return-value]  # two arrays
 
     def _signed(self, theta: np.ndarray) -> np.ndarray:
         """EAIK's angles (k, n) [rad] in the joints' own senses (reversed axes negated)."""
         return theta if self._signs is None else theta * self._signs
 
     def _turns(self, theta: np.ndarray, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Each output moved by whole turns to within pi of the seed, joint by joint.
+        """EAIK's outputs theta (k, n) moved by whole turns to within pi of the seed (n,) [rad].
 
-        Args:
-            theta: (k, n) EAIK outputs [rad].
-            start: (n,) the seed.
-
-        Returns:
-            (k, n) the steps from the seed, ``wrap(theta + reference - start)`` [rad], and
-            (k, n) the joint values ``start + step`` (locked joints at their values).
+        Returns the steps ``wrap(theta + reference - start)`` and ``start + step``, each (k, n).
         """
         # In as few numpy calls as the formula allows: each costs about as much as EAIK's
         # own arithmetic on these 48 numbers.
@@ -529,15 +476,9 @@ class AnalyticSolver(JudgedSolver[float]):
     def _moved(
         self, step: np.ndarray, near: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-        """:meth:`_turns`'s joints outside their range moved one more turn towards it.
+        """:meth:`_turns`'s joints outside their range moved a turn towards it, in place.
 
-        Args:
-            step: (k, n) the steps from the seed [rad] (updated in place).
-            near: (k, n) the joint values [rad] (updated in place).
-
-        Returns:
-            near, step, and (k,) whether each output is still outside the limits, or None
-            when every joint of every output was inside them (nothing moved).
+        Returns near, step and (k,) whether each is still outside the limits (None: none moved).
         """
         upper, lower = self._upper, self._lower
         above, below = near > upper, near < lower
@@ -552,15 +493,9 @@ class AnalyticSolver(JudgedSolver[float]):
     def _nearest(
         self, theta: np.ndarray, start: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Each output's representative nearest the seed, a turn away where that is in range.
+        """Each output's representative (k, n) [rad] nearest the seed (n,), or a turn in range.
 
-        Args:
-            theta: (k, n) EAIK outputs [rad].
-            start: (n,) the seed.
-
-        Returns:
-            (k, n) representatives [rad], (k,) their squared distances to the seed [rad^2],
-            and (k,) whether each is outside the limits.
+        Returns them, their squared distances to the seed [rad^2] and outside flags, each (k,).
         """
         near, step, outside = self._moved(*self._turns(theta, start))
         if outside is None:
@@ -570,22 +505,12 @@ class AnalyticSolver(JudgedSolver[float]):
     def _first_inside(
         self, goal: Target, theta: np.ndarray, least_squares: np.ndarray, start: np.ndarray
     ) -> IKResult | None:
-        """The first candidate of :meth:`solve`'s order, judged, if it converges; else None.
+        """:meth:`solve`'s first candidate for outputs theta (k, n), judged, if it converges.
 
-        That candidate is the nearest exact output inside the limits. An output that
-        :meth:`_moved` moves a turn further has a joint at least pi from the seed, so when an
-        unmoved one inside the limits is nearer than pi (squared distance), it comes first
-        and the turns need not be tried. The usual case, the output nearest the seed being
-        that candidate, is decided in four numpy calls and a pass over one row in plain
-        floats (a numpy call costs about as much as EAIK's own arithmetic on these numbers).
-        Non-finite outputs compare as outside. None leaves the decision to the full order:
-        no exact output is inside the limits, or the first one does not converge.
-
-        Args:
-            goal: the pose.
-            theta: (k, n) EAIK outputs [rad].
-            least_squares: (k,) their flags.
-            start: (n,) the seed.
+        That is the nearest exact output inside the limits: an output :meth:`_moved` moves
+        has a joint at least pi from the seed, so an unmoved one nearer than pi comes first.
+        The usual case takes four numpy calls and a pass over one row in plain floats. None
+        (no exact output inside the limits, or the first unconverged) leaves the full order.
         """
         step, near = self._turns(theta, start)
         distance = np.square(step).sum(axis=1)  # as _nearest sums them: the same ties
@@ -611,11 +536,9 @@ class AnalyticSolver(JudgedSolver[float]):
         return result if result.converged else None
 
     def _start(self, seed: npt.ArrayLike | None) -> np.ndarray:
-        """The seed validated as :func:`checked_seed` does; a float (n,) array in range as is.
+        """The seed checked as :func:`checked_seed` does; a float (n,) array in range as is.
 
-        The usual seed (a float array of the right length, inside the limits) is checked by
-        one pass over plain floats (NaN and +-inf fail the comparisons); anything else goes
-        through :func:`checked_seed`, which converts it or raises JointVectorError.
+        That is one pass over plain floats (NaN and +-inf fail); anything else is converted.
         """
         if seed is None:
             return self._seed
@@ -629,13 +552,10 @@ class AnalyticSolver(JudgedSolver[float]):
         return checked_seed(self.arm.spec, seed)
 
     def _judge_inside(self, goal: Target, q: np.ndarray, exact: bool = True) -> IKResult:
-        """:meth:`Judge.evaluate` of a pose at q inside the limits, on the solver's own MjData.
+        """:meth:`Judge.evaluate` of q (n,) [rad] inside the limits, on the solver's MjData.
 
-        The same MuJoCo FK, error formulas and verdict as :meth:`Judge.evaluate` (to
-        round-off: MuJoCo's C sums the squares) for q (n,) [rad] that this solver made
-        (finite, the chain's length) and found inside the limits with ``evaluate``'s bounds;
-        it costs a fraction of ``evaluate``, whose time in a closed-form solve is mostly
-        numpy's per-call overhead and the re-validation of q.
+        The same FK, formulas (to round-off: MuJoCo's C sums the squares) and verdict for a
+        finite q found inside the bounds, without ``evaluate``'s numpy overhead and checks.
         """
         fk, rotation = self._fk, goal.rotation
         assert rotation is not None  # the caller's pose target
@@ -654,14 +574,12 @@ class AnalyticSolver(JudgedSolver[float]):
         least_squares: np.ndarray,
         order: np.ndarray,
         start: np.ndarray,
-        best: IKResult | None = None,
     ) -> IKResult:
         """Judge ``near[order]`` in turn until one converges; else the best (``_rank``) one.
 
-        A candidate inside the limits is judged by :meth:`_judge_inside`, one outside them
-        by :meth:`Judge.evaluate`; a least-squares one is never converged. With no candidate
-        at all (EAIK gave nothing) the seed is judged, not converged.
+        A least-squares candidate never converges; with none at all the seed is judged.
         """
+        judged: list[IKResult] = []
         for i in order:
             q, exact = near[i], not least_squares[i]
             result = (
@@ -671,28 +589,21 @@ class AnalyticSolver(JudgedSolver[float]):
             )
             if result.converged:
                 return result
-            if best is None or _rank(result) < _rank(best):
-                best = result
-        if best is None:
+            judged.append(result)
+        if not judged:
             return self.judge.evaluate(goal, start, iterations=0, exact=False)
-        return best
+        return min(judged, key=_rank)  # the first of the best
 
 
 def _within(q: np.ndarray, bounds: tuple[list[float], list[float]]) -> bool:
-    """Whether q (n,) lies inside (lower, upper) as plain floats; NaN and +-inf fail.
-
-    One pass over plain floats: for six joints cheaper than numpy's per-call overhead.
-    """
+    """Whether q (n,) lies inside (lower, upper), in plain floats (cheaper than numpy's calls)."""
     values = q.tolist()
     lower, upper = bounds
     return all(map(operator.le, lower, values)) and all(map(operator.le, values, upper))
 
 
 def _finite(q: np.ndarray, *columns: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The rows of q (k, n) and of each (k,) column where q is finite.
-
-    A non-finite output is no solution (none seen, but EAIK does not promise).
-    """
+    """The rows of q (k, n) and of each (k,) column where q is finite (EAIK does not promise)."""
     finite = np.isfinite(q).all(axis=1)
     if finite.all():
         return (q, *columns)
@@ -712,12 +623,11 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
         raise SolverParameterError(
             SolverName.ANALYTIC, "lock", lock, "must map joint names to values"
         )
-    names = spec.joint_names
-    checked: dict[str, float] = {}
+    joints = {joint.name: joint for joint in spec.joints}
     for name, value in lock.items():
-        joint = spec.joints[names.index(name)] if name in names else None
+        joint = joints.get(name)
         if joint is None:
-            reason = f"is not a joint of the chain (joints: {', '.join(names)})"
+            reason = f"is not a joint of the chain (joints: {', '.join(joints)})"
         elif (
             isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value)
         ):
@@ -725,18 +635,16 @@ def _checked_lock(spec: KinematicSpec, lock: Mapping[str, float] | None) -> dict
         elif joint.range is not None and not joint.range[0] <= value <= joint.range[1]:
             reason = f"= {value:g} is outside its range [{joint.range[0]:g}, {joint.range[1]:g}]"
         else:
-            checked[name] = float(value)
             continue
         raise SolverParameterError(SolverName.ANALYTIC, "lock", dict(lock), f"{name!r} {reason}")
-    return {name: checked[name] for name in names if name in checked}
+    return {name: float(lock[name]) for name in joints if name in lock}
 
 
 def _distinct(q: np.ndarray, owner: np.ndarray) -> np.ndarray:
     """(k,) whether each output of q (k, n), grouped by pose, is a branch of its own.
 
-    An output is kept unless an earlier kept output of its pose lies within
-    :data:`DUPLICATE_RAD` of it (:meth:`AnalyticSolver.branches`' rule), decided rank by rank
-    over the whole batch.
+    :meth:`AnalyticSolver.branches`' rule (no earlier kept output of its pose within
+    :data:`DUPLICATE_RAD`), decided rank by rank over the whole batch.
     """
     if not owner.size:
         return np.zeros(0, dtype=bool)
