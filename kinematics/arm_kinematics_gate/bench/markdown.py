@@ -196,36 +196,40 @@ def _analytic_floors(run: BenchRun, group: str, name: str) -> list[Floor]:
         why = _absence(run, ANALYTIC_ROW)
         return [Floor(claim + why, Verdict.NOT_MEASURED) for claim in (ikpy, bare)]
     return [
-        _analytic_against(run, analytic, IKPY_POSE_ROW, ikpy, faster=True),
-        _analytic_against(run, analytic, EAIK_ROW, bare, faster=False),
+        _against(run, analytic, IKPY_POSE_ROW, ikpy, ANALYTIC_FLOOR, faster=True),
+        _against(run, analytic, EAIK_ROW, bare, ANALYTIC_OVERHEAD, faster=False),
     ]
 
 
-def _analytic_against(
-    run: BenchRun, analytic: BenchRow, row: str, claim: str, *, faster: bool
+def _against(
+    run: BenchRun,
+    row: BenchRow,
+    other_row: str,
+    claim: str,
+    bound: float,
+    *,
+    faster: bool,
+    solver: str = ANALYTIC_ROW,
 ) -> Floor:
-    """The analytic row against the row named ``row`` of its group, solving every pose.
+    """``row`` against the row named ``other_row`` of its group, solving every pose.
 
-    With ``faster`` the floor is analytic at least :data:`ANALYTIC_FLOOR` times faster than
-    that row, else at most :data:`ANALYTIC_OVERHEAD` times its time.
+    With ``faster`` the floor is ``row`` at least ``bound`` times faster than the other row,
+    else at most ``bound`` times its time; the claim names ``row``'s solver ``solver``.
     """
-    other = run.find(analytic.group, row)
+    other = run.find(row.group, other_row)
     if other is None:
-        return Floor(claim + _absence(run, row), Verdict.NOT_MEASURED)
+        return Floor(claim + _absence(run, other_row), Verdict.NOT_MEASURED)
     if faster:
-        ratio, times = other.median_s / analytic.median_s, ""
-        within = ratio >= ANALYTIC_FLOOR
+        ratio, times = other.median_s / row.median_s, ""
+        within = ratio >= bound
     else:
-        ratio, times = analytic.median_s / other.median_s, " its time"
-        within = ratio <= ANALYTIC_OVERHEAD
-    solving = (
-        f"analytic solving {percent(analytic.success_rate)} at "
-        f"{scientific(analytic.error_m, 'm')}, {scientific(analytic.orientation_error_rad, 'rad')}"
-    )
+        ratio, times = row.median_s / other.median_s, " its time"
+        within = ratio <= bound
     return Floor(
-        f"{claim}: {factor(ratio)}{times} ({duration(analytic.median_s)} vs "
-        f"{duration(other.median_s)}), {solving}",
-        Verdict.MET if within and analytic.solved == analytic.units else Verdict.MISSED,
+        f"{claim}: {factor(ratio)}{times} ({duration(row.median_s)} vs "
+        f"{duration(other.median_s)}), {solver} solving {percent(row.success_rate)} at "
+        f"{scientific(row.error_m, 'm')}, {scientific(row.orientation_error_rad, 'rad')}",
+        Verdict.MET if within and row.solved == row.units else Verdict.MISSED,
     )
 
 
@@ -277,7 +281,12 @@ def _header(run: BenchRun, json_name: str) -> str:
 def _machine(run: BenchRun) -> str:
     m = run.machine
     cores = DASH if m.cores is None else str(m.cores)
-    load = DASH if m.load_average is None else f"{m.load_average:.2f}"
+    load, after = (
+        DASH if x is None else f"{x:.2f}" for x in (m.load_average, m.load_average_after)
+    )
+    kernels = ", ".join(f"{k} {duration(t)}" for k, t in kernel_medians(run).items())
+    spread = reference_spread(run)
+    reference = DASH if spread is None else f"{kernels} (spread {100 * spread:.1f} %)"
     rows = [
         ["CPU", f"{m.cpu} ({cores} cores)"],
         ["system", m.system],
@@ -286,23 +295,12 @@ def _machine(run: BenchRun) -> str:
         ["ikpy / mujoco / scipy", " / ".join(m.version(p) for p in ("ikpy", "mujoco", "scipy"))],
         ["peers: pin / mink / daqp", " / ".join(m.version(p) for p in ("pin", "mink", "daqp"))],
         ["load average at start (1 min)", load],
-        *_comparability(run),
-    ]
-    return "## Machine\n\n" + markdown_table(["", ""], rows, numeric=False)
-
-
-def _comparability(run: BenchRun) -> list[list[str]]:
-    """The machine table's rows that ``bench compare`` reads: load at end, clock, reference."""
-    m = run.machine
-    after = DASH if m.load_average_after is None else f"{m.load_average_after:.2f}"
-    kernels = ", ".join(f"{k} {duration(t)}" for k, t in kernel_medians(run).items())
-    spread = reference_spread(run)
-    reference = DASH if spread is None else f"{kernels} (spread {100 * spread:.1f} %)"
-    return [
+        # The rows that ``bench compare`` reads.
         ["load average at end (1 min)", after],
         ["CPU frequency scaling", m.frequency],
         ["reference kernels (median, IQR / median)", reference],
     ]
+    return "## Machine\n\n" + markdown_table(["", ""], rows, numeric=False)
 
 
 def _group(run: BenchRun, group: str) -> str:
@@ -357,19 +355,19 @@ def growth_table(run: BenchRun) -> tuple[list[float], dict[str, dict[float, Benc
 
 def _growth(run: BenchRun) -> str:
     tolerances, series = growth_table(run)
-    header = [f"{t:.0e} m" for t in tolerances]
+    header = ["solver", *(f"{t:.0e} m" for t in tolerances)]
     table = [
         [name, *(_growth_cell(rows.get(t)) for t in tolerances)] for name, rows in series.items()
     ]
     return (
         "## Time per target against the tolerance\n\n"
         "The sampled position targets solved to each tolerance (median time per target, and "
-        "the share solved); the chart plots the same figures.\n\n"
-        + markdown_table(["solver", *header], table)
+        "the share solved); the chart plots the same figures.\n\n" + markdown_table(header, table)
     )
 
 
 def _growth_cell(row: BenchRow | None) -> str:
+    """A tolerance table cell: time per target and share solved, or a dash."""
     return DASH if row is None else f"{duration(row.median_s)} ({percent(row.success_rate)})"
 
 
@@ -408,50 +406,36 @@ def pose_floors(run: BenchRun) -> list[Floor]:
     full-pose IK and the bare batched call; a flat cost per pose in the batch-size group.
     """
     out = []
-    groups = [g for g in run.groups() if target_of(g) is not None] + list(PEER_SETS)
-    for group in groups:
-        ours = run.find(group, "ours" + POSE_SUFFIX)
-        where = (
-            f"at {name!r}" if (name := target_of(group)) is not None else f"per pose in `{group}`"
-        )
-        for peer in NUMERIC_PEERS:
-            if ours is not None and run.find(group, peer + POSE_SUFFIX) is not None:
-                out.append(_ahead_of(run, ours, peer + POSE_SUFFIX, where))
+    for group in [g for g in run.groups() if target_of(g) is not None] + list(PEER_SETS):
+        name = target_of(group)
+        where = f"at {name!r}" if name is not None else f"per pose in `{group}`"
+        if (ours := run.find(group, "ours" + POSE_SUFFIX)) is not None:
+            peers = [p + POSE_SUFFIX for p in NUMERIC_PEERS]
+            out += [_ahead_of(run, ours, p, where) for p in peers if run.find(group, p)]
     batched = run.find(Group.IK_BATCH, ANALYTIC_BATCHED)
     if batched is not None:
+        where = f"per pose in `{Group.IK_BATCH}`"
         out += [
-            _analytic_against(
+            _against(
                 run,
                 batched,
                 IKPY_POSE_ROW,
-                f"analytic-batched >= {ANALYTIC_FLOOR:.0f}x faster than ikpy's full-pose IK per "
-                f"pose in `{Group.IK_BATCH}`",
+                f"{ANALYTIC_BATCHED} >= {ANALYTIC_FLOOR:.0f}x faster than ikpy's full-pose IK "
+                + where,
+                ANALYTIC_FLOOR,
                 faster=True,
             ),
-            _within_of(
+            _against(
                 run,
                 batched,
                 EAIK_ROW + BATCHED_SUFFIX,
+                f"{ANALYTIC_BATCHED} within {BATCHED_OVERHEAD:.0f}x of eaik-batched {where}",
                 BATCHED_OVERHEAD,
-                f"analytic-batched within {BATCHED_OVERHEAD:.0f}x of eaik-batched per pose in "
-                f"`{Group.IK_BATCH}`",
+                faster=False,
+                solver=ANALYTIC_BATCHED,
             ),
         ]
     return out + [_flat(series, rows) for series, rows in batch_sizes(run).items()]
-
-
-def _within_of(run: BenchRun, row: BenchRow, other_row: str, bound: float, claim: str) -> Floor:
-    """A row at most ``bound`` times another row of its group, solving every target."""
-    other = run.find(row.group, other_row)
-    if other is None:
-        return Floor(claim + _absence(run, other_row), Verdict.NOT_MEASURED)
-    ratio = row.median_s / other.median_s
-    return Floor(
-        f"{claim}: {factor(ratio)} its time ({duration(row.median_s)} vs "
-        f"{duration(other.median_s)}), {row.row} solving {percent(row.success_rate)} at "
-        f"{scientific(row.error_m, 'm')}, {scientific(row.orientation_error_rad, 'rad')}",
-        Verdict.MET if ratio <= bound and row.solved == row.units else Verdict.MISSED,
-    )
 
 
 def batch_sizes(run: BenchRun) -> dict[str, dict[int, BenchRow]]:
@@ -496,21 +480,15 @@ def batch_size_section(run: BenchRun) -> str:
     """The batch-size table: median time per pose by size, the peak RSS at the largest."""
     series = batch_sizes(run)
     sizes = sorted({size for rows in series.values() for size in rows})
-    table = []
-    for name, rows in series.items():
-        largest = rows[max(rows)]
-        spread = _spread(rows)
-        table.append(
-            [
-                name,
-                *(
-                    DASH if (r := rows.get(size)) is None else duration(r.median_s)
-                    for size in sizes
-                ),
-                _memory(largest),
-                DASH if spread is None else factor(spread[0]),
-            ]
-        )
+    table = [
+        [
+            name,
+            *(DASH if (r := rows.get(size)) is None else duration(r.median_s) for size in sizes),
+            _memory(rows[max(rows)]),
+            DASH if (spread := _spread(rows)) is None else factor(spread[0]),
+        ]
+        for name, rows in series.items()
+    ]
     header = [
         "row",
         *(f"{size:,}" for size in sizes),
@@ -527,6 +505,7 @@ def batch_size_section(run: BenchRun) -> str:
 
 
 def _memory(row: BenchRow) -> str:
+    """The peak resident set size over a row's rounds, and the size they started from."""
     if row.peak_rss_mb is None:
         return DASH
     before = "" if row.rss_before_mb is None else f" (from {row.rss_before_mb:,.0f} MB)"
