@@ -136,27 +136,18 @@ def compare_runs(
     """
     threshold = check_threshold(threshold_percent)
     rng = np.random.default_rng(BOOTSTRAP_SEED)
-    keys = list(
-        dict.fromkeys(r.key for run in (a, b) for g in run.groups() for r in run.in_group(g))
-    )
-    rows = []
-    for key in keys:
-        row_a = next((r for r in a.rows if r.key == key), None)
-        row_b = next((r for r in b.rows if r.key == key), None)
-        rows.append(_compare_row(key, (a, row_a), (b, row_b), threshold, rng))
-    return Comparison(a, b, threshold, tuple(rows), tuple(comparability_warnings(a, b)))
+    keys = dict.fromkeys(r.key for run in (a, b) for g in run.groups() for r in run.in_group(g))
+    rows = tuple(_compare_row(key, a, b, threshold, rng) for key in keys)
+    return Comparison(a, b, threshold, rows, tuple(comparability_warnings(a, b)))
 
 
 def _compare_row(
-    key: str,
-    side_a: tuple[BenchRun, BenchRow | None],
-    side_b: tuple[BenchRun, BenchRow | None],
-    threshold: float,
-    rng: np.random.Generator,
+    key: str, a: BenchRun, b: BenchRun, threshold: float, rng: np.random.Generator
 ) -> RowComparison:
-    (run_a, row_a), (run_b, row_b) = side_a, side_b
-    fig_a = None if row_a is None else _figure(run_a, row_a, rng)
-    fig_b = None if row_b is None else _figure(run_b, row_b, rng)
+    """The row ``key`` of both runs, judged."""
+    row_a, row_b = (next((r for r in run.rows if r.key == key), None) for run in (a, b))
+    fig_a = None if row_a is None else _figure(a, row_a, rng)
+    fig_b = None if row_b is None else _figure(b, row_b, rng)
     values = (None if fig_a is None else fig_a[0], None if fig_b is None else fig_b[0])
     if row_a is None or row_b is None:
         only = Verdict.ONLY_B if row_a is None else Verdict.ONLY_A
@@ -182,10 +173,7 @@ def judge(change: float, interval: tuple[float, float] | None, threshold: float)
         interval: its 95 % interval, or None (no rounds kept: judged on the change alone).
         threshold: the smallest change that can be a regression (0.25 = 25 %).
     """
-    if interval is None:
-        low, high = change, change
-    else:
-        low, high = interval
+    low, high = (change, change) if interval is None else interval
     if low > 0 and change > threshold:
         return Verdict.REGRESSED
     if high < 0 and change < -threshold:
@@ -214,8 +202,7 @@ def _figure(
         # Without the reference, MuJoCo FK's rounds over the whole run stand in for it.
         samples = [{CONTROL_ROW: control.data or (control.median_s,)}] * len(passes)
     times = [_time(rounds, row.median_s) for rounds, _ in passes]
-    values = [t / reference_time(k) for t, k in zip(times, samples, strict=True)]
-    value = float(np.median(values))
+    value = float(np.median([t / reference_time(k) for t, k in zip(times, samples, strict=True)]))
     if len(passes) == 1 and (len(row.data) < 2 or any(len(s) < 2 for s in samples[0].values())):
         return value, None
     draws = np.array(
@@ -260,7 +247,7 @@ def _draws(values: Sequence[float], rng: np.random.Generator, q: float) -> np.nd
 def render_comparison(comparison: Comparison) -> str:
     """The comparison as Markdown: both machines, the reference, one table, and the verdict."""
     a, b = comparison.a, comparison.b
-    header = ["row", "A time", "B time", "A / ref", "B / ref", "change", "95 % interval"]
+    header = ["row", "A time", "B time", "A / ref", "B / ref", "change", "95 % interval", "verdict"]
     table = [
         [
             row.key,
@@ -277,14 +264,11 @@ def render_comparison(comparison: Comparison) -> str:
         for row in comparison.rows
     ]
     limit = f"+{100 * comparison.threshold:g} %"
-    regressions = comparison.regressions
-    if regressions:
+    summary = f"no row regressed past {limit}"
+    if regressions := comparison.regressions:
         listed = "; ".join(f"{r.key} {signed_percent(r.change)}" for r in regressions)
         summary = f"{len(regressions)} row(s) regressed past {limit}: {listed}"
-    else:
-        summary = f"no row regressed past {limit}"
-    noisy = sum(r.verdict is Verdict.TOO_NOISY for r in comparison.rows)
-    if noisy:
+    if noisy := sum(r.verdict is Verdict.TOO_NOISY for r in comparison.rows):
         summary += f"; {noisy} row(s) too noisy to judge (interval wider than {limit[1:]})"
     warnings = "".join(f"- warning: {w}\n" for w in comparison.warnings)
     return (
@@ -296,7 +280,7 @@ def render_comparison(comparison: Comparison) -> str:
         "run's passes; change = B / A - 1, with its 95 % bootstrap interval over both runs' "
         "passes and rounds. REGRESSED: the interval lies above zero "
         f"and the change exceeds {limit}.\n\n"
-        f"{markdown_table([*header, 'verdict'], table)}\n{summary}\n"
+        f"{markdown_table(header, table)}\n{summary}\n"
     )
 
 
