@@ -13,6 +13,7 @@ import os
 import platform
 from dataclasses import dataclass
 from importlib import metadata
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -123,27 +124,24 @@ def installed_version(distribution: str) -> str:
 def _cpu_model() -> str:
     # /proc/cpuinfo names the model on Linux; platform.processor() is often empty there.
     try:
-        with open("/proc/cpuinfo", encoding="utf-8") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+        lines = Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines()
     except OSError:
-        pass
-    return platform.processor() or UNKNOWN
+        lines = []
+    models = [line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")]
+    return models[0] if models else platform.processor() or UNKNOWN
 
 
 def _frequency() -> str:
     # cpufreq's files, where the kernel exposes them (not inside most virtual machines).
-    folder = "/sys/devices/system/cpu/cpu0/cpufreq/"
-    values = {}
-    for name in ("scaling_governor", "scaling_cur_freq", "cpuinfo_max_freq"):
-        try:
-            with open(folder + name, encoding="utf-8") as fh:
-                values[name] = fh.read().strip()
-        except OSError:
-            return UNKNOWN
-    current, maximum = (int(values[k]) // 1000 for k in ("scaling_cur_freq", "cpuinfo_max_freq"))
-    return f"governor {values['scaling_governor']}, {current} of {maximum} MHz"
+    folder = Path("/sys/devices/system/cpu/cpu0/cpufreq")
+    try:
+        governor, current, maximum = (
+            (folder / name).read_text(encoding="utf-8").strip()
+            for name in ("scaling_governor", "scaling_cur_freq", "cpuinfo_max_freq")
+        )
+    except OSError:
+        return UNKNOWN
+    return f"governor {governor}, {int(current) // 1000} of {int(maximum) // 1000} MHz"
 
 
 def _numpy_blas() -> str:

@@ -1,7 +1,7 @@
 """``kinematics bench``: run the pytest-benchmark suite on one arm and write the reports.
 
-The suite shipped in :mod:`arm_kinematics_gate.bench.suite` is the only place anything is measured;
-this module only builds its pytest command line (the arm, timing options, JSON output,
+The suite shipped in :mod:`arm_kinematics_gate.bench.suite` is the only place anything is
+measured; this module only builds its pytest command line (the arm, timing options, JSON output,
 optional saving into pytest-benchmark's storage; hermetic from the host repository, see
 :mod:`arm_kinematics_gate.child_run`) and turns the JSON into ``benchmark-<arm>.md`` and
 ``benchmark-<arm>.png``. Every report file is replaced atomically, and nothing is written
@@ -19,7 +19,7 @@ import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from pathlib import Path
 from typing import Any
@@ -109,12 +109,11 @@ class Timing:
 
     def per_pass(self) -> Timing:
         """The timing of each pass: the run's rounds and time shared among its passes."""
-        return Timing(
+        return replace(
+            self,
             min_rounds=max(1, -(-self.min_rounds // self.passes)),
             max_time_s=self.max_time_s / self.passes,
-            min_time_s=self.min_time_s,
-            warmup=self.warmup,
-            timer=self.timer,
+            passes=1,
         )
 
     def pytest_args(self) -> list[str]:
@@ -227,11 +226,10 @@ def run_benchmarks(
             return BenchOutcome(documents)
         document = merge_passes(documents)
         run = parse_run(document, str(paths.json))
-        text = json.dumps(document, ensure_ascii=True, indent=4)
         saved = () if save is None else (save_run(output_dir / STORAGE_NAME, save, document),)
         write_atomic(paths.markdown, render_bench_report(run, json_name=paths.json.name))
         write_atomic(paths.chart, chart_png(run))
-        write_atomic(paths.json, text)
+        write_atomic(paths.json, json.dumps(document, ensure_ascii=True, indent=4))
         return BenchOutcome(0, paths.markdown, paths.json, paths.chart, saved)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
