@@ -57,9 +57,8 @@ def merge_passes(documents: Sequence[dict[str, Any]]) -> dict[str, Any]:
         raise ValueError("a run has at least one pass")
     merged = copy.deepcopy(documents[0])
     rows: dict[str, list[dict[str, Any]]] = {}
-    for document in documents:
-        for bench in document["benchmarks"]:
-            rows.setdefault(bench["fullname"], []).append(bench)
+    for bench in (bench for document in documents for bench in document["benchmarks"]):
+        rows.setdefault(bench["fullname"], []).append(bench)
     merged["benchmarks"] = [_merge_row(passes) for passes in rows.values()]
     last = documents[-1]["machine_info"].get(MACHINE_KEY, {})
     ours = merged["machine_info"].setdefault(MACHINE_KEY, {})

@@ -43,34 +43,30 @@ class BenchRow:
     """One benchmark of a run, per unit of work.
 
     Attributes:
-        group: pytest-benchmark group (a :class:`~arm_kinematics_gate.bench.schema.Group` value for
-            this suite's benchmarks).
+        group: pytest-benchmark group (a :class:`~arm_kinematics_gate.bench.schema.Group`
+            value for this suite's benchmarks).
         row: the row's name (solver or FK back end); the test name for foreign benchmarks.
         unit: what one unit of work is ("solve", "target", "configuration", "call").
         units: units per benchmarked call.
-        median_s: median time per unit [s].
-        iqr_s: interquartile range of the time per unit [s].
-        q1_s: first quartile per unit [s].
-        q3_s: third quartile per unit [s].
+        median_s, iqr_s, q1_s, q3_s: median, interquartile range, first and third quartile
+            of the time per unit [s].
         rounds: rounds measured.
         ops: units per second (pytest-benchmark's ops, 1 / mean, times units).
         error_m: worst position error [m] (IK: to the target by MuJoCo FK; FK: to MuJoCo's FK).
         median_error_m: median position error over the targets [m].
         orientation_error_rad: worst orientation error [rad] for pose targets.
-        solved: targets solved within the solver's tolerance, or None (FK).
-        tolerance_m: the solver's position tolerance [m], or None (FK).
+        solved, tolerance_m: targets solved within the solver's position tolerance [m], or
+            None (FK).
         joints: the arm's joint count (IK rows), or None.
         series: the solver a row belongs to (differs from ``row`` in the tolerance group).
         data: (rounds,) time per unit of each round [s], empty when the run kept no rounds.
         reference: kernel name -> times of the reference kernel just before and after the
             row [s] (whole kernel runs, not per unit); empty for runs made without it.
-        pass_rounds: (passes,) rounds of ``data`` from each pass of a run of several passes
-            (:mod:`.passes`), in order; empty for a run of one.
-        pass_reference: (passes,) times of each reference kernel from each pass; empty for a
-            run of one.
-        peak_rss_mb: the process's peak resident set size over the rounds [MB], where
-            recorded (the batch-size group's largest batches), and ``rss_before_mb`` the
-            resident size when they started [MB].
+        pass_rounds, pass_reference: (passes,) rounds of ``data``, and times of each
+            reference kernel, from each pass of a run of several (:mod:`.passes`); empty for
+            a run of one.
+        peak_rss_mb, rss_before_mb: the process's peak resident set size over the rounds
+            and its size when they started [MB], where recorded (the largest batches).
     """
 
     group: str
@@ -242,7 +238,6 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         value = extra.get(key)
         return None if value is None else float(value)
 
-    solved = extra.get("solved")
     reference = extra.get(REFERENCE_KEY) or {}
     return BenchRow(
         group=str(bench.get("group") or "ungrouped"),
@@ -258,7 +253,7 @@ def _row(bench: dict[str, Any]) -> BenchRow:
         error_m=optional("error_m"),
         median_error_m=optional("median_error_m"),
         orientation_error_rad=optional("orientation_error_rad"),
-        solved=None if solved is None else int(solved),
+        solved=None if extra.get("solved") is None else int(extra["solved"]),
         tolerance_m=optional("tolerance_m"),
         joints=None if extra.get("joints") is None else int(extra["joints"]),
         series=str(extra.get("series") or extra.get("row", bench["name"])),

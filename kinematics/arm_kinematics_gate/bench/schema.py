@@ -40,15 +40,13 @@ def target_group(target: str) -> str:
 
 def target_of(group: str) -> str | None:
     """The task target a group times, or None for a fixed group."""
-    return (
-        group.removeprefix(TARGET_GROUP_PREFIX) if group.startswith(TARGET_GROUP_PREFIX) else None
-    )
+    prefixed = group.startswith(TARGET_GROUP_PREFIX)
+    return group.removeprefix(TARGET_GROUP_PREFIX) if prefixed else None
 
 
 def group_title(group: str) -> str:
     """The heading of a group in the report and the chart."""
-    target = target_of(group)
-    if target is not None:
+    if (target := target_of(group)) is not None:
         return f"IK at the task target {target!r} from the zero seed"
     return GROUP_TITLES.get(group, group)
 
@@ -152,9 +150,7 @@ def fk_extra_info(row: str, configurations: int, error_m: float | None) -> dict[
         "unit": "configuration",
         "units": configurations,
         "error_m": error_m,
-        "median_error_m": None,
-        "orientation_error_rad": None,
-        "solved": None,
-        "tolerance_m": None,
-        "iterations": None,
+        **dict.fromkeys(
+            ("median_error_m", "orientation_error_rad", "solved", "tolerance_m", "iterations")
+        ),
     }

@@ -95,12 +95,11 @@ def resolve_run(ref: str, storage: Path) -> Path:
 
 
 def _matches(path: Path, ref: str) -> bool:
+    """Whether ``ref`` names the saved run ``path``: its name, stem, machine/stem or number."""
     found = _SAVED.match(path.stem)
-    if found is None:
-        return False
-    number, name = found["number"], found["name"]
-    return ref in (name, path.stem, f"{path.parent.name}/{path.stem}") or (
-        ref.isdigit() and int(ref) == int(number)
+    return found is not None and (
+        ref in (found["name"], path.stem, f"{path.parent.name}/{path.stem}")
+        or (ref.isdigit() and int(ref) == int(found["number"]))
     )
 
 

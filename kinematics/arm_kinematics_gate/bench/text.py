@@ -13,24 +13,20 @@ def duration(seconds: float) -> str:
     """A time with three significant digits in the largest unit it reaches, e.g. "258 µs"."""
     if not math.isfinite(seconds) or seconds <= 0:
         return DASH if seconds != 0 else "0 s"
-    for scale, unit in _DURATION_UNITS:
-        if seconds >= scale:
-            return f"{seconds / scale:.3g} {unit}"
-    return f"{seconds / 1e-9:.3g} ns"
+    scale, unit = next((u for u in _DURATION_UNITS if seconds >= u[0]), _DURATION_UNITS[-1])
+    return f"{seconds / scale:.3g} {unit}"
 
 
 def scientific(value: float | None, unit: str = "") -> str:
     """``2.1e-10 m``-style value, or a dash for None."""
     if value is None:
         return DASH
-    return f"{value:.1e} {unit}".strip() if value != 0 else f"0 {unit}".strip()
+    return (f"{value:.1e} {unit}" if value != 0 else f"0 {unit}").strip()
 
 
 def ratio(value: float | None) -> str:
     """A ratio with three significant digits ("0.0163", "93.4", "3,380"); dash for None."""
-    if value is None:
-        return DASH
-    return f"{value:,.0f}" if abs(value) >= 1000 else f"{value:.3g}"
+    return DASH if value is None else f"{value:,.0f}" if abs(value) >= 1000 else f"{value:.3g}"
 
 
 def factor(value: float | None) -> str:
