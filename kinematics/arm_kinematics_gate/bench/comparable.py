@@ -14,7 +14,6 @@ from collections import defaultdict
 
 import numpy as np
 
-from arm_kinematics_gate.bench.machine import MachineInfo
 from arm_kinematics_gate.bench.results import BenchRun
 
 # A reference kernel whose times over the run spread more than this (IQR / median) ran on a
@@ -67,7 +66,6 @@ def describe_run(run: BenchRun) -> str:
 
 def comparability_warnings(a: BenchRun, b: BenchRun) -> list[str]:
     """What makes the runs less comparable, one sentence each (empty when nothing does)."""
-    warnings = []
     ma, mb = a.machine, b.machine
     differ = [
         f"{name} {va} vs {vb}"
@@ -78,19 +76,14 @@ def comparability_warnings(a: BenchRun, b: BenchRun) -> list[str]:
         ]
         if va != vb
     ]
-    if differ:
-        warnings.append(
-            f"A and B differ in {', '.join(differ)}: a change may be theirs, not the code's"
-        )
-    for name, run in (("A", a), ("B", b)):
-        warnings += _run_warnings(name, run)
-    return warnings
+    versions = f"A and B differ in {', '.join(differ)}: a change may be theirs, not the code's"
+    return ([versions] if differ else []) + _run_warnings("A", a) + _run_warnings("B", b)
 
 
 def _run_warnings(name: str, run: BenchRun) -> list[str]:
     """A run's own warnings: busy, noisy, or missing what the verdict is drawn from."""
     warnings = []
-    m: MachineInfo = run.machine
+    m = run.machine
     loads = [x for x in (m.load_average, m.load_average_after) if x is not None]
     if m.cores and loads and max(loads) > BUSY_LOAD_PER_CORE * m.cores:
         warnings.append(
@@ -118,4 +111,5 @@ def _run_warnings(name: str, run: BenchRun) -> list[str]:
 
 
 def _load(value: float | None) -> str:
+    """A load average, or "?" when not recorded."""
     return "?" if value is None else f"{value:.2f}"

@@ -64,10 +64,9 @@ class RowComparison:
 
     Attributes:
         key: the row, ``group/row``.
-        a: the row in run A, or None.
-        b: the row in run B, or None.
-        figure_a: A's time over the reference next to it (median over passes), or None.
-        figure_b: B's, or None.
+        a, b: the row in run A and in run B, or None.
+        figure_a, figure_b: A's and B's time over the reference next to it (median over
+            passes), or None.
         change: figure_b / figure_a - 1 (+0.3 = 30 % slower), or None.
         interval: the 95 % bootstrap interval of the change, or None when a run kept no
             rounds of the row.
@@ -89,8 +88,7 @@ class Comparison:
     """Run B against run A.
 
     Attributes:
-        a: the baseline run.
-        b: the run under review.
+        a, b: the baseline run and the run under review.
         threshold: the smallest relative increase that can be a regression (0.25 = 25 %).
         rows: every row of either run, by group in report order, A's rows first.
         warnings: what makes the two runs less comparable (versions, load, missing data).

@@ -37,8 +37,8 @@ class MachineInfo:
         blas: BLAS numpy was built against.
         versions: package -> version (numpy, scipy, ikpy, mujoco, pytest-benchmark, and the
             peers pin, mink, daqp).
-        load_average: 1-minute load average when the run started, or None.
-        load_average_after: 1-minute load average when the run ended, or None.
+        load_average, load_average_after: 1-minute load average when the run started and
+            when it ended, or None.
         frequency: the CPU frequency scaling (governor, current and maximum clock [MHz]),
             or "unknown" where the system does not expose it (many virtual machines).
         cpus: the CPUs the run was allowed to use (``kinematics bench`` pins it to one), or

@@ -211,11 +211,7 @@ def _against(
     faster: bool,
     solver: str = ANALYTIC_ROW,
 ) -> Floor:
-    """``row`` against the row named ``other_row`` of its group, solving every pose.
-
-    With ``faster`` the floor is ``row`` at least ``bound`` times faster than the other row,
-    else at most ``bound`` times its time; the claim names ``row``'s solver ``solver``.
-    """
+    """``row``, solving every pose, ``bound`` times faster than ``other_row`` or within it."""
     other = run.find(row.group, other_row)
     if other is None:
         return Floor(claim + _absence(run, other_row), Verdict.NOT_MEASURED)
@@ -260,11 +256,10 @@ def render_bench_report(run: BenchRun, *, json_name: str = "benchmark.json") -> 
 
 def _header(run: BenchRun, json_name: str) -> str:
     t = run.timing
-    warmup = t.get("warmup")
     timing = (
         f"at least {t.get('min_rounds', '?')} rounds and {t.get('max_time', '?')} s per "
         f"benchmark, rounds of at least {duration(float(t.get('min_time', 0)))}, "
-        f"warm-up {'on' if warmup else 'off'}, garbage collector "
+        f"warm-up {'on' if t.get('warmup') else 'off'}, garbage collector "
         f"{'off' if t.get('disable_gc') else 'on'}, timer {t.get('timer', '?')}"
     )
     return (

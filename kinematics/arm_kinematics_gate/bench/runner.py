@@ -136,9 +136,8 @@ class BenchOutcome:
 
     Attributes:
         status: pytest's exit status (0: every benchmark passed its checks).
-        markdown: the report written, or None when the run failed.
-        json: pytest-benchmark's JSON written, or None.
-        chart: the PNG written, or None.
+        markdown, json, chart: the files written (:class:`BenchPaths`), or None when the run
+            failed.
         saved: runs added to the storage by ``--save`` (none when the run failed: a failed
             run's partial save is removed again).
     """
