@@ -406,7 +406,7 @@ def pose_floors(run: BenchRun) -> list[Floor]:
         where = f"at {name!r}" if name is not None else f"per pose in `{group}`"
         if (ours := run.find(group, "ours" + POSE_SUFFIX)) is not None:
             peers = [p + POSE_SUFFIX for p in NUMERIC_PEERS]
-            out += [_ahead_of(run, ours, p, where) for p in peers if run.find(group, p)]
+            out += [_ahead_of(run, ours, p, where) for p in peers if run.find(group, p) is not None]
     batched = run.find(Group.IK_BATCH, ANALYTIC_BATCHED)
     if batched is not None:
         where = f"per pose in `{Group.IK_BATCH}`"
