@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any, TypeVar
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -11,6 +12,7 @@ import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
+from arm_kinematics_gate.bench.schema import ANALYTIC_ROW, EAIK_ROW, ik_extra_info, target_group
 from arm_kinematics_gate.errors import NoDecompositionError, PeerModelError
 from arm_kinematics_gate.ik import (
     AnalyticSolver,
@@ -23,6 +25,7 @@ from arm_kinematics_gate.ik import (
     solver_name,
 )
 from arm_kinematics_gate.ik.peers import peer_unavailable
+from arm_kinematics_gate.model.sampling import uniform_configs
 from arm_kinematics_gate.model.task import TaskTarget
 
 # The sampled set: joint vectors drawn uniformly in the joint ranges from this generator
@@ -46,6 +49,12 @@ SMOKE_COUNT = 5
 FK_SEED = 7
 FK_BATCH = 1_000
 
+Kind = Literal["position", "pose"]
+KINDS: tuple[Kind, ...] = ("position", "pose")
+# A target set of the sampled set or the batch, as position and as full-pose targets.
+TargetSets = dict[Kind, list[Target]]
+T = TypeVar("T")
+
 
 def bench_solver(name: str, arm: Arm, **params: Any) -> Solver:
     """``make_solver``, or a skip saying why the solver cannot run on this arm.
@@ -61,6 +70,16 @@ def bench_solver(name: str, arm: Arm, **params: Any) -> Solver:
         return make_solver(key, arm, **params)
     except (NoDecompositionError, PeerModelError) as exc:
         pytest.skip(str(exc))
+
+
+def fk_poses(arm: Arm, seed: int, count: int) -> np.ndarray:
+    """(count, 4, 4) MuJoCo FK poses of joint vectors drawn uniformly in the ranges from seed."""
+    return arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(seed), count))
+
+
+def fk_targets(poses: np.ndarray, kind: Kind) -> list[Target]:
+    """Targets at (m, 4, 4) poses [m]: their positions, or for ``pose`` the whole poses."""
+    return [Target(p[:3, 3], p[:3, :3] if kind == "pose" else None) for p in poses]
 
 
 def task_pose(task_target: TaskTarget) -> Target:
@@ -90,14 +109,6 @@ def best_output(solver: AnalyticSolver, target: Target, solution: Any) -> IKResu
     )
 
 
-T = TypeVar("T")
-
-
-def smoke_trimmed(benchmark: BenchmarkFixture, targets: Sequence[T]) -> Sequence[T]:
-    """The targets a set benchmark solves: the first :data:`SMOKE_COUNT` in an untimed run."""
-    return targets[:SMOKE_COUNT] if benchmark.disabled else targets
-
-
 def bench_pass(config: pytest.Config) -> tuple[int, int]:
     """This child run's pass of the benchmark run, and the run's number of passes.
 
@@ -125,17 +136,6 @@ def timed_once_per_run(config: pytest.Config) -> None:
         pytest.skip(f"one round per run: timed in pass 1 of {count}")
 
 
-def set_rounds(config: pytest.Config, *, share: int = 3) -> int:
-    """Rounds of a benchmark that solves a whole set per round: the minimum rounds / ``share``.
-
-    A set round lasts from a hundredth of a second (ours over 50 targets) to tens of seconds
-    (ikpy over 1,000), so these benchmarks take a fixed count instead of filling
-    pytest-benchmark's time budget; each round already averages over its set (the full run:
-    10 rounds of the 50 sampled targets, 3 of the 1,000-target batch with ``share=10``).
-    """
-    return max(1, int(config.getoption("benchmark_min_rounds")) // share)
-
-
 def solve_all(
     solver: Solver, targets: Sequence[Target], seed: npt.ArrayLike | None
 ) -> list[IKResult]:
@@ -143,18 +143,114 @@ def solve_all(
     return [solver.solve(target, seed) for target in targets]
 
 
-def solve_rounds(
-    benchmark: BenchmarkFixture,
-    rounds: int,
-    solver: Solver,
-    targets: Sequence[Target],
-    seed: npt.ArrayLike | None,
-) -> list[IKResult]:
-    """Time ``rounds`` rounds of :func:`solve_all` (one call each) and return the last results."""
-    results: list[IKResult] = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
-        solve_all, (solver, targets, seed), rounds=rounds
-    )
-    return results
+@dataclass(frozen=True)
+class Bench:
+    """What one benchmark works with (the ``bench`` fixture).
+
+    Attributes:
+        benchmark: pytest-benchmark's fixture of the test.
+        config: the run's configuration (rounds, passes).
+        arm: the arm benchmarked.
+        zero_seed: (n,) the chapter's zero seed, clipped into the joint ranges [rad].
+    """
+
+    benchmark: BenchmarkFixture
+    config: pytest.Config
+    arm: Arm
+    zero_seed: np.ndarray
+
+    def trimmed(self, targets: Sequence[T]) -> Sequence[T]:
+        """The targets a set benchmark solves: the first :data:`SMOKE_COUNT` in an untimed run."""
+        return targets[:SMOKE_COUNT] if self.benchmark.disabled else targets
+
+    def set_rounds(self, *, share: int = 3) -> int:
+        """Rounds of a benchmark that solves a whole set per round: the minimum rounds / ``share``.
+
+        A set round lasts from a hundredth of a second (ours over 50 targets) to tens of seconds
+        (ikpy over 1,000), so these benchmarks take a fixed count instead of filling
+        pytest-benchmark's time budget; each round already averages over its set (the full run:
+        10 rounds of the 50 sampled targets, 3 of the 1,000-target batch with ``share=10``).
+        """
+        return max(1, int(self.config.getoption("benchmark_min_rounds")) // share)
+
+    def timed(self, function: Callable[..., T], args: tuple[Any, ...], rounds: int | None) -> T:
+        """``function(*args)`` timed: ``rounds`` rounds of one call, None for pytest-benchmark's."""
+        if rounds is None:
+            return self.benchmark(function, *args)
+        result: T = self.benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
+            function, args, rounds=rounds
+        )
+        return result
+
+    def time_set(
+        self,
+        row: str,
+        solver: Solver,
+        targets: Sequence[Target],
+        rounds: int | None,
+        *,
+        series: str | None = None,
+    ) -> list[IKResult]:
+        """Time :func:`solve_all` from the zero seed, record the row's figures; the results."""
+        results = self.timed(solve_all, (solver, targets, self.zero_seed), rounds)
+        self.benchmark.extra_info.update(ik_extra_info(row, results, series=series))
+        return results
+
+    def solve_at(
+        self, task_target: TaskTarget, row: str, solver: Solver, target: Target
+    ) -> IKResult:
+        """Time one solve of a task target's position or pose from the zero seed, in its group."""
+        self.benchmark.group = target_group(task_target.name)
+        result = self.benchmark(solver.solve, target, self.zero_seed)
+        self.benchmark.extra_info.update(ik_extra_info(row, [result]))
+        return result
+
+
+def bare_calls(solver: AnalyticSolver, poses: Sequence[np.ndarray]) -> list[Any]:
+    """The bare EAIK call on each (4, 4) pose: one benchmark round of a set."""
+    calculate = solver.robot.calculate_IK
+    return [calculate(pose) for pose in poses]
+
+
+def closed_form_call(
+    row: str, solver: AnalyticSolver, targets: Sequence[Target] | np.ndarray, seed: np.ndarray
+) -> tuple[Callable[..., Any], tuple[Any, ...], Callable[[Any], list[IKResult]]]:
+    """The timed call of a closed-form row on a set, its arguments, and its outputs judged.
+
+    The rows are :mod:`~arm_kinematics_gate.bench.suite.test_ik_analytic`'s; the bare calls'
+    poses are built, and every output judged, outside the timed call.
+
+    Args:
+        row: ``analytic``, ``eaik`` or either with the batched suffix.
+        solver: the arm's analytic solver.
+        targets: pose targets, or their (m, 4, 4) poses [m] (``solve_many``'s own input).
+        seed: (n,) the seed of the analytic rows [rad].
+    """
+    if row == ANALYTIC_ROW:
+        return solve_all, (solver, targets, seed), list
+    if row.startswith(ANALYTIC_ROW):
+        return solver.solve_many, (targets, seed), list
+    given = fk_targets(targets, "pose") if isinstance(targets, np.ndarray) else targets
+    poses = [solver.eaik_pose(t) for t in given]
+
+    def judged(outputs: Any) -> list[IKResult]:
+        return [best_output(solver, t, o) for t, o in zip(given, outputs, strict=True)]
+
+    if row == EAIK_ROW:
+        return bare_calls, (solver, poses), judged
+    return solver.robot.calculate_IK_batched, (poses, 1), judged
+
+
+def check_closed_form(row: str, solver: AnalyticSolver, results: Sequence[IKResult]) -> None:
+    """analytic solves every reachable pose; the bare call's best output reaches each pose.
+
+    The bare call's outputs are exact (errors within the tolerances) but not chosen for the
+    limits: whether the best one lies inside them is its success column, not a check.
+    """
+    if row.startswith(ANALYTIC_ROW):
+        assert all(r.converged for r in results), [r for r in results if not r.converged]
+    assert max(r.position_error for r in results) <= solver.tolerance
+    assert max(r.orientation_error or 0.0 for r in results) <= solver.orientation_tolerance
 
 
 def assert_ours_solves_all(solver: str, results: Sequence[IKResult]) -> None:

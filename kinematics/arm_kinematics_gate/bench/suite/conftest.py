@@ -20,13 +20,10 @@ from arm_kinematics_gate.bench.machine import MACHINE_KEY, collect_machine_info,
 from arm_kinematics_gate.bench.reference import ReferenceWorkload
 from arm_kinematics_gate.bench.results import REFERENCE_KEY, RUN_KEY, SKIPPED_KEY
 from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
-    batch_pose_targets,
-    batch_poses,
     batch_targets,
+    bench,
     fk_configs,
-    sampled_poses,
     sampled_targets,
-    zero_seed,
 )
 from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
 from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
@@ -45,8 +42,6 @@ _MACHINE = pytest.StashKey[dict[str, Any]]()
 # The benchmarks skipped (a peer's extra not installed, a target without orientation), kept for
 # the JSON so that the report says which rows are absent and why.
 _SKIPPED = pytest.StashKey[list[dict[str, str]]]()
-
-
 # The solver that KINEMATICS_BENCH_SLOWDOWN slows down, or None.
 _SLOWDOWN = pytest.StashKey[Slowdown | None]()
 
@@ -78,11 +73,10 @@ def reference_next_to_the_row(
     request: pytest.FixtureRequest,
 ) -> Generator[None, None, None]:
     """Time the reference workload just before and just after a timed benchmark."""
-    if "benchmark" not in request.fixturenames:
-        yield
-        return
-    benchmark: BenchmarkFixture = request.getfixturevalue("benchmark")
-    if benchmark.disabled:
+    benchmark: BenchmarkFixture | None = (
+        request.getfixturevalue("benchmark") if "benchmark" in request.fixturenames else None
+    )
+    if benchmark is None or benchmark.disabled:
         yield
         return
     workload: ReferenceWorkload = request.getfixturevalue("reference_workload")

@@ -8,7 +8,7 @@ sampled position set at each tolerance of
 and tolerance, for the report's growth table and chart. The batch-size group solves batches of
 :data:`GROWTH_SIZES` FK-sampled poses with the batched closed form, the bare batched EAIK call
 and ours (one solve per pose), and records the peak RSS of one call at the largest size. All
-run a fixed number of rounds (:func:`~arm_kinematics_gate.bench.suite.cases.set_rounds`);
+run a fixed number of rounds (:meth:`~arm_kinematics_gate.bench.suite.cases.Bench.set_rounds`);
 disabled (the default ``pytest``), they check each row's code path on a few targets only.
 """
 
@@ -17,13 +17,11 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import pytest
-from pytest_benchmark.fixture import BenchmarkFixture
 
-from arm_kinematics_gate.arm import Arm
 from arm_kinematics_gate.bench.schema import (
     ANALYTIC_ROW,
     BATCHED_SUFFIX,
@@ -37,19 +35,21 @@ from arm_kinematics_gate.bench.schema import (
 from arm_kinematics_gate.bench.suite.cases import (
     SMOKE_COUNT,
     TOLERANCES,
+    Bench,
+    Kind,
+    TargetSets,
     assert_ours_solves_all,
     bench_pass,
     bench_solver,
-    best_output,
-    set_rounds,
-    smoke_trimmed,
+    check_closed_form,
+    closed_form_call,
+    fk_poses,
+    fk_targets,
     solve_all,
-    solve_rounds,
     timed_once_per_run,
 )
 from arm_kinematics_gate.checks.solvers import analytic_or_skip
-from arm_kinematics_gate.ik import AnalyticSolver, IKResult, PeerName, Target
-from arm_kinematics_gate.model.sampling import uniform_configs
+from arm_kinematics_gate.ik import AnalyticSolver, IKResult, PeerName
 
 PEERS = {s.value for s in PeerName}
 
@@ -89,28 +89,18 @@ _CLEAR_REFS = Path("/proc/self/clear_refs")
 
 
 @pytest.mark.parametrize(("solver", "row"), BATCH_ROWS, ids=[row for _, row in BATCH_ROWS])
-def test_batch_throughput(
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    batch_targets: list[Target],
-    batch_pose_targets: list[Target],
-    solver: str,
-    row: str,
-) -> None:
+def test_batch_throughput(bench: Bench, batch_targets: TargetSets, solver: str, row: str) -> None:
     """Each solver over the 1,000-target batch, inside the limits; ours solves every target."""
-    benchmark.group = Group.IK_BATCH.value
-    ik = bench_solver(solver, arm)
-    pose = row.endswith(POSE_SUFFIX)
-    targets = smoke_trimmed(benchmark, batch_pose_targets if pose else batch_targets)
+    bench.benchmark.group = Group.IK_BATCH.value
+    ik = bench_solver(solver, bench.arm)
+    kind: Kind = "pose" if row.endswith(POSE_SUFFIX) else "position"
+    targets = bench.trimmed(batch_targets[kind])
     # ikpy takes about 25 ms a target, 9 ms a pose: one round of the batch is its measurement.
     if solver.startswith("ikpy"):
-        timed_once_per_run(pytestconfig)
+        timed_once_per_run(bench.config)
     share = 10 if row in SLOW_BATCH_ROWS else 3
-    rounds = 1 if solver.startswith("ikpy") else set_rounds(pytestconfig, share=share)
-    results = solve_rounds(benchmark, rounds, ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row, results))
+    rounds = 1 if solver.startswith("ikpy") else bench.set_rounds(share=share)
+    results = bench.time_set(row, ik, targets, rounds)
     assert all(r.within_bounds for r in results if r.converged or solver not in PEERS)
     assert_ours_solves_all(solver, results)
 
@@ -118,29 +108,16 @@ def test_batch_throughput(
 @pytest.mark.parametrize("tolerance", TOLERANCES, ids=lambda t: f"{t:.0e}")
 @pytest.mark.parametrize("solver", GROWTH_SOLVERS)
 def test_time_against_tolerance(
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    sampled_targets: dict[Literal["position", "pose"], list[Target]],
-    solver: str,
-    tolerance: float,
+    bench: Bench, sampled_targets: TargetSets, solver: str, tolerance: float
 ) -> None:
     """Each solver over the sampled position set at the tolerance, every error within it."""
-    benchmark.group = Group.IK_TOLERANCE.value
-    ik = bench_solver(solver, arm, tolerance=tolerance)
-    targets = smoke_trimmed(benchmark, sampled_targets["position"])
-    results = solve_rounds(benchmark, set_rounds(pytestconfig), ik, targets, zero_seed)
-    benchmark.extra_info.update(
-        ik_extra_info(tolerance_row(solver, tolerance), results, series=solver)
-    )
+    bench.benchmark.group = Group.IK_TOLERANCE.value
+    ik = bench_solver(solver, bench.arm, tolerance=tolerance)
+    targets = bench.trimmed(sampled_targets["position"])
+    row = tolerance_row(solver, tolerance)
+    results = bench.time_set(row, ik, targets, bench.set_rounds(), series=solver)
     assert all(r.position_error <= tolerance for r in results if r.converged)
     assert_ours_solves_all(solver, results)
-
-
-def growth_poses(arm: Arm, count: int) -> np.ndarray:
-    """(count, 4, 4) MuJoCo FK poses of uniform configurations: a prefix of one fixed stream."""
-    return arm.mujoco.forward(uniform_configs(arm.spec, np.random.default_rng(GROWTH_SEED), count))
 
 
 def peak_rss_mb() -> float | None:
@@ -165,31 +142,16 @@ def reset_peak_rss() -> float | None:
 def growth_call(
     row: str, solver: AnalyticSolver, poses: np.ndarray, seed: np.ndarray
 ) -> tuple[Callable[..., Any], tuple[Any, ...], Callable[[Any], Sequence[IKResult]]]:
-    """The timed call of a row on a batch, its arguments, and its answers judged (untimed)."""
-    if row == ANALYTIC_ROW + BATCHED_SUFFIX:
-        return solver.solve_many, (poses, seed), list
-    targets = [Target(p[:3, 3], p[:3, :3]) for p in poses]
-    if row == EAIK_ROW + BATCHED_SUFFIX:
-        bare = [solver.eaik_pose(t) for t in targets]
-
-        def judged(outputs: Any) -> Sequence[IKResult]:
-            return [best_output(solver, t, o) for t, o in zip(targets, outputs, strict=True)]
-
-        return solver.robot.calculate_IK_batched, (bare, 1), judged
+    """The timed call of a row on (m, 4, 4) poses, its arguments, and its answers judged."""
+    if row != "ours-pose":
+        return closed_form_call(row, solver, poses, seed)
     ours = bench_solver("ours", solver.arm)
-    return solve_all, (ours, targets, seed), list
+    return solve_all, (ours, fk_targets(poses, "pose"), seed), list
 
 
 @pytest.mark.parametrize("size", GROWTH_SIZES, ids=lambda size: f"{size}")
 @pytest.mark.parametrize("row", GROWTH_ROWS)
-def test_time_per_pose_against_the_batch_size(
-    row: str,
-    size: int,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-) -> None:
+def test_time_per_pose_against_the_batch_size(bench: Bench, row: str, size: int) -> None:
     """Each row over a batch of ``size`` poses; at the largest, the peak RSS of its rounds.
 
     The analytic row solves every pose, inside the limits, to 1e-9 m and 1e-9 rad; the bare
@@ -197,29 +159,26 @@ def test_time_per_pose_against_the_batch_size(
     is its column (it misses about 5 in 100,000 poses after its 200 restarts), every answer
     it calls converged within the tolerances and the limits.
     """
-    benchmark.group = Group.IK_GROWTH.value
-    solver = analytic_or_skip(arm)
-    count = min(size, SMOKE_COUNT) if benchmark.disabled else size
-    function, args, judged = growth_call(row, solver, growth_poses(arm, count), zero_seed)
+    bench.benchmark.group = Group.IK_GROWTH.value
+    solver = analytic_or_skip(bench.arm)
+    count = min(size, SMOKE_COUNT) if bench.benchmark.disabled else size
+    poses = fk_poses(bench.arm, GROWTH_SEED, count)
+    function, args, judged = growth_call(row, solver, poses, bench.zero_seed)
     # The budget is the run's, shared by its passes, at least a round a pass (timed once per
     # run, ours at 100,000 poses changed +21.5 % where its other rows changed +27 to +37 % when
     # ours was slowed 1.3x); small batches take up to ten times a set's rounds (a round of 10
     # poses lasts 0.1-8 ms: three rounds left their passes 20 % apart).
     budget = GROWTH_BUDGET.get(row, CLOSED_FORM_BUDGET)
-    share = budget // size // bench_pass(pytestconfig)[1]
-    rounds = max(1, min(10 * set_rounds(pytestconfig), share))
+    share = budget // size // bench_pass(bench.config)[1]
+    rounds = max(1, min(10 * bench.set_rounds(), share))
     before = reset_peak_rss() if size == GROWTH_SIZES[-1] else None
-    outputs = benchmark.pedantic(  # type: ignore[no-untyped-call]  # untyped upstream
-        function, args, rounds=rounds
-    )
+    outputs = bench.timed(function, args, rounds)
     peak = None if before is None else peak_rss_mb()
     results = judged(outputs)
     extra = ik_extra_info(size_row(row, size), results, series=row)
-    benchmark.extra_info.update(extra, peak_rss_mb=peak, rss_before_mb=before)
+    bench.benchmark.extra_info.update(extra, peak_rss_mb=peak, rss_before_mb=before)
     assert len(results) == count
-    reached = [r for r in results if r.converged or row.startswith(EAIK_ROW)]
-    assert max(r.position_error for r in reached) <= solver.tolerance
-    assert max(r.orientation_error or 0.0 for r in reached) <= solver.orientation_tolerance
     assert all(r.within_bounds for r in results if r.converged)
-    if row.startswith(ANALYTIC_ROW):
-        assert len(reached) == count
+    # The closed form's answers must all reach the pose (the analytic row's all converge); ours'
+    # only those it calls converged.
+    check_closed_form(row, solver, [r for r in results if r.converged or row != "ours-pose"])

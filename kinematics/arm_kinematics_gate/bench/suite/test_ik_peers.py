@@ -12,19 +12,18 @@ the report lists them with the reason.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Literal
 
 import numpy as np
 import pytest
-from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import POSE_SUFFIX, Group, ik_extra_info, target_group
+from arm_kinematics_gate.bench.schema import POSE_SUFFIX, Group
 from arm_kinematics_gate.bench.suite.cases import (
+    KINDS,
+    Bench,
+    Kind,
+    TargetSets,
     bench_solver,
-    set_rounds,
-    smoke_trimmed,
-    solve_rounds,
     task_pose,
 )
 from arm_kinematics_gate.fk.tolerance import FK_POSITION_M, FK_ROTATION_RAD
@@ -32,7 +31,6 @@ from arm_kinematics_gate.ik import IKResult, PeerName, Target
 from arm_kinematics_gate.model.task import TaskTarget
 
 PEERS = [s.value for s in PeerName]
-KINDS: tuple[Literal["position", "pose"], ...] = ("position", "pose")
 
 
 def check_honest(arm: Arm, targets: Sequence[Target], results: Sequence[IKResult]) -> None:
@@ -56,7 +54,7 @@ def check_honest(arm: Arm, targets: Sequence[Target], results: Sequence[IKResult
         assert np.max(np.abs(reported_chord - true_chord)) <= FK_ROTATION_RAD
 
 
-def row_name(solver: str, kind: Literal["position", "pose"]) -> str:
+def row_name(solver: str, kind: Kind) -> str:
     """The report row: the solver's name, ``-pose`` for pose targets."""
     return solver if kind == "position" else solver + POSE_SUFFIX
 
@@ -64,38 +62,25 @@ def row_name(solver: str, kind: Literal["position", "pose"]) -> str:
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("solver", PEERS)
 def test_peer_at_the_task_target(
-    benchmark: BenchmarkFixture,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    task_target: TaskTarget,
-    solver: str,
-    kind: Literal["position", "pose"],
+    bench: Bench, task_target: TaskTarget, solver: str, kind: Kind
 ) -> None:
     """Each peer at the task target (its pose too, when it has one), honest about the result."""
-    position = Target(np.array(task_target.position))
-    target = position if kind == "position" else task_pose(task_target)
-    benchmark.group = target_group(task_target.name)
-    ik = bench_solver(solver, arm)
-    result = benchmark(ik.solve, target, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row_name(solver, kind), [result]))
-    check_honest(arm, [target], [result])
+    target = (
+        Target(np.array(task_target.position)) if kind == "position" else task_pose(task_target)
+    )
+    ik = bench_solver(solver, bench.arm)
+    result = bench.solve_at(task_target, row_name(solver, kind), ik, target)
+    check_honest(bench.arm, [target], [result])
 
 
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("solver", PEERS)
 def test_peer_on_sampled_targets(
-    benchmark: BenchmarkFixture,
-    pytestconfig: pytest.Config,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    sampled_targets: dict[Literal["position", "pose"], list[Target]],
-    solver: str,
-    kind: Literal["position", "pose"],
+    bench: Bench, sampled_targets: TargetSets, solver: str, kind: Kind
 ) -> None:
     """Each peer over the sampled set from the zero seed, honest about every answer."""
-    benchmark.group = Group.IK_SAMPLED.value
-    ik = bench_solver(solver, arm)
-    targets = smoke_trimmed(benchmark, sampled_targets[kind])
-    results = solve_rounds(benchmark, set_rounds(pytestconfig), ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row_name(solver, kind), results))
-    check_honest(arm, targets, results)
+    bench.benchmark.group = Group.IK_SAMPLED.value
+    ik = bench_solver(solver, bench.arm)
+    targets = bench.trimmed(sampled_targets[kind])
+    results = bench.time_set(row_name(solver, kind), ik, targets, bench.set_rounds())
+    check_honest(bench.arm, targets, results)

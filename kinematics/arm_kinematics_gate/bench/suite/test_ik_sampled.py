@@ -7,16 +7,11 @@ by 50 to give the time per target.
 
 from __future__ import annotations
 
-from typing import Literal
-
-import numpy as np
 import pytest
-from pytest_benchmark.fixture import BenchmarkFixture
 
-from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import Group, ik_extra_info
-from arm_kinematics_gate.bench.suite.cases import assert_ours_solves_all, solve_all
-from arm_kinematics_gate.ik import Target, make_solver
+from arm_kinematics_gate.bench.schema import Group
+from arm_kinematics_gate.bench.suite.cases import Bench, Kind, TargetSets, assert_ours_solves_all
+from arm_kinematics_gate.ik import make_solver
 
 pytestmark = pytest.mark.benchmark(group=Group.IK_SAMPLED.value)
 
@@ -35,17 +30,9 @@ pytestmark = pytest.mark.benchmark(group=Group.IK_SAMPLED.value)
     ],
 )
 def test_solver_on_sampled_targets(
-    benchmark: BenchmarkFixture,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    sampled_targets: dict[Literal["position", "pose"], list[Target]],
-    solver: str,
-    row: str,
-    kind: Literal["position", "pose"],
+    bench: Bench, sampled_targets: TargetSets, solver: str, row: str, kind: Kind
 ) -> None:
     """Each solver over the sampled set, judged by MuJoCo FK; ours solves all of it."""
-    ik = make_solver(solver, arm)
-    targets = sampled_targets[kind]
-    results = benchmark(solve_all, ik, targets, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row, results))
+    ik = make_solver(solver, bench.arm)
+    results = bench.time_set(row, ik, sampled_targets[kind], rounds=None)
     assert_ours_solves_all(solver, results)

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from pytest_benchmark.fixture import BenchmarkFixture
 
-from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import ik_extra_info, target_group
-from arm_kinematics_gate.bench.suite.cases import assert_ours_solves_all, bench_solver, task_pose
+from arm_kinematics_gate.bench.suite.cases import (
+    Bench,
+    assert_ours_solves_all,
+    bench_solver,
+    task_pose,
+)
 from arm_kinematics_gate.ik import Target
 from arm_kinematics_gate.model.task import TaskTarget
 
@@ -28,21 +30,14 @@ from arm_kinematics_gate.model.task import TaskTarget
     ],
 )
 def test_position_solver_reaches_the_target(
-    benchmark: BenchmarkFixture,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    task_target: TaskTarget,
-    solver: str,
-    max_error_m: float,
+    bench: Bench, task_target: TaskTarget, solver: str, max_error_m: float
 ) -> None:
     """Ours reaches the target; any solver that says it did is within its bound (MuJoCo FK).
 
     A baseline that misses the user's target from the zero seed shows it in its success column.
     """
-    benchmark.group = target_group(task_target.name)
-    ik = bench_solver(solver, arm)
-    result = benchmark(ik.solve, Target(np.array(task_target.position)), zero_seed)
-    benchmark.extra_info.update(ik_extra_info(solver, [result]))
+    target = Target(np.array(task_target.position))
+    result = bench.solve_at(task_target, solver, bench_solver(solver, bench.arm), target)
     assert_ours_solves_all(solver, [result])
     assert not result.converged or result.position_error <= max_error_m
 
@@ -52,20 +47,11 @@ def test_position_solver_reaches_the_target(
     [("ikpy-pose", "ikpy-pose", 1e-6), ("ours", "ours-pose", 1e-9)],
 )
 def test_pose_solver_reaches_the_target_pose(
-    benchmark: BenchmarkFixture,
-    arm: Arm,
-    zero_seed: np.ndarray,
-    task_target: TaskTarget,
-    solver: str,
-    row: str,
-    max_error: float,
+    bench: Bench, task_target: TaskTarget, solver: str, row: str, max_error: float
 ) -> None:
     """Ours reaches the target's pose; a pose solver that says it did is within max_error."""
     target = task_pose(task_target)
-    benchmark.group = target_group(task_target.name)
-    ik = bench_solver(solver, arm)
-    result = benchmark(ik.solve, target, zero_seed)
-    benchmark.extra_info.update(ik_extra_info(row, [result]))
+    result = bench.solve_at(task_target, row, bench_solver(solver, bench.arm), target)
     assert_ours_solves_all(solver, [result])
     assert result.orientation_error is not None
     if result.converged:
