@@ -24,7 +24,6 @@ from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pyte
     drop_redundant_task_skips,
     parametrize_arms,
     record_figure,
-    reviewed_spec,
     reviewed_spec_file,
     task_grid,
     task_path,

@@ -28,7 +28,6 @@ from arm_kinematics_gate.config import ArmConfig
 from arm_kinematics_gate.errors import KinematicsError
 from arm_kinematics_gate.model.spec_file import SpecFile
 from arm_kinematics_gate.model.task import TaskTable, find_task, task_path_for
-from arm_kinematics_gate.model.types import KinematicSpec
 from arm_kinematics_gate.model.workspace import outer_sphere
 from arm_kinematics_gate.verify.junit import RecordFigure
 
@@ -59,7 +58,7 @@ class NoTaskItem:
     """
 
     reason: str
-    failure: bool
+    failure: bool = False
 
 
 def parametrize_arms(metafunc: pytest.Metafunc) -> None:
@@ -70,8 +69,8 @@ def parametrize_arms(metafunc: pytest.Metafunc) -> None:
     arms = run_arms(metafunc.config) or (NO_ARM,)
     kind = next((name for name in TASK_ITEMS if name in metafunc.fixturenames), None)
     if kind is not None:
-        pairs, ids = _task_pairs(metafunc.config, arms, TASK_ITEMS[kind])
-        metafunc.parametrize(("arm_config", kind), pairs, ids=ids, indirect=True, scope="session")
+        params = _task_params(metafunc.config, arms, TASK_ITEMS[kind])
+        metafunc.parametrize(("arm_config", kind), params, indirect=True, scope="session")
     elif "arm_config" in metafunc.fixturenames:
         metafunc.parametrize(
             "arm_config", arms, ids=[a.name for a in arms], indirect=True, scope="session"
@@ -96,32 +95,26 @@ def arm_task(config: pytest.Config, arm: ArmConfig) -> TaskTable | str | None:
     return tables[arm.spec]
 
 
-def _task_pairs(
-    config: pytest.Config, arms: Sequence[ArmConfig], attribute: str
-) -> tuple[list[tuple[ArmConfig, Any]], list[str]]:
-    """Every (arm, task item) pair of one kind, with test ids ``<arm>-<item>``."""
-    pairs: list[tuple[ArmConfig, Any]] = []
-    ids: list[str] = []
+def _task_params(config: pytest.Config, arms: Sequence[ArmConfig], attribute: str) -> list[Any]:
+    """Every (arm, task item) pair of one kind, as parameters with ids ``<arm>-<item>``."""
+    params = []
     kind = attribute.removesuffix("s")
     for arm in arms:
         table = arm_task(config, arm)
         items: Sequence[Any]
         if arm.spec is None or arm is NO_ARM:
-            items = [NoTaskItem("no spec file, so no task table beside it", failure=False)]
+            items = [NoTaskItem("no spec file, so no task table beside it")]
         elif isinstance(table, str):
             items = [NoTaskItem(table, failure=True)]
         elif table is None:
-            where = task_path_for(arm.spec)
-            items = [NoTaskItem(f"no task table (looked for {where})", failure=False)]
+            items = [NoTaskItem(f"no task table (looked for {task_path_for(arm.spec)})")]
         else:
             found = getattr(table, attribute)
-            where = task_path_for(arm.spec)
-            items = found or [NoTaskItem(f"{where} lists no {kind}", failure=False)]
+            items = found or [NoTaskItem(f"{task_path_for(arm.spec)} lists no {kind}")]
         for item in items:
-            pairs.append((arm, item))
             label = f"no-{kind}" if isinstance(item, NoTaskItem) else item.name
-            ids.append(f"{arm.name}-{label}")
-    return pairs, ids
+            params.append(pytest.param(arm, item, id=f"{arm.name}-{label}"))
+    return params
 
 
 def drop_redundant_task_skips(items: list[pytest.Item]) -> None:
@@ -133,31 +126,18 @@ def drop_redundant_task_skips(items: list[pytest.Item]) -> None:
     ``pytest_collection_modifyitems``.
     """
     seen: set[tuple[object, str]] = set()
-    dropped = []
+    kept = []
     for item in items:
         callspec = getattr(item, "callspec", None)
-        if callspec is None:
-            continue
-        skipped = [
-            v for k, v in callspec.params.items() if k in TASK_ITEMS and isinstance(v, NoTaskItem)
-        ]
-        if not skipped or skipped[0].failure:
-            continue
-        key = (getattr(item, "function", None), callspec.params["arm_config"].name)
-        if key in seen:
-            dropped.append(item)
-        seen.add(key)
-    if dropped:
-        items[:] = [item for item in items if item not in dropped]
-
-
-def _task_item(request: pytest.FixtureRequest) -> Any:
-    item = request.param
-    if isinstance(item, NoTaskItem):
-        if item.failure:
-            pytest.fail(item.reason, pytrace=False)
-        pytest.skip(item.reason)
-    return item
+        params = {} if callspec is None else callspec.params
+        skips = [v for k, v in params.items() if k in TASK_ITEMS and isinstance(v, NoTaskItem)]
+        if skips and not skips[0].failure:
+            key = (getattr(item, "function", None), params["arm_config"].name)
+            if key in seen:
+                continue
+            seen.add(key)
+        kept.append(item)
+    items[:] = kept
 
 
 @pytest.fixture(scope="session")
@@ -198,12 +178,6 @@ def reviewed_spec_file(arm: Arm) -> SpecFile:
 
 
 @pytest.fixture(scope="session")
-def reviewed_spec(reviewed_spec_file: SpecFile) -> KinematicSpec:
-    """The reviewed, committed kinematics."""
-    return reviewed_spec_file.spec
-
-
-@pytest.fixture(scope="session")
 def task_table(request: pytest.FixtureRequest, arm_config: ArmConfig) -> TaskTable | None:
     """The arm's task table, or None when it has none (a malformed one fails)."""
     table = arm_task(request.config, arm_config)
@@ -216,7 +190,11 @@ def _task_item_fixture(name: str, what: str) -> Any:
     """The session fixture ``name``: one item of the arm's task table, one parameter each."""
 
     def item(request: pytest.FixtureRequest) -> Any:
-        return _task_item(request)
+        if isinstance(request.param, NoTaskItem):
+            if request.param.failure:
+                pytest.fail(request.param.reason, pytrace=False)
+            pytest.skip(request.param.reason)
+        return request.param
 
     item.__doc__ = f"One {what} of the arm's task table."
     return pytest.fixture(scope="session", name=name)(item)
@@ -244,8 +222,4 @@ def record_figure(request: pytest.FixtureRequest) -> RecordFigure:
     Unlike pytest's ``record_property`` it does not warn under the ``xunit2`` JUnit family,
     which still writes the properties.
     """
-
-    def record(name: str, value: object) -> None:
-        request.node.user_properties.append((name, value))
-
-    return record
+    return lambda name, value: request.node.user_properties.append((name, value))

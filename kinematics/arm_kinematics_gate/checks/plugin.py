@@ -73,7 +73,11 @@ def _find_arms(config: pytest.Config) -> tuple[ArmConfig, ...]:
         pytest.UsageError: the options name no whole arm, or the table is malformed.
     """
     spec, mjcf, ee = (config.getoption(name) for name in ARM_OPTIONS)
-    pyproject = _as_user_sees(config.rootpath / PYPROJECT)
+    pyproject = config.rootpath / PYPROJECT
+    # Relative to the current folder when inside it: the arms' spec and MJCF paths, and every
+    # message naming them, then read as the user wrote them in [tool.kinematics].
+    if pyproject.is_relative_to(Path.cwd()):
+        pyproject = pyproject.relative_to(Path.cwd())
     if spec is mjcf is ee is None and not has_arm_table(pyproject):
         return ()
     # Imported only now: a host with no arm configured must not pay for the library.
@@ -112,18 +116,6 @@ def pytest_configure(config: pytest.Config) -> None:
     explicit = config.args_source is pytest.Config.ArgsSource.ARGS
     if not explicit and not _names_checks(config.args):
         config.args.append(str(CHECKS_DIR))
-
-
-def _as_user_sees(path: Path) -> Path:
-    """``path`` relative to the current folder when it is inside it, else as it is.
-
-    The arms' spec and MJCF paths, and every message naming them, then read as the user wrote
-    them in ``[tool.kinematics]``.
-    """
-    try:
-        return path.relative_to(Path.cwd())
-    except ValueError:
-        return path
 
 
 def _names_checks(args: list[str]) -> bool:

@@ -18,15 +18,7 @@ from arm_kinematics_gate.transforms import axis_angle_matrix
 
 def joint_configs(spec: KinematicSpec) -> st.SearchStrategy[np.ndarray]:
     """(n,) joint vectors anywhere in the full joint ranges, the limits themselves included."""
-    lower, upper = sampling_bounds(spec)
-    unit = npst.arrays(
-        np.float64,
-        spec.n_joints,
-        elements=st.floats(0.0, 1.0, allow_nan=False, allow_infinity=False),
-    )
-    # An affine map of [0, 1] keeps shrinking meaningful (towards the lower limits) and hits
-    # both limits exactly; the clip removes the last-ulp overshoot of lower + 1 * span.
-    return unit.map(lambda u: np.clip(lower + u * (upper - lower), lower, upper))
+    return box_points(*sampling_bounds(spec))
 
 
 def unit_vectors() -> st.SearchStrategy[np.ndarray]:
@@ -55,7 +47,8 @@ def positions_beyond(
 
 
 def box_points(lower: np.ndarray, upper: np.ndarray) -> st.SearchStrategy[np.ndarray]:
-    """(3,) points in the axis-aligned box [lower, upper] [m], its faces and corners included."""
-    unit = npst.arrays(np.float64, 3, elements=st.floats(0.0, 1.0))
-    # As joint_configs: affine in [0, 1], clipped against the last-ulp overshoot at 1.
+    """(k,) points in the axis-aligned box [lower, upper] of (k,) corners, faces included."""
+    unit = npst.arrays(np.float64, lower.shape, elements=st.floats(0.0, 1.0))
+    # An affine map of [0, 1] keeps shrinking meaningful (towards the lower corner) and hits
+    # both limits exactly; the clip removes the last-ulp overshoot of lower + 1 * span.
     return unit.map(lambda u: np.clip(lower + u * (upper - lower), lower, upper))

@@ -102,13 +102,10 @@ def _spread(values: list[int]) -> str:
 def locked_at(analytic: AnalyticSolver, q: np.ndarray) -> AnalyticSolver:
     """The solver with its locked joints held at their values in q (n,) instead."""
     spec = analytic.arm.spec
-    lock = {}
-    for name in analytic.lock:
-        joint = spec.joints[spec.joint_names.index(name)]
-        low, high = joint.range or (-np.inf, np.inf)
-        # A converged answer may sit on a limit up to the bounds slack; a lock may not.
-        lock[name] = float(np.clip(q[spec.joint_names.index(name)], low, high))
-    return AnalyticSolver(analytic.arm, lock=lock)
+    index = [spec.joint_names.index(name) for name in analytic.lock]
+    # A converged answer may sit on a limit up to the bounds slack; a lock may not.
+    held = np.clip(q[index], spec.lower[index], spec.upper[index]).tolist()
+    return AnalyticSolver(analytic.arm, lock=dict(zip(analytic.lock, held, strict=True)))
 
 
 def assert_is_an_analytic_solution(arm: Arm, analytic: AnalyticSolver, answer: IKResult) -> float:

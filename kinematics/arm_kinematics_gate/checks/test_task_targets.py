@@ -25,33 +25,19 @@ POSITION_ONLY = frozenset(
 
 def task_solver(arm: Arm, name: SolverName, table: TaskTable) -> Solver:
     """A solver judged at the task table's tolerances (ours at its own 1e-9, if tighter)."""
-    position = table.position_tolerance
+    position, orientation = table.position_tolerance, table.orientation_tolerance
     if name is SolverName.OURS:
-        tight = min(position, OURS_TOLERANCE)
-        return make_solver(
-            name,
-            arm,
-            tolerance=tight,
-            orientation_tolerance=min(table.orientation_tolerance, OURS_TOLERANCE),
-        )
+        position, orientation = min(position, OURS_TOLERANCE), min(orientation, OURS_TOLERANCE)
     if name in (SolverName.DLS_NUMERIC, SolverName.DLS_MUJOCO):
         return make_solver(name, arm, tolerance=position)
     if name is SolverName.ANALYTIC:
         # Only arms with a known decomposition have one (the others skip, naming the family).
-        return analytic_or_skip(
-            arm, tolerance=position, orientation_tolerance=table.orientation_tolerance
-        )
-    return make_solver(
-        name, arm, tolerance=position, orientation_tolerance=table.orientation_tolerance
-    )
+        return analytic_or_skip(arm, tolerance=position, orientation_tolerance=orientation)
+    return make_solver(name, arm, tolerance=position, orientation_tolerance=orientation)
 
 
 def solver_target(
-    name: SolverName,
-    position: np.ndarray,
-    rotation: np.ndarray | None,
-    arm: Arm,
-    reach: Solver,
+    name: SolverName, position: np.ndarray, rotation: np.ndarray | None, arm: Arm, reach: Solver
 ) -> Target:
     """The target solver ``name`` is given.
 
