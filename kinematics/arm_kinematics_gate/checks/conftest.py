@@ -18,11 +18,11 @@ from typing import Any
 
 import pytest
 
-from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
+from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures, hooks: pytest finds them here)
     arm,
     arm_config,
     drop_redundant_task_skips,
-    parametrize_arms,
+    pytest_generate_tests,
     record_figure,
     reviewed_spec_file,
     task_grid,
@@ -56,11 +56,6 @@ def _gate_first(items: list[pytest.Item]) -> None:
     checks = sorted((items[i] for i in slots), key=lambda item: item.path.name != GATE_MODULE)
     for slot, item in zip(slots, checks, strict=True):
         items[slot] = item
-
-
-def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
-    """Run every check once per configured arm (and task item), named by the arm."""
-    parametrize_arms(metafunc)
 
 
 # Last: pytest groups the items by the arm (a session-scoped parameter) before this runs.

@@ -61,10 +61,10 @@ class NoTaskItem:
     failure: bool = False
 
 
-def parametrize_arms(metafunc: pytest.Metafunc) -> None:
-    """Parametrise a test over the configured arms (and their task items, if it takes one).
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    """Run every test once per configured arm (and task item), named by the arm.
 
-    Call it from a ``pytest_generate_tests`` hook.
+    The hook of both conftests, which import it.
     """
     arms = run_arms(metafunc.config) or (NO_ARM,)
     kind = next((name for name in TASK_ITEMS if name in metafunc.fixturenames), None)

@@ -48,13 +48,6 @@ def analytic(arm: Arm) -> AnalyticSolver:
     return analytic_or_skip(arm, lock=dict(lockable[-1:]))
 
 
-def sampled_configurations(analytic: AnalyticSolver, seed: int, count: int) -> np.ndarray:
-    """(count, n) uniform configurations inside the limits, locked joints at their value."""
-    return analytic.with_lock(
-        uniform_configs(analytic.arm.spec, np.random.default_rng(seed), count)
-    )
-
-
 def test_every_configuration_is_among_the_solutions_of_its_pose_and_each_reaches_it(
     arm: Arm, analytic: AnalyticSolver, record_figure: RecordFigure
 ) -> None:
@@ -66,7 +59,7 @@ def test_every_configuration_is_among_the_solutions_of_its_pose_and_each_reaches
     missing: list[np.ndarray] = []
     singular = 0
     branches, within, solutions, worst_m, worst_rad = [], [], [], 0.0, 0.0
-    for q in sampled_configurations(analytic, 2028, count):
+    for q in analytic.with_lock(uniform_configs(arm.spec, np.random.default_rng(2028), count)):
         found = analytic.solve_all(arm.mujoco.forward(q))
         members = [s for b in found.exact for s in b.solutions]
         for s in members:

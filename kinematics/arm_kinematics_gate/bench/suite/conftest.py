@@ -19,18 +19,18 @@ from pytest_benchmark.fixture import BenchmarkFixture
 from arm_kinematics_gate.bench.machine import MACHINE_KEY, collect_machine_info, load_average
 from arm_kinematics_gate.bench.reference import ReferenceWorkload
 from arm_kinematics_gate.bench.results import REFERENCE_KEY, RUN_KEY, SKIPPED_KEY
-from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
+from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures, hooks: pytest finds them here)
     batch_targets,
     bench,
     fk_configs,
     sampled_targets,
 )
 from arm_kinematics_gate.bench.suite.slowdown import VARIABLE, Slowdown
-from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
+from arm_kinematics_gate.checks.fixtures import (  # noqa: F401  (fixtures, hooks: pytest finds them here)
     arm,
     arm_config,
     drop_redundant_task_skips,
-    parametrize_arms,
+    pytest_generate_tests,
     task_target,
 )
 from arm_kinematics_gate.errors import KinematicsError
@@ -111,10 +111,6 @@ def pytest_benchmark_update_json(
     config: pytest.Config, benchmarks: list[Any], output_json: dict[str, Any]
 ) -> None:
     output_json[RUN_KEY] = {SKIPPED_KEY: config.stash[_SKIPPED]}
-
-
-def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
-    parametrize_arms(metafunc)
 
 
 def pytest_benchmark_update_machine_info(
