@@ -22,10 +22,9 @@ SLOW_SOLVERS = (
     SolverName.IKPY_REGULARIZED,
     SolverName.DLS_NUMERIC,
 )
-# The closed-form solver exists only for arms with a known decomposition: test_analytic.py
-# checks it there (and skips, naming the family, elsewhere).
-CLOSED_FORM = (SolverName.ANALYTIC,)
-FAST_SOLVERS = tuple(n for n in SolverName if n not in SLOW_SOLVERS and n not in CLOSED_FORM)
+# Not the closed-form solver: it exists only for arms with a known decomposition, and
+# test_analytic.py checks it there (and skips, naming the family, elsewhere).
+FAST_SOLVERS = tuple(n for n in SolverName if n not in (*SLOW_SOLVERS, SolverName.ANALYTIC))
 
 # The suite asks 1e-6 m of every solver and 1e-9 m (and 1e-9 rad) of ours and the analytic one.
 SUITE_TOLERANCE = 1e-6

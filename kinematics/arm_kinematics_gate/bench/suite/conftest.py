@@ -19,7 +19,7 @@ from pytest_benchmark.fixture import BenchmarkFixture
 from arm_kinematics_gate.bench.machine import MACHINE_KEY, collect_machine_info, load_average
 from arm_kinematics_gate.bench.reference import ReferenceWorkload
 from arm_kinematics_gate.bench.results import REFERENCE_KEY, RUN_KEY, SKIPPED_KEY
-from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures, hooks: pytest finds them here)
+from arm_kinematics_gate.bench.suite.fixtures import (  # noqa: F401  (fixtures: pytest finds them here)
     batch_targets,
     bench,
     fk_configs,
