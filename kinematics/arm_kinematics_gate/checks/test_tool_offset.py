@@ -31,6 +31,13 @@ def last_hinge(arm: Arm) -> int:
     return arm.spec.n_joints - 1
 
 
+def radius_about_last_axis(arm: Arm, q: np.ndarray, point: np.ndarray) -> float:
+    """Distance of ``point`` from the last joint's axis, with the axis taken from MuJoCo."""
+    anchors, axes = arm.mujoco.joint_axes(q)
+    offset = point - anchors[-1]
+    return float(np.linalg.norm(offset - (offset @ axes[-1]) * axes[-1]))
+
+
 def turned(q: np.ndarray, index: int, theta: float) -> np.ndarray:
     """q (n,) with joint ``index`` turned by theta [rad]."""
     out = q.copy()
@@ -46,13 +53,14 @@ def test_turning_last_joint_moves_tcp_by_chord_of_its_radius(
     """Turning the last joint by theta moves the TCP by 2 r sin(theta/2), in every FK."""
     q = data.draw(joint_configs(arm.spec), label="q")
     q2 = turned(q, last_hinge, theta)
-    # The TCP's distance from the last joint's axis, the axis taken from MuJoCo.
-    anchors, axes = arm.mujoco.joint_axes(q)
-    offset = arm.mujoco.position(q) - anchors[-1]
-    r = float(np.linalg.norm(offset - (offset @ axes[-1]) * axes[-1]))
+    r = radius_about_last_axis(arm, q, arm.mujoco.position(q))
     expected = 2 * r * abs(math.sin(theta / 2))
-    for name, fk in (("ikpy", arm.ikpy), ("MuJoCo", arm.mujoco), ("hand", arm.hand)):
-        chord = float(np.linalg.norm(fk.forward(q2)[:3, 3] - fk.forward(q)[:3, 3]))
+    for name, fk in [
+        ("ikpy", arm.ikpy.forward),
+        ("MuJoCo", arm.mujoco.forward),
+        ("hand", arm.hand.forward),
+    ]:
+        chord = float(np.linalg.norm(fk(q2)[:3, 3] - fk(q)[:3, 3]))
         assert abs(chord - expected) <= CHORD_M, f"{name}: chord {chord!r}, expected {expected!r}"
 
 
