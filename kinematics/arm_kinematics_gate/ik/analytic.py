@@ -466,9 +466,14 @@ class AnalyticSolver(JudgedSolver[float]):
 
         Returns the steps ``wrap(theta + reference - start)`` and ``start + step``, each (k, n).
         """
-        # In as few numpy calls as the formula allows: each costs about as much as EAIK's
-        # own arithmetic on these 48 numbers.
-        step = np.remainder(theta + (self._reference_pi - start), TWO_PI)
+        step = theta + (self._reference_pi - start)
+        # x - 2 pi floor(x / 2 pi) is np.remainder's value (at multiples of 2 pi and their
+        # neighbours too) at a third of its cost on a batch's 50,000 numbers; a single pose
+        # pays about 1 us for the three extra numpy calls.
+        turns = step / TWO_PI
+        np.floor(turns, out=turns)
+        turns *= TWO_PI
+        step -= turns
         step -= math.pi
         near = self._held(step + start)  # locked joints exactly, not moved by round-off
         return (near - start if self._locked else step), near
