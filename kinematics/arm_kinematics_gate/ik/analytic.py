@@ -409,7 +409,8 @@ class AnalyticSolver(JudgedSolver[float]):
             targets: Targets with rotations, or (N, 4, 4) poses [m].
             fk: the FK that judges, as for :meth:`solve_many`.
         """
-        batch = PoseBatch(self.judge, self._batch_fk(fk), *batch_poses(targets))
+        positions, rotations = batch_poses(targets)  # bad targets refused before FK checks
+        batch = PoseBatch(self.judge, self._batch_fk(fk), positions, rotations)
         theta, least_squares, owner = self._batch_outputs(batch)
         q = self._held(wrap(theta + self._reference))  # theta already in the joints' senses
         order = np.lexsort((least_squares, owner))  # exact first within each pose (stable)
@@ -467,9 +468,11 @@ class AnalyticSolver(JudgedSolver[float]):
         Returns the steps ``wrap(theta + reference - start)`` and ``start + step``, each (k, n).
         """
         step = theta + (self._reference_pi - start)
-        # x - 2 pi floor(x / 2 pi) is np.remainder's value (at multiples of 2 pi and their
-        # neighbours too) at a third of its cost on a batch's 50,000 numbers; a single pose
-        # pays about 1 us for the three extra numpy calls.
+        # np.remainder's value bit for bit within two turns of zero, at a third of its cost on
+        # a batch's 50,000 numbers (a single pose pays about 1 us for the extra numpy calls),
+        # but for a step of exactly pi: where x lies a float below a multiple of 2 pi, x / 2 pi
+        # rounds up and the step is -pi - 4e-16 instead of +pi, the other representative as
+        # near the seed (a masked fix of that tie cost a single solve 10 us).
         turns = step / TWO_PI
         np.floor(turns, out=turns)
         turns *= TWO_PI
