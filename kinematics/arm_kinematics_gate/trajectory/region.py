@@ -58,6 +58,7 @@ from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
@@ -459,11 +460,7 @@ _Candidate = tuple[_Home, _Box] | Rejection
 
 
 class _Finder:
-    """One search: the draws, the rules that judge homes, boxes and solutions, the rejections.
-
-    ``ranked`` (k, n): the draws, best-conditioned first; ``best``: their best sigma [m/rad];
-    ``reach``: their farthest tool point from the base anchor [m].
-    """
+    """One search: the draws, the rules that judge homes, boxes and solutions, the rejections."""
 
     def __init__(self, arm: Arm, search: RegionSearch) -> None:
         self.arm, self.search, self.label, self.base = arm, search, arm_label(arm), _Base.of(arm)
@@ -480,20 +477,47 @@ class _Finder:
         lower, upper = spec.finite_bounds()
         rng = np.random.default_rng(search.seed)
         draws = rng.uniform(lower + 2 * inset, upper - 2 * inset, (search.draws, spec.n_joints))
+        self.draws = draws
         self.rank, self.moves = _motion(arm, search, draws)
-        sigmas = np.array([self.conditioning(q)[0] for q in draws])
-        self.ranked, self.best = draws[np.argsort(-sigmas, kind="stable")], float(sigmas.max())
-        points = np.array([arm.mujoco.position(q) for q in draws])
-        self.reach = float(np.max(np.linalg.norm(points - self.base.anchor, axis=1)))
         self._homes: dict[int, _Home] = {}
-        self.needed = search.keep * self.best
         self.rejections: Counter[Rejection] = Counter()
         self.nearest: tuple[_Miss, np.ndarray, _Box] | None = None
-        # The cube edges to try [m], from `edge` down to `min_edge` of the reach.
-        self.edges, edge = [], search.edge * self.reach
+
+    # The ranking, reach and edges serve the search for homes, not measure_region's survey.
+    @cached_property
+    def _sigmas(self) -> np.ndarray:
+        return np.array([self.conditioning(q)[0] for q in self.draws])
+
+    @cached_property
+    def ranked(self) -> np.ndarray:
+        """(k, n) the draws, best-conditioned first."""
+        return self.draws[np.argsort(-self._sigmas, kind="stable")]
+
+    @cached_property
+    def best(self) -> float:
+        """The draws' best sigma [m/rad]."""
+        return float(self._sigmas.max())
+
+    @cached_property
+    def needed(self) -> float:
+        """The sigma a region must beat [m/rad]: ``keep`` times the best."""
+        return self.search.keep * self.best
+
+    @cached_property
+    def reach(self) -> float:
+        """The draws' farthest tool point from the base anchor [m]."""
+        points = np.array([self.arm.mujoco.position(q) for q in self.draws])
+        return float(np.max(np.linalg.norm(points - self.base.anchor, axis=1)))
+
+    @cached_property
+    def edges(self) -> list[float]:
+        """The cube edges to try [m], from ``edge`` down to ``min_edge`` of the reach."""
+        search, edges = self.search, []
+        edge = search.edge * self.reach
         while edge >= search.min_edge * self.reach * (1 - 1e-9):
-            self.edges.append(edge)
+            edges.append(edge)
             edge *= _EDGE_SHRINK
+        return edges
 
     def conditioning(self, q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         """Sigma [m/rad], the (rank,) nonzero singular values, their (rank, n) right vectors."""
