@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from arm_kinematics_gate.bench.compare import Verdict, check_threshold, compare_runs, judge
-from arm_kinematics_gate.bench.results import load_run
+from arm_kinematics_gate.bench.passes import merge_passes
+from arm_kinematics_gate.bench.results import load_run, parse_run
 from arm_kinematics_gate.bench.storage import resolve_run
 from arm_kinematics_gate.cli.main import main
 from arm_kinematics_gate.errors import BenchmarkOptionError, BenchmarkRunError
@@ -286,6 +287,16 @@ def test_runs_saved_without_rounds_or_reference_are_judged_on_medians_with_a_war
     for name in ("A", "B"):
         assert f"warning: {name} has no reference workload next to its rows" in out
         assert f"warning: {name} kept no rounds (saved without --benchmark-save-data)" in out
+
+
+def test_runs_of_passes_saved_without_rounds_are_judged_on_their_pass_medians() -> None:
+    """Three passes merged without their rounds: each pass's median is its time, no crash."""
+    run = merge_passes([synthetic_run(TYPICAL, recorded=False) for _ in range(3)])
+    doctored = slowed(run, 1.4, only="ik-sampled/ours")
+    comparison = compare_runs(parse_run(run, "a"), parse_run(doctored, "b"))
+    verdicts = {row.key: row.verdict for row in comparison.rows}
+    assert verdicts.pop("ik-sampled/ours") is Verdict.REGRESSED
+    assert set(verdicts.values()) == {Verdict.OK}
 
 
 def test_runs_that_differ_in_versions_or_ran_busy_are_warned_of(

@@ -205,8 +205,9 @@ def _figure(
         return value, None
     draws = np.array(
         [
-            _draws(rounds, rng, ROW_PERCENTILE) / _reference_draws(k, rng)
-            for (rounds, _), k in zip(passes, samples, strict=True)
+            # A pass saved without its rounds is its time, constant.
+            _draws(rounds or (t,), rng, ROW_PERCENTILE) / _reference_draws(k, rng)
+            for (rounds, _), t, k in zip(passes, times, samples, strict=True)
         ]
     )
     picked = rng.integers(0, len(passes), (DRAWS, len(passes)))
