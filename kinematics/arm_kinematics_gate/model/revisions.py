@@ -173,12 +173,15 @@ class Snapshot:
     def __init__(self, repo: Repository) -> None:
         self.repo = repo
         self._temp: tempfile.TemporaryDirectory[str] | None = None
+        self._folder: Path | None = None
         self._commit: str | None = None
         self.label = ""
 
     def __enter__(self) -> Snapshot:
         self._temp = tempfile.TemporaryDirectory(prefix="kinematics-rev-")
-        self.folder.mkdir()
+        # Resolved once: every checkout, file and label reads it.
+        self._folder = Path(self._temp.name).resolve() / "tree"
+        self._folder.mkdir()
         return self
 
     def __exit__(self, *exc_info: object) -> None:
@@ -188,9 +191,9 @@ class Snapshot:
     @property
     def folder(self) -> Path:
         """The folder holding the tree."""
-        if self._temp is None:
+        if self._folder is None:
             raise RuntimeError("a Snapshot is used inside its `with` block")
-        return Path(self._temp.name).resolve() / "tree"
+        return self._folder
 
     def checkout(self, commit: str, label: str) -> Path:
         """Make the folder hold ``commit``'s tree; returns the folder.
