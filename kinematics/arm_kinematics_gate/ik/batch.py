@@ -117,10 +117,16 @@ def joined(parts: Sequence[BatchResult]) -> BatchResult:
     """The results of consecutive chunks of one batch (same solver and FK) as one."""
     if len(parts) == 1:
         return parts[0]
-    fields = ("q", "converged", "position_error", "orientation_error", "within_bounds")
+    fields = [
+        "q",
+        "least_squares",
+        "converged",
+        "position_error",
+        "orientation_error",
+        "within_bounds",
+    ]
     arrays: dict[str, Any] = {f: np.concatenate([getattr(p, f) for p in parts]) for f in fields}
-    flags = np.concatenate([p.least_squares for p in parts])
-    return replace(parts[0], least_squares=flags, **arrays)
+    return replace(parts[0], **arrays)
 
 
 def batch_poses(targets: Sequence[Target] | npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:

@@ -91,6 +91,7 @@ class Judge(Generic[Orientation]):
         q: np.ndarray,
         position_error: float,
         orientation_error: float | None,
+        *,
         within: bool,
         iterations: int = 0,
         restarts: int = 0,
@@ -153,7 +154,15 @@ class Judge(Generic[Orientation]):
         # solvers spend most of a solve here).
         distance = math.sqrt(float(offset @ offset))
         within = bool(inside_limits(self.arm.spec, q))
-        return self.verdict(q, distance, orientation_error, within, iterations, restarts, exact)
+        return self.verdict(
+            q,
+            distance,
+            orientation_error,
+            within=within,
+            iterations=iterations,
+            restarts=restarts,
+            exact=exact,
+        )
 
     def evaluate_many(
         self,
@@ -197,7 +206,9 @@ class Judge(Generic[Orientation]):
             strict=True,
         )
         return tuple(
-            self.verdict(row, dp, dr if pose else None, inside, iterations, 0, ok)
+            self.verdict(
+                row, dp, dr if pose else None, within=inside, iterations=iterations, exact=ok
+            )
             for row, dp, dr, pose, inside, ok in rows
         )
 
