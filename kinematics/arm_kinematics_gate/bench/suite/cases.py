@@ -12,7 +12,13 @@ import pytest
 from pytest_benchmark.fixture import BenchmarkFixture
 
 from arm_kinematics_gate.arm import Arm
-from arm_kinematics_gate.bench.schema import ANALYTIC_ROW, EAIK_ROW, ik_extra_info, target_group
+from arm_kinematics_gate.bench.schema import (
+    ANALYTIC_ROW,
+    BATCHED_SUFFIX,
+    EAIK_ROW,
+    ik_extra_info,
+    target_group,
+)
 from arm_kinematics_gate.errors import NoDecompositionError, PeerModelError
 from arm_kinematics_gate.ik import (
     AnalyticSolver,
@@ -226,9 +232,12 @@ def closed_form_call(
         targets: pose targets, or their (m, 4, 4) poses [m] (``solve_many``'s own input).
         seed: (n,) the seed of the analytic rows [rad].
     """
+    series = row.removesuffix(BATCHED_SUFFIX)
+    if series not in (ANALYTIC_ROW, EAIK_ROW):  # a typo must not time eaik's batched call
+        raise ValueError(f"not a closed-form row: {row!r}")
     if row == ANALYTIC_ROW:
         return solve_all, (solver, targets, seed), list
-    if row.startswith(ANALYTIC_ROW):
+    if series == ANALYTIC_ROW:
         return solver.solve_many, (targets, seed), list
     given = fk_targets(targets, "pose") if isinstance(targets, np.ndarray) else targets
     poses = [solver.eaik_pose(t) for t in given]
