@@ -162,11 +162,12 @@ def arm_names(specs: Sequence[Path], root: Path) -> list[str]:
         specs: the spec files.
         root: the folder the paths are shown relative to when two stems are equal.
     """
-    counts = Counter(spec_stem(p) for p in specs)
+    stems = [spec_stem(p) for p in specs]
+    counts, top = Counter(stems), root.resolve()
     names = []
-    for path in specs:
-        stem, folder, top = spec_stem(path), path.resolve().parent, root.resolve()
+    for path, stem in zip(specs, stems, strict=True):
         if counts[stem] > 1:
+            folder = path.resolve().parent
             where = folder.relative_to(top) if folder.is_relative_to(top) else folder
             stem = f"{where.as_posix()}/{stem}".replace("/", "-").strip("-")
         names.append(stem)

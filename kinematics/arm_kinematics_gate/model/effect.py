@@ -218,11 +218,11 @@ def _common_bounds(old: KinematicSpec, new: KinematicSpec) -> tuple[np.ndarray, 
 
 
 def _range_changes(old: KinematicSpec, new: KinematicSpec) -> tuple[RangeChange, ...]:
-    out = []
+    out, names = [], new.joint_names
     for k, joint in enumerate(old.joints):
-        if joint.name not in new.joint_names:
+        if joint.name not in names:
             continue
-        m = new.joint_names.index(joint.name)
+        m = names.index(joint.name)
         before = (float(old.lower[k]), float(old.upper[k]))
         after = (float(new.lower[m]), float(new.upper[m]))
         with np.errstate(invalid="ignore"):
